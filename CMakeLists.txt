@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.21)
+project(gapstiff VERSION 0.1.0 DESCRIPTION "Small-strain stiffness of gap-graded granular soils"
+        LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(GAPSTIFF_BUILD_CALIBRATION "Build the Ceres-based calibration component" ON)
+option(GAPSTIFF_BUILD_DEM "Build the DEM component" ON)
+option(GAPSTIFF_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(GAPSTIFF_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
+option(GAPSTIFF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in tests and examples" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GapstiffWarnings)
+
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+endif()
+
+# --- gapstiff::core: the model equations (header-only, Eigen only) ---------------------------
+add_library(gapstiff_core INTERFACE)
+add_library(gapstiff::core ALIAS gapstiff_core)
+set_target_properties(gapstiff_core PROPERTIES EXPORT_NAME core)
+target_compile_features(gapstiff_core INTERFACE cxx_std_17)
+target_include_directories(gapstiff_core INTERFACE
+  "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_link_libraries(gapstiff_core INTERFACE Eigen3::Eigen)
+
+# --- gapstiff::dem: the DEM kernel (header-only, Eigen + OpenMP when found) ------------------
+if(GAPSTIFF_BUILD_DEM)
+  find_package(OpenMP COMPONENTS CXX)
+  add_library(gapstiff_dem INTERFACE)
+  add_library(gapstiff::dem ALIAS gapstiff_dem)
+  set_target_properties(gapstiff_dem PROPERTIES EXPORT_NAME dem)
+  target_link_libraries(gapstiff_dem INTERFACE gapstiff_core)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(gapstiff_dem INTERFACE OpenMP::OpenMP_CXX)
+  endif()
+endif()
+
+# --- gapstiff::calibration: fits with Ceres (header-only, links Ceres) -----------------------
+if(GAPSTIFF_BUILD_CALIBRATION)
+  find_package(Ceres 2.1 REQUIRED)
+  add_library(gapstiff_calibration INTERFACE)
+  add_library(gapstiff::calibration ALIAS gapstiff_calibration)
+  set_target_properties(gapstiff_calibration PROPERTIES EXPORT_NAME calibration)
+  target_link_libraries(gapstiff_calibration INTERFACE gapstiff_core Ceres::ceres)
+endif()
+
+if(GAPSTIFF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+endif()
+
+# --- install + package config ----------------------------------------------------------------
+if(GAPSTIFF_INSTALL)
+  set(GAPSTIFF_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/gapstiff")
+  install(DIRECTORY include/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+  install(TARGETS gapstiff_core EXPORT gapstiffTargets)
+  install(EXPORT gapstiffTargets NAMESPACE gapstiff:: DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+  if(TARGET gapstiff_dem)
+    install(TARGETS gapstiff_dem EXPORT gapstiffDemTargets)
+    install(EXPORT gapstiffDemTargets NAMESPACE gapstiff:: DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+  endif()
+  if(TARGET gapstiff_calibration)
+    install(TARGETS gapstiff_calibration EXPORT gapstiffCalibrationTargets)
+    install(EXPORT gapstiffCalibrationTargets NAMESPACE gapstiff::
+            DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+  endif()
+  configure_package_config_file(cmake/gapstiffConfig.cmake.in
+    "${PROJECT_BINARY_DIR}/gapstiffConfig.cmake" INSTALL_DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/gapstiffConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES "${PROJECT_BINARY_DIR}/gapstiffConfig.cmake"
+                "${PROJECT_BINARY_DIR}/gapstiffConfigVersion.cmake"
+          DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+endif()

@@ -1,0 +1,222 @@
+/// @file
+/// The homogenized small-strain shear modulus of a gap-graded soil, Eq. (12) + Eq. (17):
+///     G = xi(phi_a) G_m(e_m, sigma3),
+///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3, 10-12)
+///     xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs. 2, 16)
+/// with s = psi_a rho_f / (psi_a rho_f + (1 - psi_a) rho_a) the aggregates' share of the solids.
+///
+/// Three ways to call it:
+/// - `shear_modulus(p, m, state)`: checked; throws gapstiff::invalid_state naming the quantity.
+/// - `try_shear_modulus(p, m, state)`: noexcept; returns Outcome{value, diagnostic}.
+/// - `shear_modulus_unchecked(p, m, state)`: the branch-free kernel (for callers that validated
+///   the state already, and for ceres::Jet residuals).
+/// Every one works with T = float, double, long double, ceres::Jet or an Eigen array of states.
+#pragma once
+
+#include "gapstiff/detail/scalar.hpp"
+#include "gapstiff/diagnostic.hpp"
+#include "gapstiff/hardin.hpp"
+#include "gapstiff/parameters.hpp"
+#include "gapstiff/phase.hpp"
+#include "gapstiff/structure.hpp"
+
+#include <cmath>
+
+namespace gapstiff {
+
+// ---------------------------------------------------------------------------------------------
+// Validity checks (noexcept; they read the scalar part of Jets and every element of arrays).
+
+/// Checks a parameter set: A > 0, alpha >= 0, 0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1,
+/// sigma_r > 0, all finite.
+template <class S>
+Diagnostic check_parameters(const Parameters<S>& p) noexcept {
+  using detail::check_range;
+  using detail::inf;
+  return detail::first_failure(
+      detail::check_positive("A", p.A),
+      check_range("alpha", p.alpha, 0.0L, true, inf, false, "finite and >= 0"),
+      check_range("n", p.n, 0.0L, true, 1.0L, true, "[0, 1]"),
+      check_range("eta", p.eta, 0.0L, true, inf, false, "finite and >= 0"),
+      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"),
+      detail::check_positive("sigma_r", p.sigma_r));
+}
+
+/// Checks a mixture: 0 <= psi_a < 1, rho_f > 0, rho_a > 0, e_max_a > 0 if given.
+inline Diagnostic check_mixture(const Mixture& m) noexcept {
+  return detail::first_failure(
+      detail::check_range("psi_a", m.psi_a, 0.0L, true, 1.0L, false, "[0, 1)"),
+      detail::check_positive("rho_f", m.rho_f), detail::check_positive("rho_a", m.rho_a),
+      m.e_max_a ? detail::check_positive("e_max_a", *m.e_max_a) : Diagnostic{});
+}
+
+/// Checks a state: e > 0, sigma3 > 0, mu_sigma > 0 (all finite).
+template <class T>
+Diagnostic check_state(const State<T>& s) noexcept {
+  return detail::first_failure(detail::check_positive("e", s.e),
+                               detail::check_positive("sigma3", s.sigma3),
+                               detail::check_positive("mu_sigma", s.mu_sigma));
+}
+
+/// Checks that phi_a lies in the model's domain [0, phi_tilde) (Eq. 15).
+template <class T, class S>
+Diagnostic check_coarse_fraction(const T& phi_a, const S& phi_tilde) noexcept {
+  const long double limit = detail::scalar_part(phi_tilde);
+  return detail::check_range("phi_a", phi_a, 0.0L, true, limit, false,
+                             "[0, phi_tilde) (aggregate-sustained at and beyond phi_tilde)",
+                             Status::aggregate_sustained, "phi_tilde", static_cast<double>(limit));
+}
+
+/// Everything at once, as the checked entry points do it.
+template <class T, class S>
+Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>& s) noexcept {
+  Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
+  if (!d.ok()) return d;
+  using W = detail::mixture_real_t<T>;
+  const T phi_a = coarse_volume_fraction(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  return check_coarse_fraction(phi_a, p.phi_tilde);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The branch-free kernels.
+
+/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa).
+template <class T, class S>
+T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using W = detail::mixture_real_t<T>;
+  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const T e_m = T(s.e / (W(1) - share));    // Eq. (3)
+  const T phi_a = T(share / (W(1) + s.e));  // Eq. (2)
+  const T g_m = matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
+  return T(structure_variable(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
+}
+
+/// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).
+template <class T, class S>
+T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using W = detail::mixture_real_t<T>;
+  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const T e_m = T(s.e / (W(1) - share));
+  const T phi_a = T(share / (W(1) + s.e));
+  return T(log_matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma) +
+           log_structure_variable(phi_a, p.eta, p.phi_tilde));
+}
+
+/// G and its derivatives with respect to the state at fixed mixture (psi_a, hence e_m / e, fixed):
+///   d ln G / d e = -alpha / e - eta phi_a / ((1 + e)(phi_tilde - phi_a)),
+///   d ln G / d sigma3 = n / sigma3.
+template <class T>
+struct ShearModulusGradient {
+  T G;          ///< Pa
+  T dG_de;      ///< Pa
+  T dG_dsigma3; ///< dimensionless (Pa / Pa)
+  T dlnG_de;
+  T dlnG_dsigma3;  ///< 1/Pa
+};
+
+template <class T, class S>
+ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p, const Mixture& m,
+                                                         const State<T>& s) {
+  using W = detail::mixture_real_t<T>;
+  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const T one_plus_e = T(W(1) + s.e);
+  const T phi_a = T(share / one_plus_e);
+  const T g = shear_modulus_unchecked(p, m, s);
+  const T dlnG_de = T(-p.alpha / s.e - p.eta * phi_a / (one_plus_e * (p.phi_tilde - phi_a)));
+  const T dlnG_dsigma3 = T(p.n / s.sigma3);
+  return ShearModulusGradient<T>{g, T(g * dlnG_de), T(g * dlnG_dsigma3), dlnG_de, dlnG_dsigma3};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checked (throwing) entry points.
+
+/// Eq. (12)+(17): G (Pa). Throws gapstiff::invalid_state for an invalid parameter set, mixture
+/// or state, for phi_a >= phi_tilde, and for a result that overflows.
+template <class T, class S>
+T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  throw_if_invalid(check_inputs(p, m, s));
+  const T g = shear_modulus_unchecked(p, m, s);
+  throw_if_invalid(detail::check_result("G", g));
+  return g;
+}
+
+/// ln G (ln Pa), checked like shear_modulus.
+template <class T, class S>
+T log_shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  throw_if_invalid(check_inputs(p, m, s));
+  const T lg = log_shear_modulus_unchecked(p, m, s);
+  throw_if_invalid(detail::check_result("ln G", lg));
+  return lg;
+}
+
+/// G and its analytic gradient, checked like shear_modulus.
+template <class T, class S>
+ShearModulusGradient<T> shear_modulus_gradient(const Parameters<S>& p, const Mixture& m,
+                                               const State<T>& s) {
+  throw_if_invalid(check_inputs(p, m, s));
+  const auto g = shear_modulus_gradient_unchecked(p, m, s);
+  throw_if_invalid(detail::first_failure(detail::check_result("G", g.G),
+                                         detail::check_result("dG/de", g.dG_de)));
+  return g;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Non-throwing entry points, for FE codes that must not throw.
+
+template <class T, class S>
+Outcome<T> try_shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) noexcept {
+  Diagnostic d = check_inputs(p, m, s);
+  if (!d.ok()) return Outcome<T>{s.e, d};
+  T g = shear_modulus_unchecked(p, m, s);
+  d = detail::check_result("G", g);
+  return Outcome<T>{std::move(g), d};
+}
+
+template <class T, class S>
+Outcome<T> try_log_shear_modulus(const Parameters<S>& p, const Mixture& m,
+                                 const State<T>& s) noexcept {
+  Diagnostic d = check_inputs(p, m, s);
+  if (!d.ok()) return Outcome<T>{s.e, d};
+  T lg = log_shear_modulus_unchecked(p, m, s);
+  d = detail::check_result("ln G", lg);
+  return Outcome<T>{std::move(lg), d};
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole picture for one state (double), as the evaluate example prints it.
+
+struct Evaluation {
+  double e;        ///< overall void ratio
+  double e_m;      ///< matrix void ratio, Eq. (3)
+  double phi_a;    ///< coarse volume fraction, Eq. (2)
+  double psi_a;    ///< coarse mass fraction
+  double sigma3;   ///< Pa
+  double G_m;      ///< matrix modulus, Eq. (12), Pa
+  double xi;       ///< structure variable, Eq. (16)
+  double G;        ///< overall modulus, Eq. (17), Pa
+  double phi_hat;  ///< Eq. (14a), or -1 when e_max_a is unknown
+  Regime regime;   ///< matrix-sustained or transitional (aggregate-sustained is refused)
+};
+
+/// Evaluates one state in full. Throws gapstiff::invalid_state like shear_modulus.
+template <class S>
+Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double>& s) {
+  throw_if_invalid(check_inputs(p, m, s));
+  const Parameters<double> pd = p.template cast<double>();
+  Evaluation r{};
+  r.e = s.e;
+  r.e_m = matrix_void_ratio(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.phi_a = coarse_volume_fraction(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.psi_a = m.psi_a;
+  r.sigma3 = s.sigma3;
+  r.G_m = matrix_shear_modulus(pd, r.e_m, s.sigma3, s.mu_sigma);
+  r.xi = structure_variable(r.phi_a, pd.eta, pd.phi_tilde);
+  r.G = shear_modulus_unchecked(pd, m, s);
+  r.phi_hat = m.e_max_a ? matrix_sustained_limit(*m.e_max_a) : -1.0;
+  r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
+  throw_if_invalid(detail::first_failure(detail::check_result("G_m", r.G_m),
+                                         detail::check_result("G", r.G)));
+  return r;
+}
+
+}  // namespace gapstiff

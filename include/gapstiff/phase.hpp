@@ -1,0 +1,119 @@
+/// @file
+/// Phase relations of a gap-graded soil (Shi et al., the paper's Eqs. 1-4 and 14) and their
+/// inverses. Notation: e overall void ratio, e_m void ratio of the fine matrix, psi_a mass fraction
+/// and phi_a volume fraction of the coarse aggregates, rho_f and rho_a particle densities of fines
+/// and aggregates (any consistent unit; only their ratio enters).
+///
+/// Every function is a template on the scalar: float, double, long double, ceres::Jet, or an Eigen
+/// array (element-wise). They are branch-free and unchecked (hot-path); the checked entry points
+/// live in homogenized.hpp. The forms are chosen to avoid cancellation (see each comment).
+#pragma once
+
+#include "gapstiff/detail/scalar.hpp"
+
+#include <cmath>
+
+namespace gapstiff {
+
+/// Eq. (1): phi_a = V_a / (V_v + V_f + V_a) from the three partial volumes.
+template <class T>
+T coarse_volume_fraction_from_volumes(const T& V_a, const T& V_f, const T& V_v) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass floating-point volumes");
+  return T(V_a / (V_v + V_f + V_a));
+}
+
+/// The aggregates' share of the solid volume, s = V_a / (V_a + V_f)
+///   = psi_a rho_f / (psi_a rho_f + (1 - psi_a) rho_a).
+/// Written without the ratio r = V_a/V_f of Eq. (3) so that it stays finite as psi_a -> 1 and
+/// exact as psi_a -> 0. Precondition: 0 <= psi_a < 1, rho_f, rho_a > 0.
+template <class T, class S>
+T aggregate_solid_share(const T& psi_a, const S& rho_f, const S& rho_a) {
+  static_assert(detail::no_integers_v<T, S>, "gapstiff: pass floating-point arguments");
+  const T mass_f = (S(1) - psi_a) * rho_a;  // fines' mass share, scaled by rho_f rho_a
+  const T mass_a = psi_a * rho_f;
+  return T(mass_a / (mass_a + mass_f));
+}
+
+/// The solid-volume ratio r = V_a / V_f = psi_a rho_f / ((1 - psi_a) rho_a), the term of Eq. (3).
+/// Precondition: 0 <= psi_a < 1.
+template <class T, class S>
+T solid_volume_ratio(const T& psi_a, const S& rho_f, const S& rho_a) {
+  static_assert(detail::no_integers_v<T, S>, "gapstiff: pass floating-point arguments");
+  return T(psi_a * rho_f / ((S(1) - psi_a) * rho_a));
+}
+
+/// Eq. (3): e_m = (1 + psi_a rho_f / ((1 - psi_a) rho_a)) e, the void ratio of the fine matrix.
+/// Computed as e / (1 - s) with s the aggregate share of solids (no overflow near psi_a = 1).
+template <class T, class P, class S>
+T matrix_void_ratio(const T& e, const P& psi_a, const S& rho_f, const S& rho_a) {
+  const P s = aggregate_solid_share(psi_a, rho_f, rho_a);
+  return T(e / (S(1) - s));
+}
+
+/// Eqs. (2)+(3): phi_a from e and the mixture, as phi_a = s / (1 + e) with s the aggregates' share
+/// of the solid volume. Identical to Eq. (2) but with no cancellation of e_m - e at small psi_a.
+template <class T, class P, class S>
+T coarse_volume_fraction(const T& e, const P& psi_a, const S& rho_f, const S& rho_a) {
+  const P s = aggregate_solid_share(psi_a, rho_f, rho_a);
+  return T(s / (S(1) + e));
+}
+
+/// Eq. (2) as printed: phi_a = (e_m - e) / (e_m (1 + e)), from the two void ratios.
+/// The difference e_m - e is exact in floating point whenever e <= e_m <= 2e (Sterbenz), so the
+/// only error is that of the inputs. Precondition: 0 < e <= e_m.
+template <class T>
+T coarse_volume_fraction_from_void_ratios(const T& e, const T& e_m) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass floating-point void ratios");
+  using S = detail::element_t<T>;
+  return T((e_m - e) / (e_m * (S(1) + e)));
+}
+
+/// Inverse of Eq. (2) for e_m ("ideal mixing": the matrix keeps its void ratio):
+/// e = e_m (1 - phi_a) / (1 + e_m phi_a). Precondition: e_m > 0, 0 <= phi_a < 1.
+template <class T>
+T void_ratio_from_matrix(const T& e_m, const T& phi_a) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass floating-point arguments");
+  using S = detail::element_t<T>;
+  return T(e_m * (S(1) - phi_a) / (S(1) + e_m * phi_a));
+}
+
+/// Inverse of Eq. (2) for e_m: e_m = e / (1 - phi_a (1 + e)). Precondition: phi_a (1 + e) < 1.
+template <class T>
+T matrix_void_ratio_from_fraction(const T& e, const T& phi_a) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass floating-point arguments");
+  using S = detail::element_t<T>;
+  return T(e / (S(1) - phi_a * (S(1) + e)));
+}
+
+/// Inverse of Eqs. (2)+(3) for psi_a: with s = phi_a (1 + e) the aggregates' share of the solid
+/// volume, psi_a = s rho_a / (s rho_a + (1 - s) rho_f). Precondition: 0 <= phi_a (1 + e) < 1.
+template <class T, class S>
+T coarse_mass_fraction(const T& phi_a, const T& e, const S& rho_f, const S& rho_a) {
+  static_assert(detail::no_integers_v<T, S>, "gapstiff: pass floating-point arguments");
+  const T s = phi_a * (S(1) + e);
+  const T mass_a = s * rho_a;
+  return T(mass_a / (mass_a + (S(1) - s) * rho_f));
+}
+
+/// Eq. (4): e = (1 + e0) exp(-eps_v) - 1, the void ratio after a volumetric strain eps_v
+/// (logarithmic, compression positive). Computed as e0 + (1 + e0) expm1(-eps_v): exact for
+/// small strains where the printed form loses the digits of e0.
+template <class T>
+T void_ratio_after_volumetric_strain(const T& e0, const T& eps_v) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass floating-point arguments");
+  using std::expm1;
+  using S = detail::element_t<T>;
+  return T(e0 + (S(1) + e0) * expm1(-eps_v));
+}
+
+/// Eq. (14): the volume fraction of a packing of aggregates at void ratio e_a, 1 / (1 + e_a).
+/// With e_a = e_max^a it is phi_hat (end of the matrix-sustained structure, Eq. 14a); with
+/// e_a = e_min^a it is phi_tilde (densest packing, Eq. 14b).
+template <class T>
+T packing_fraction(const T& e_a) {
+  static_assert(detail::no_integers_v<T>, "gapstiff: pass a floating-point void ratio");
+  using S = detail::element_t<T>;
+  return T(S(1) / (S(1) + e_a));
+}
+
+}  // namespace gapstiff

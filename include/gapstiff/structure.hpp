@@ -1,0 +1,71 @@
+/// @file
+/// The structure variable xi = G / G_m (Eq. 13) and its bounds (Eqs. 14-16).
+///
+/// Erratum adopted: the printed Eq. (16) reads xi = (phi_tilde / (phi_hat - phi_a))^eta and the
+/// printed Eq. (17) ln(phi_tilde / (phi_a - phi_a)). Both denominators must be phi_tilde - phi_a:
+/// it is the only reading that meets Eq. (15) (xi = 1 at phi_a = 0, xi -> inf at phi_tilde) and
+/// Table 2, which lists phi_tilde alone. So
+///     xi = (phi_tilde / (phi_tilde - phi_a))^eta,   ln xi = -eta log1p(-phi_a / phi_tilde).
+#pragma once
+
+#include "gapstiff/detail/scalar.hpp"
+#include "gapstiff/phase.hpp"
+
+#include <cmath>
+
+namespace gapstiff {
+
+/// Eq. (16), corrected: xi = (phi_tilde / (phi_tilde - phi_a))^eta. Unchecked; precondition:
+/// 0 <= phi_a < phi_tilde. The difference phi_tilde - phi_a is exact for phi_a >= phi_tilde / 2
+/// (Sterbenz), so xi stays accurate to a few ulps right up to the pole.
+template <class T, class S>
+T structure_variable(const T& phi_a, const S& eta, const S& phi_tilde) {
+  using std::pow;
+  return T(pow(T(phi_tilde / (phi_tilde - phi_a)), eta));
+}
+
+/// ln xi = -eta log1p(-phi_a / phi_tilde): exact to an ulp for tiny phi_a (no 1 - x cancellation).
+template <class T, class S>
+T log_structure_variable(const T& phi_a, const S& eta, const S& phi_tilde) {
+  using std::log1p;
+  return T(-eta * log1p(T(-phi_a / phi_tilde)));
+}
+
+/// Eq. (14a): phi_hat = 1 / (1 + e_max^a), the coarse volume fraction where the matrix-sustained
+/// structure ends and aggregate contacts start to form a skeleton.
+template <class T>
+T matrix_sustained_limit(const T& e_max_a) {
+  return packing_fraction(e_max_a);
+}
+
+/// Eq. (14b): phi_tilde = 1 / (1 + e_min^a), the densest packing of the aggregates (xi's pole).
+template <class T>
+T densest_packing_fraction(const T& e_min_a) {
+  return packing_fraction(e_min_a);
+}
+
+/// Which structure a coarse volume fraction gives (paper §6.1).
+enum class Regime {
+  matrix_sustained,  ///< phi_a <= phi_hat (or phi_hat unknown): the model's domain
+  transitional,      ///< phi_hat < phi_a < phi_tilde: aggregate skeleton forming; use with care
+  aggregate_sustained  ///< phi_a >= phi_tilde: outside the model, refused
+};
+
+inline const char* to_string(Regime r) noexcept {
+  switch (r) {
+    case Regime::matrix_sustained: return "matrix-sustained";
+    case Regime::transitional: return "transitional";
+    case Regime::aggregate_sustained: return "aggregate-sustained";
+  }
+  return "unknown";
+}
+
+/// Classifies phi_a against phi_hat (pass a negative phi_hat when e_max^a is unknown) and
+/// phi_tilde.
+inline Regime classify_structure(double phi_a, double phi_hat, double phi_tilde) noexcept {
+  if (!(phi_a < phi_tilde)) return Regime::aggregate_sustained;
+  if (phi_hat >= 0.0 && phi_a > phi_hat) return Regime::transitional;
+  return Regime::matrix_sustained;
+}
+
+}  // namespace gapstiff

@@ -1,0 +1,19 @@
+# gapstiff tests: one Catch2 v2 executable per component, each TEST_CASE a CTest test.
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# gapstiff_add_catch_test(<name> SOURCES ... LIBS ...): a Catch2 test executable registered with
+# CTest through catch_discover_tests.
+function(gapstiff_add_catch_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_LIBS})
+  gapstiff_set_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${ARG_PROPERTIES})
+endfunction()
+
+foreach(component core package calibration dem fe models)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
+    add_subdirectory(${component})
+  endif()
+endforeach()
