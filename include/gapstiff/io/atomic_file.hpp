@@ -1,0 +1,77 @@
+/// @file
+/// Atomic output files: write to a temporary file in the destination's folder, flush and fsync
+/// it, then rename it over the destination. A crash or a kill at any moment leaves either the
+/// previous file or the complete new one, never a half-written file.
+#pragma once
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace gapstiff::io {
+
+/// Thrown when an output file cannot be written; the message names the file and the reason.
+class write_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes `contents` to `path` atomically (temporary file + fsync + rename).
+inline void write_file_atomically(const std::string& path, const std::string& contents) {
+  std::random_device rd;
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw write_error("gapstiff: cannot create '" + tmp + "' (for '" + path +
+                      "'): " + std::strerror(errno));
+  }
+  const char* data = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw write_error("gapstiff: cannot write '" + path + "': " + reason);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw write_error("gapstiff: cannot flush '" + path + "': " + reason);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw write_error("gapstiff: cannot rename '" + tmp + "' to '" + path + "': " + reason);
+  }
+}
+
+/// A stream whose contents reach `path` only on commit(): build the text, then commit() writes it
+/// atomically. Destroyed without commit() (an exception, an early return), it writes nothing.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string path) : path_(std::move(path)) {}
+  std::ostream& stream() { return buffer_; }
+  void commit() { write_file_atomically(path_, buffer_.str()); }
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  std::ostringstream buffer_;
+};
+
+}  // namespace gapstiff::io
