@@ -34,12 +34,9 @@ Diagnostic check_parameters(const Parameters<S>& p) noexcept {
   using detail::check_range;
   using detail::inf;
   return detail::first_failure(
-      detail::check_positive("A", p.A),
-      check_range("alpha", p.alpha, 0.0L, true, inf, false, "finite and >= 0"),
-      check_range("n", p.n, 0.0L, true, 1.0L, true, "[0, 1]"),
+      detail::check_matrix_parameters(p),
       check_range("eta", p.eta, 0.0L, true, inf, false, "finite and >= 0"),
-      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"),
-      detail::check_positive("sigma_r", p.sigma_r));
+      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
 }
 
 /// Checks a mixture: 0 <= psi_a < 1, rho_f > 0, rho_a > 0, e_max_a > 0 if given.
@@ -58,22 +55,13 @@ Diagnostic check_state(const State<T>& s) noexcept {
                                detail::check_positive("mu_sigma", s.mu_sigma));
 }
 
-/// Checks that phi_a lies in the model's domain [0, phi_tilde) (Eq. 15).
-template <class T, class S>
-Diagnostic check_coarse_fraction(const T& phi_a, const S& phi_tilde) noexcept {
-  const long double limit = detail::scalar_part(phi_tilde);
-  return detail::check_range("phi_a", phi_a, 0.0L, true, limit, false,
-                             "[0, phi_tilde) (aggregate-sustained at and beyond phi_tilde)",
-                             Status::aggregate_sustained, "phi_tilde", static_cast<double>(limit));
-}
-
 /// Everything at once, as the checked entry points do it.
 template <class T, class S>
 Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>& s) noexcept {
   Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;
-  const T phi_a = coarse_volume_fraction(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const T phi_a = coarse_volume_fraction_unchecked(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
   return check_coarse_fraction(phi_a, p.phi_tilde);
 }
 
@@ -84,22 +72,22 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
   const T e_m = T(s.e / (W(1) - share));    // Eq. (3)
   const T phi_a = T(share / (W(1) + s.e));  // Eq. (2)
-  const T g_m = matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
-  return T(structure_variable(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
+  const T g_m = matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
+  return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
 }
 
 /// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).
 template <class T, class S>
 T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
   const T e_m = T(s.e / (W(1) - share));
   const T phi_a = T(share / (W(1) + s.e));
-  return T(log_matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma) +
-           log_structure_variable(phi_a, p.eta, p.phi_tilde));
+  return T(log_matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma) +
+           log_structure_variable_unchecked(phi_a, p.eta, p.phi_tilde));
 }
 
 /// G and its derivatives with respect to the state at fixed mixture (psi_a, hence e_m / e, fixed):
@@ -118,7 +106,7 @@ template <class T, class S>
 ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p, const Mixture& m,
                                                          const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
   const T one_plus_e = T(W(1) + s.e);
   const T phi_a = T(share / one_plus_e);
   const T g = shear_modulus_unchecked(p, m, s);
@@ -205,14 +193,14 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   const Parameters<double> pd = p.template cast<double>();
   Evaluation r{};
   r.e = s.e;
-  r.e_m = matrix_void_ratio(s.e, m.psi_a, m.rho_f, m.rho_a);
-  r.phi_a = coarse_volume_fraction(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.e_m = matrix_void_ratio_unchecked(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.phi_a = coarse_volume_fraction_unchecked(s.e, m.psi_a, m.rho_f, m.rho_a);
   r.psi_a = m.psi_a;
   r.sigma3 = s.sigma3;
-  r.G_m = matrix_shear_modulus(pd, r.e_m, s.sigma3, s.mu_sigma);
-  r.xi = structure_variable(r.phi_a, pd.eta, pd.phi_tilde);
+  r.G_m = matrix_shear_modulus_unchecked(pd, r.e_m, s.sigma3, s.mu_sigma);
+  r.xi = structure_variable_unchecked(r.phi_a, pd.eta, pd.phi_tilde);
   r.G = shear_modulus_unchecked(pd, m, s);
-  r.phi_hat = m.e_max_a ? matrix_sustained_limit(*m.e_max_a) : -1.0;
+  r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
   throw_if_invalid(detail::first_failure(detail::check_result("G_m", r.G_m),
                                          detail::check_result("G", r.G)));
