@@ -68,13 +68,32 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
 // ---------------------------------------------------------------------------------------------
 // The branch-free kernels.
 
+namespace detail {
+/// The two mixture factors of Eqs. (2)-(3), from the masses m_a = psi_a rho_f and
+/// m_f = (1 - psi_a) rho_a (both scaled by rho_f rho_a): 1 + r = (m_a + m_f) / m_f multiplies e
+/// into e_m, and s = m_a / (m_a + m_f), the aggregates' share of the solids, gives phi_a = s/(1+e).
+/// No subtraction of nearly equal numbers at either end of psi_a.
+template <class W>
+struct MixtureTerms {
+  W one_plus_r;
+  W share;
+  explicit MixtureTerms(const Mixture& m) {
+    const W mass_f = (W(1) - W(m.psi_a)) * W(m.rho_a);
+    const W mass_a = W(m.psi_a) * W(m.rho_f);
+    const W total = mass_a + mass_f;
+    one_plus_r = total / mass_f;
+    share = mass_a / total;
+  }
+};
+}  // namespace detail
+
 /// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa).
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
-  const T e_m = T(s.e / (W(1) - share));    // Eq. (3)
-  const T phi_a = T(share / (W(1) + s.e));  // Eq. (2)
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);          // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
   const T g_m = matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
   return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
 }
@@ -83,9 +102,9 @@ T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<
 template <class T, class S>
 T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
-  const T e_m = T(s.e / (W(1) - share));
-  const T phi_a = T(share / (W(1) + s.e));
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);          // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
   return T(log_matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma) +
            log_structure_variable_unchecked(phi_a, p.eta, p.phi_tilde));
 }
@@ -106,9 +125,9 @@ template <class T, class S>
 ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p, const Mixture& m,
                                                          const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share_unchecked(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const detail::MixtureTerms<W> mix(m);
   const T one_plus_e = T(W(1) + s.e);
-  const T phi_a = T(share / one_plus_e);
+  const T phi_a = T(mix.share / one_plus_e);
   const T g = shear_modulus_unchecked(p, m, s);
   const T dlnG_de = T(-p.alpha / s.e - p.eta * phi_a / (one_plus_e * (p.phi_tilde - phi_a)));
   const T dlnG_dsigma3 = T(p.n / s.sigma3);

@@ -46,11 +46,14 @@ T solid_volume_ratio_unchecked(const T& psi_a, const S& rho_f, const S& rho_a) {
 }
 
 /// Eq. (3): e_m = (1 + psi_a rho_f / ((1 - psi_a) rho_a)) e, the void ratio of the fine matrix.
-/// Computed as e / (1 - s) with s the aggregate share of solids (no overflow near psi_a = 1).
+/// Computed as e (m_a + m_f) / m_f with m_a = psi_a rho_f, m_f = (1 - psi_a) rho_a: 1 - psi_a is
+/// exact for psi_a >= 1/2, so there is no cancellation as psi_a -> 1 (1 - s would have one).
 template <class T, class P, class S>
 T matrix_void_ratio_unchecked(const T& e, const P& psi_a, const S& rho_f, const S& rho_a) {
-  const P s = aggregate_solid_share_unchecked(psi_a, rho_f, rho_a);
-  return T(e / (S(1) - s));
+  static_assert(detail::no_integers_v<T, P, S>, "gapstiff: pass floating-point arguments");
+  const P mass_f = (S(1) - psi_a) * rho_a;
+  const P mass_a = psi_a * rho_f;
+  return T(e * ((mass_a + mass_f) / mass_f));
 }
 
 /// Eqs. (2)+(3): phi_a from e and the mixture, as phi_a = s / (1 + e) with s the aggregates' share

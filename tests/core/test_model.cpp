@@ -1,0 +1,163 @@
+// The homogenized model (Eqs. 10-17): limits of the equations, and accuracy against an
+// independent quad-precision evaluation, hard cases included.
+#include "reference.hpp"
+
+#include <catch2/catch.hpp>
+#include <gapstiff/gapstiff.hpp>
+
+#include <cfloat>
+#include <cmath>
+#include <random>
+
+using namespace gapstiff;
+
+namespace {
+constexpr double eps = DBL_EPSILON;
+
+double G(const Preset& p, const ReferenceState& s) {
+  return shear_modulus(p.parameters, Mixture{s.psi_a, s.rho_f, s.rho_a},
+                       State<double>{s.e, s.sigma3, s.mu_sigma});
+}
+
+// Within k (1 + cond) ulps of the quad reference (cond: the inputs' condition number).
+void check_accurate(const Preset& p, const ReferenceState& s, bool psi_exact = false,
+                    double k = 2.0) {
+  const double g = G(p, s);
+  const ref_real ref = ref_shear_modulus(p.parameters, s);
+  const double cond = condition_number(p.parameters, s, psi_exact);
+  CAPTURE(p.key, s.e, s.psi_a, s.sigma3, g, static_cast<double>(ref), cond);
+  REQUIRE(std::isfinite(g));
+  REQUIRE(g > 0.0);
+  REQUIRE(std::abs(relative_error(g, ref)) <= k * cond * eps);
+}
+}  // namespace
+
+TEST_CASE("psi_a = 0 gives G = G_m exactly (Eq. 15: xi = 1)", "[model][limits]") {
+  for (const Preset& p : presets::table2) {
+    for (double e : {0.4, 0.6, 0.9}) {
+      for (double s3 : {50e3, 100e3, 200e3}) {
+        const double g = shear_modulus(p.parameters, Mixture{0.0, p.rho_f, p.rho_a},
+                                       State<double>{e, s3});
+        CHECK(g == matrix_shear_modulus(p.parameters, e, s3));
+      }
+    }
+  }
+}
+
+TEST_CASE("G follows Eq. (10): a power law in sigma3 with exponent n, and in e_m with -alpha",
+          "[model][limits]") {
+  for (const Preset& p : presets::table2) {
+    const Mixture m{0.2, p.rho_f, p.rho_a};
+    const double g1 = shear_modulus(p.parameters, m, State<double>{0.55, 100e3});
+    const double g2 = shear_modulus(p.parameters, m, State<double>{0.55, 400e3});
+    CHECK(std::log(g2 / g1) / std::log(4.0) == Approx(p.parameters.n).epsilon(1e-12));
+    // mu_sigma scales the matrix stress: mu^n.
+    const double g3 = shear_modulus(p.parameters, m, State<double>{0.55, 100e3, 0.8});
+    CHECK(g3 / g1 == Approx(std::pow(0.8, p.parameters.n)).epsilon(1e-14));
+    // Without aggregates, G_m ~ e^-alpha.
+    const double h1 = matrix_shear_modulus(p.parameters, 0.5, 100e3);
+    const double h2 = matrix_shear_modulus(p.parameters, 0.8, 100e3);
+    CHECK(std::log(h2 / h1) / std::log(0.8 / 0.5) == Approx(-p.parameters.alpha).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("ln G equals the log of G, and the pieces multiply", "[model]") {
+  for (const Preset& p : presets::table2) {
+    const Mixture m{0.3, p.rho_f, p.rho_a};
+    const State<double> s{0.5, 150e3};
+    const Evaluation ev = evaluate(p.parameters, m, s);
+    CHECK(ev.G == Approx(ev.G_m * ev.xi).epsilon(2 * eps));
+    CHECK(log_shear_modulus(p.parameters, m, s) == Approx(std::log(ev.G)).epsilon(4 * eps));
+    CHECK(ev.e_m == Approx(matrix_void_ratio(0.5, 0.3, p.rho_f, p.rho_a)).epsilon(eps));
+    CHECK(ev.regime == Regime::matrix_sustained);
+  }
+}
+
+TEST_CASE("Accuracy against quad precision over random valid states", "[model][accuracy]") {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (const Preset& p : presets::table2) {
+    for (int i = 0; i < 20000; ++i) {
+      ReferenceState s{0.3 + 0.8 * U(rng), 0.0, p.rho_f, p.rho_a, std::pow(10.0, 8.0 * U(rng)),
+                       0.5 + 0.5 * U(rng)};
+      s.psi_a = 0.95 * U(rng);
+      if (ref_coarse_volume_fraction(s) >= 0.999 * p.parameters.phi_tilde) continue;
+      check_accurate(p, s);
+    }
+  }
+}
+
+TEST_CASE("Hard cases: tiny and extreme fractions, the pole, stresses from 1 Pa to 100 MPa",
+          "[model][accuracy][hard]") {
+  for (const Preset& p : presets::table2) {
+    const Parameters<double>& q = p.parameters;
+    // phi_a = 0, 1e-300, phi_tilde (1 - 1e-12), directly in Eq. (16): exact ends.
+    CHECK(structure_variable(0.0, q.eta, q.phi_tilde) == 1.0);
+    CHECK(structure_variable(1e-300, q.eta, q.phi_tilde) == 1.0);
+    CHECK(log_structure_variable(1e-300, q.eta, q.phi_tilde) ==
+          Approx(q.eta * 1e-300 / q.phi_tilde).epsilon(4 * eps));
+    const double phi_near = q.phi_tilde * (1.0 - 1e-12);
+    const ref_real xi_ref =
+        ref_pow(ref_real(q.phi_tilde) / (ref_real(q.phi_tilde) - ref_real(phi_near)), ref_real(q.eta));
+    CHECK(std::abs(relative_error(structure_variable(phi_near, q.eta, q.phi_tilde), xi_ref)) <=
+          4 * eps);
+    // Tiny psi_a (1e-15) and psi_a close to 1 (where phi_a stays below phi_tilde).
+    check_accurate(p, ReferenceState{0.6, 1e-15, p.rho_f, p.rho_a, 100e3, 1.0});
+    check_accurate(p, ReferenceState{0.6, 1e-300, p.rho_f, p.rho_a, 100e3, 1.0});
+    // A coarse share just below the pole: phi_a = phi_tilde (1 - 1e-9) via psi_a.
+    {
+      const double e = 0.5;
+      const double share = q.phi_tilde * (1.0 - 1e-9) * (1.0 + e);
+      if (share < 1.0) {
+        const double psi = coarse_mass_fraction(q.phi_tilde * (1.0 - 1e-9), e, p.rho_f, p.rho_a);
+        check_accurate(p, ReferenceState{e, psi, p.rho_f, p.rho_a, 100e3, 1.0});
+      }
+    }
+    // psi_a -> 1 with a void ratio large enough to stay matrix-sustained.
+    for (double psi : {1.0 - 1e-6, 1.0 - 1e-12}) {
+      const double e = 2.0 / q.phi_tilde;  // phi_a = share / (1 + e) < phi_tilde / 2
+      check_accurate(p, ReferenceState{e, psi, p.rho_f, p.rho_a, 100e3, 1.0}, true);
+    }
+    // Stresses over eight decades.
+    for (double s3 : {1.0, 10.0, 1e3, 1e5, 1e6, 1e7, 1e8}) {
+      check_accurate(p, ReferenceState{0.55, 0.25, p.rho_f, p.rho_a, s3, 1.0});
+    }
+  }
+}
+
+TEST_CASE("The analytic gradient equals central finite differences", "[model][gradient]") {
+  for (const Preset& p : presets::table2) {
+    const Mixture m{0.3, p.rho_f, p.rho_a};
+    for (double e : {0.45, 0.6, 0.8}) {
+      for (double s3 : {50e3, 200e3}) {
+        const auto g = shear_modulus_gradient(p.parameters, m, State<double>{e, s3});
+        const double he = 1e-6 * e, hs = 1e-6 * s3;
+        const double fd_e = (shear_modulus(p.parameters, m, State<double>{e + he, s3}) -
+                             shear_modulus(p.parameters, m, State<double>{e - he, s3})) /
+                            (2 * he);
+        const double fd_s = (shear_modulus(p.parameters, m, State<double>{e, s3 + hs}) -
+                             shear_modulus(p.parameters, m, State<double>{e, s3 - hs})) /
+                            (2 * hs);
+        CAPTURE(p.key, e, s3);
+        CHECK(g.dG_de == Approx(fd_e).epsilon(1e-7));
+        CHECK(g.dG_dsigma3 == Approx(fd_s).epsilon(1e-7));
+        CHECK(g.dlnG_de == Approx(g.dG_de / g.G).epsilon(1e-14));
+        CHECK(g.dlnG_dsigma3 * s3 == Approx(p.parameters.n).epsilon(1e-14));
+      }
+    }
+  }
+}
+
+TEST_CASE("Regime: phi_a above phi_hat is flagged, not refused", "[model][structure]") {
+  const Preset& p = presets::dem_spherical;
+  Mixture m{0.5, p.rho_f, p.rho_a};
+  m.e_max_a = 1.5;  // phi_hat = 0.4
+  const Evaluation low = evaluate(p.parameters, m, State<double>{0.9, 100e3});  // phi = 0.263
+  CHECK(low.phi_hat == Approx(0.4).epsilon(1e-15));
+  CHECK(low.regime == Regime::matrix_sustained);
+  m.psi_a = 0.7;
+  const Evaluation high = evaluate(p.parameters, m, State<double>{0.4, 100e3});  // phi = 0.5
+  CHECK(high.regime == Regime::transitional);
+  CHECK(std::isfinite(high.G));
+  CHECK(classify_structure(0.8, 0.4, 0.74) == Regime::aggregate_sustained);
+}
