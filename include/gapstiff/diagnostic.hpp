@@ -71,12 +71,16 @@ struct Diagnostic {
     return m;
   }
 
-  /// Shortest text that reads back to the same double ("0.1", "nan", "-inf").
+  /// Shortest text that reads back to the same double: plain digits for everyday magnitudes
+  /// ("0.1", "-100000"), exponent form for the others ("1e-300"), "nan", "-inf".
   static std::string format_number(double v) {
     if (std::isnan(v)) return "nan";
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    char buf[400];
+    const double a = std::fabs(v);
+    const bool plain = a == 0.0 || (a >= 1e-5 && a < 1e16);
+    const auto r = std::to_chars(buf, buf + sizeof buf, v,
+                                 plain ? std::chars_format::fixed : std::chars_format::scientific);
     return std::string(buf, r.ptr);
   }
 };
