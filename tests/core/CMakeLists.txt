@@ -1,6 +1,8 @@
+find_package(Threads REQUIRED)
 gapstiff_add_catch_test(core_tests
   SOURCES test_phase.cpp test_presets.cpp test_model.cpp test_types.cpp test_errors.cpp
-  LIBS gapstiff::core)
+          test_properties.cpp
+  LIBS gapstiff::core Threads::Threads)
 # The quad-precision reference (reference.hpp) uses GCC's libquadmath where available.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_link_libraries(core_tests PRIVATE quadmath)
