@@ -54,7 +54,7 @@ TEST_CASE("Table 1: psi_a from the particle counts (d = 6 mm vs 1.5 mm, volume r
   }
 }
 
-TEST_CASE("Eq. (2) and Eq. (2)+(3) agree; e_m follows Eq. (3)", "[phase]") {
+TEST_CASE("Eq. (2) and Eq. (2)+(3) agree, e_m follows Eq. (3)", "[phase]") {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
