@@ -10,6 +10,7 @@ option(GAPSTIFF_BUILD_DEM "Build the DEM component" ON)
 option(GAPSTIFF_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(GAPSTIFF_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
 option(GAPSTIFF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in tests and examples" OFF)
+option(GAPSTIFF_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GapstiffWarnings)
@@ -55,7 +56,9 @@ endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   include(CTest)
-  if(BUILD_TESTING)
+  if(GAPSTIFF_BUILD_FUZZERS)
+    add_subdirectory(tests/fuzz)
+  elseif(BUILD_TESTING)
     add_subdirectory(tests)
   endif()
 endif()
@@ -82,4 +85,18 @@ if(GAPSTIFF_INSTALL)
   install(FILES "${PROJECT_BINARY_DIR}/gapstiffConfig.cmake"
                 "${PROJECT_BINARY_DIR}/gapstiffConfigVersion.cmake"
           DESTINATION "${GAPSTIFF_CMAKE_DIR}")
+endif()
+
+# --- coverage report (the "coverage" preset) -------------------------------------------------
+option(GAPSTIFF_COVERAGE "Add the coverage-report target (build with --coverage)" OFF)
+if(GAPSTIFF_COVERAGE)
+  find_program(LCOV lcov REQUIRED)
+  add_custom_target(coverage-report
+    COMMAND ${LCOV} --quiet --capture --directory "${PROJECT_BINARY_DIR}" --output-file all.info
+    COMMAND ${LCOV} --quiet --extract all.info "${PROJECT_SOURCE_DIR}/include/*" --output-file include.info
+    COMMAND ${LCOV} --list include.info
+    COMMAND ${LCOV} --summary include.info
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+    COMMENT "Line coverage of include/ by the test suite"
+    VERBATIM USES_TERMINAL)
 endif()

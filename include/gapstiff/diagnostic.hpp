@@ -158,18 +158,27 @@ Diagnostic first_failure(const D&... ds) noexcept {
   return out;
 }
 
-/// Checks that every element of a result is finite (overflow of valid inputs).
+/// Checks that every element of a result is finite (overflow of valid inputs) and, for a
+/// modulus, positive (underflow to zero).
 template <class T>
-Diagnostic check_result(const char* quantity, const T& x) noexcept {
+Diagnostic check_result(const char* quantity, const T& x, bool positive = false) noexcept {
   Diagnostic d;
   all_elements(x, [&](long i, long double v) {
-    if (std::isfinite(v)) return true;
+    if (std::isfinite(v) && (!positive || v > 0.0L)) return true;
     d = Diagnostic{Status::overflow, quantity, static_cast<double>(v),
-                   "a finite value (the inputs are valid but the result overflows)", nullptr,
-                   0.0, i};
+                   positive ? "a finite, positive value (the inputs are valid but the result "
+                              "overflows or underflows)"
+                            : "a finite value (the inputs are valid but the result overflows)",
+                   nullptr, 0.0, i};
     return false;
   });
   return d;
+}
+
+/// check_result for a modulus: finite and > 0.
+template <class T>
+Diagnostic check_modulus(const char* quantity, const T& x) noexcept {
+  return check_result(quantity, x, true);
 }
 
 }  // namespace detail

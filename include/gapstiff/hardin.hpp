@@ -86,7 +86,7 @@ template <class T, class S>
 T matrix_shear_modulus(const Parameters<S>& p, const T& e_m, const T& sigma3, const T& mu_sigma) {
   throw_if_invalid(check_matrix_inputs(p, e_m, sigma3, mu_sigma));
   const T g = matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
-  throw_if_invalid(detail::check_result("G_m", g));
+  throw_if_invalid(detail::check_modulus("G_m", g));
   return g;
 }
 
@@ -111,7 +111,7 @@ Outcome<T> try_matrix_shear_modulus(const Parameters<S>& p, const T& e_m, const 
   Diagnostic d = check_matrix_inputs(p, e_m, sigma3, mu_sigma);
   if (!d.ok()) return Outcome<T>{e_m, d};
   T g = matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
-  d = detail::check_result("G_m", g);
+  d = detail::check_modulus("G_m", g);
   return Outcome<T>{std::move(g), d};
 }
 

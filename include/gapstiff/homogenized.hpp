@@ -143,7 +143,7 @@ template <class T, class S>
 T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
   const T g = shear_modulus_unchecked(p, m, s);
-  throw_if_invalid(detail::check_result("G", g));
+  throw_if_invalid(detail::check_modulus("G", g));
   return g;
 }
 
@@ -162,8 +162,9 @@ ShearModulusGradient<T> shear_modulus_gradient(const Parameters<S>& p, const Mix
                                                const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
   const auto g = shear_modulus_gradient_unchecked(p, m, s);
-  throw_if_invalid(detail::first_failure(detail::check_result("G", g.G),
-                                         detail::check_result("dG/de", g.dG_de)));
+  throw_if_invalid(detail::first_failure(detail::check_modulus("G", g.G),
+                                         detail::check_result("dG/de", g.dG_de),
+                                         detail::check_result("dG/dsigma3", g.dG_dsigma3)));
   return g;
 }
 
@@ -175,7 +176,7 @@ Outcome<T> try_shear_modulus(const Parameters<S>& p, const Mixture& m, const Sta
   Diagnostic d = check_inputs(p, m, s);
   if (!d.ok()) return Outcome<T>{s.e, d};
   T g = shear_modulus_unchecked(p, m, s);
-  d = detail::check_result("G", g);
+  d = detail::check_modulus("G", g);
   return Outcome<T>{std::move(g), d};
 }
 
@@ -221,8 +222,8 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   r.G = shear_modulus_unchecked(pd, m, s);
   r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
-  throw_if_invalid(detail::first_failure(detail::check_result("G_m", r.G_m),
-                                         detail::check_result("G", r.G)));
+  throw_if_invalid(detail::first_failure(detail::check_modulus("G_m", r.G_m),
+                                         detail::check_modulus("G", r.G)));
   return r;
 }
 

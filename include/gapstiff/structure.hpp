@@ -97,7 +97,7 @@ template <class T, class S>
 T structure_variable(const T& phi_a, const S& eta, const S& phi_tilde) {
   throw_if_invalid(check_structure_inputs(phi_a, eta, phi_tilde));
   const T xi = structure_variable_unchecked(phi_a, eta, phi_tilde);
-  throw_if_invalid(detail::check_result("xi", xi));
+  throw_if_invalid(detail::check_modulus("xi", xi));
   return xi;
 }
 
@@ -112,7 +112,7 @@ Outcome<T> try_structure_variable(const T& phi_a, const S& eta, const S& phi_til
   Diagnostic d = check_structure_inputs(phi_a, eta, phi_tilde);
   if (!d.ok()) return Outcome<T>{phi_a, d};
   T xi = structure_variable_unchecked(phi_a, eta, phi_tilde);
-  d = detail::check_result("xi", xi);
+  d = detail::check_modulus("xi", xi);
   return Outcome<T>{std::move(xi), d};
 }
 

@@ -133,12 +133,12 @@ inline std::string read_text_file(const std::string& file) {
   return ss.str();
 }
 
-/// Reads a CSV file with a header row. Refuses an empty file, a header with empty or duplicate
+/// Parses CSV text with a header row (`file` names it in messages). Refuses an empty file, a header with empty or duplicate
 /// names, and rows whose field count differs from the header's.
-inline CsvTable read_csv(const std::string& file) {
+inline CsvTable parse_csv(const std::string& text, const std::string& file) {
   CsvTable t;
   t.file = file;
-  std::vector<CsvRecord> recs = split_csv(read_text_file(file), file);
+  std::vector<CsvRecord> recs = split_csv(text, file);
   if (recs.empty()) throw input_error(file, 0, 0, "empty file: expected a header row");
   t.header_line = recs.front().line;
   for (std::size_t c = 0; c < recs.front().fields.size(); ++c) {
@@ -160,6 +160,9 @@ inline CsvTable read_csv(const std::string& file) {
   }
   return t;
 }
+
+/// Reads and parses a CSV file (see parse_csv).
+inline CsvTable read_csv(const std::string& file) { return parse_csv(read_text_file(file), file); }
 
 /// Parses a whole cell as a finite number; throws input_error naming the cell otherwise.
 inline double parse_number(const CsvTable& t, const CsvRecord& row, long column) {
