@@ -5,13 +5,13 @@
 /// every element of Eigen arrays.
 #pragma once
 
-#include "gapstiff/detail/scalar.hpp"
-
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "gapstiff/detail/scalar.hpp"
 
 namespace gapstiff {
 
@@ -27,11 +27,16 @@ enum class Status {
 /// A short name for a status, for messages and logs.
 inline const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::not_finite: return "not finite";
-    case Status::out_of_range: return "out of range";
-    case Status::aggregate_sustained: return "aggregate-sustained";
-    case Status::overflow: return "overflow";
+    case Status::ok:
+      return "ok";
+    case Status::not_finite:
+      return "not finite";
+    case Status::out_of_range:
+      return "out of range";
+    case Status::aggregate_sustained:
+      return "aggregate-sustained";
+    case Status::overflow:
+      return "overflow";
   }
   return "unknown";
 }
@@ -40,12 +45,12 @@ inline const char* to_string(Status s) noexcept {
 /// carry it through C interfaces; `message()` formats it (and may allocate).
 struct Diagnostic {
   Status status = Status::ok;
-  const char* quantity = "";   ///< the offending quantity, e.g. "phi_a"
-  double value = 0.0;          ///< its value
-  const char* allowed = "";    ///< the valid range, e.g. "> 0"
+  const char* quantity = "";         ///< the offending quantity, e.g. "phi_a"
+  double value = 0.0;                ///< its value
+  const char* allowed = "";          ///< the valid range, e.g. "> 0"
   const char* bound_name = nullptr;  ///< a named bound in `allowed`, e.g. "phi_tilde"
   double bound = 0.0;                ///< the value of that bound
-  long index = -1;             ///< element of an array argument, -1 for a scalar
+  long index = -1;                   ///< element of an array argument, -1 for a scalar
 
   [[nodiscard]] bool ok() const noexcept { return status == Status::ok; }
 
@@ -81,7 +86,7 @@ struct Diagnostic {
     const bool plain = a == 0.0 || (a >= 1e-5 && a < 1e16);
     const auto r = std::to_chars(buf, buf + sizeof buf, v,
                                  plain ? std::chars_format::fixed : std::chars_format::scientific);
-    return std::string(buf, r.ptr);
+    return {buf, r.ptr};
   }
 };
 
@@ -165,11 +170,15 @@ Diagnostic check_result(const char* quantity, const T& x, bool positive = false)
   Diagnostic d;
   all_elements(x, [&](long i, long double v) {
     if (std::isfinite(v) && (!positive || v > 0.0L)) return true;
-    d = Diagnostic{Status::overflow, quantity, static_cast<double>(v),
+    d = Diagnostic{Status::overflow,
+                   quantity,
+                   static_cast<double>(v),
                    positive ? "a finite, positive value (the inputs are valid but the result "
                               "overflows or underflows)"
                             : "a finite value (the inputs are valid but the result overflows)",
-                   nullptr, 0.0, i};
+                   nullptr,
+                   0.0,
+                   i};
     return false;
   });
   return d;

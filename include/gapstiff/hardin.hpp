@@ -5,12 +5,12 @@
 /// `name(...)` checks and throws gapstiff::invalid_state; `name_unchecked(...)` is the kernel.
 #pragma once
 
+#include <cmath>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/parameters.hpp"
 #include "gapstiff/phase.hpp"
-
-#include <cmath>
 
 namespace gapstiff {
 
@@ -26,7 +26,8 @@ T void_ratio_function_unchecked(const T& e_m, const S& alpha) {
 /// Each power is taken by pow (correctly rounded to within an ulp), so the result carries a few
 /// ulps at most; a form through exp(log(...)) would lose |ln G| ulps.
 template <class T, class S>
-T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3, const T& mu_sigma) {
+T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3,
+                                 const T& mu_sigma) {
   using std::pow;
   const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
   return T((p.A * p.sigma_r) * (void_ratio_function_unchecked(e_m, p.alpha) * stress_term));
@@ -43,7 +44,7 @@ T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& 
 /// ln G_m of Eqs. (10)-(11): ln(A sigma_r) - alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r).
 template <class T, class S>
 T log_matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3,
-                           const T& mu_sigma) {
+                                     const T& mu_sigma) {
   using std::log;
   return T(log(p.A * p.sigma_r) - p.alpha * log(e_m) + p.n * log(T(mu_sigma * sigma3 / p.sigma_r)));
 }
@@ -67,7 +68,7 @@ T void_ratio_function(const T& e_m, const S& alpha) {
   throw_if_invalid(detail::first_failure(
       detail::check_positive("e_m", e_m),
       detail::check_range("alpha", alpha, 0.0L, true, detail::inf, false, "finite and >= 0")));
-  const T f = void_ratio_function_unchecked(e_m, alpha);
+  T f = void_ratio_function_unchecked(e_m, alpha);
   throw_if_invalid(detail::check_result("f(e_m)", f));
   return f;
 }
@@ -76,16 +77,15 @@ T void_ratio_function(const T& e_m, const S& alpha) {
 template <class T, class S>
 Diagnostic check_matrix_inputs(const Parameters<S>& p, const T& e_m, const T& sigma3,
                                const T& mu_sigma) noexcept {
-  return detail::first_failure(detail::check_matrix_parameters(p),
-                               detail::check_positive("e_m", e_m),
-                               detail::check_positive("sigma3", sigma3),
-                               detail::check_positive("mu_sigma", mu_sigma));
+  return detail::first_failure(
+      detail::check_matrix_parameters(p), detail::check_positive("e_m", e_m),
+      detail::check_positive("sigma3", sigma3), detail::check_positive("mu_sigma", mu_sigma));
 }
 
 template <class T, class S>
 T matrix_shear_modulus(const Parameters<S>& p, const T& e_m, const T& sigma3, const T& mu_sigma) {
   throw_if_invalid(check_matrix_inputs(p, e_m, sigma3, mu_sigma));
-  const T g = matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
+  T g = matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
   throw_if_invalid(detail::check_modulus("G_m", g));
   return g;
 }
@@ -99,7 +99,7 @@ template <class T, class S>
 T log_matrix_shear_modulus(const Parameters<S>& p, const T& e_m, const T& sigma3,
                            const T& mu_sigma) {
   throw_if_invalid(check_matrix_inputs(p, e_m, sigma3, mu_sigma));
-  const T lg = log_matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
+  T lg = log_matrix_shear_modulus_unchecked(p, e_m, sigma3, mu_sigma);
   throw_if_invalid(detail::check_result("ln G_m", lg));
   return lg;
 }

@@ -1,8 +1,9 @@
 /// @file
 /// The homogenized small-strain shear modulus of a gap-graded soil, Eq. (12) + Eq. (17):
 ///     G = xi(phi_a) G_m(e_m, sigma3),
-///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3, 10-12)
-///     xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs. 2, 16)
+///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3,
+///     10-12) xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs.
+///     2, 16)
 /// with s = psi_a rho_f / (psi_a rho_f + (1 - psi_a) rho_a) the aggregates' share of the solids.
 ///
 /// Three ways to call it:
@@ -13,14 +14,14 @@
 /// Every one works with T = float, double, long double, ceres::Jet or an Eigen array of states.
 #pragma once
 
+#include <cmath>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/hardin.hpp"
 #include "gapstiff/parameters.hpp"
 #include "gapstiff/phase.hpp"
 #include "gapstiff/structure.hpp"
-
-#include <cmath>
 
 namespace gapstiff {
 
@@ -92,8 +93,8 @@ template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
   const detail::MixtureTerms<W> mix(m);
-  const T e_m = T(s.e * mix.one_plus_r);          // Eq. (3)
-  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
+  const T e_m = T(s.e * mix.one_plus_r);                                       // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));                                 // Eq. (2)
   const T g_m = matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
   return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
 }
@@ -103,7 +104,7 @@ template <class T, class S>
 T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
   const detail::MixtureTerms<W> mix(m);
-  const T e_m = T(s.e * mix.one_plus_r);          // Eq. (3)
+  const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
   const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
   return T(log_matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma) +
            log_structure_variable_unchecked(phi_a, p.eta, p.phi_tilde));
@@ -114,9 +115,9 @@ T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const St
 ///   d ln G / d sigma3 = n / sigma3.
 template <class T>
 struct ShearModulusGradient {
-  T G;          ///< Pa
-  T dG_de;      ///< Pa
-  T dG_dsigma3; ///< dimensionless (Pa / Pa)
+  T G;           ///< Pa
+  T dG_de;       ///< Pa
+  T dG_dsigma3;  ///< dimensionless (Pa / Pa)
   T dlnG_de;
   T dlnG_dsigma3;  ///< 1/Pa
 };
@@ -142,7 +143,7 @@ ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p,
 template <class T, class S>
 T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const T g = shear_modulus_unchecked(p, m, s);
+  T g = shear_modulus_unchecked(p, m, s);
   throw_if_invalid(detail::check_modulus("G", g));
   return g;
 }
@@ -151,7 +152,7 @@ T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
 template <class T, class S>
 T log_shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const T lg = log_shear_modulus_unchecked(p, m, s);
+  T lg = log_shear_modulus_unchecked(p, m, s);
   throw_if_invalid(detail::check_result("ln G", lg));
   return lg;
 }
@@ -161,7 +162,7 @@ template <class T, class S>
 ShearModulusGradient<T> shear_modulus_gradient(const Parameters<S>& p, const Mixture& m,
                                                const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const auto g = shear_modulus_gradient_unchecked(p, m, s);
+  auto g = shear_modulus_gradient_unchecked(p, m, s);
   throw_if_invalid(detail::first_failure(detail::check_modulus("G", g.G),
                                          detail::check_result("dG/de", g.dG_de),
                                          detail::check_result("dG/dsigma3", g.dG_dsigma3)));
@@ -222,8 +223,8 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   r.G = shear_modulus_unchecked(pd, m, s);
   r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
-  throw_if_invalid(detail::first_failure(detail::check_modulus("G_m", r.G_m),
-                                         detail::check_modulus("G", r.G)));
+  throw_if_invalid(
+      detail::first_failure(detail::check_modulus("G_m", r.G_m), detail::check_modulus("G", r.G)));
   return r;
 }
 

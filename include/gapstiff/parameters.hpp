@@ -3,10 +3,10 @@
 /// fitted once per soil), `Mixture` (what the soil is made of) and `State` (where it is now).
 #pragma once
 
+#include <optional>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/units.hpp"
-
-#include <optional>
 
 namespace gapstiff {
 
@@ -57,7 +57,8 @@ struct State {
   T sigma3;
   T mu_sigma;
 
-  State(T e_, T sigma3_) : e(std::move(e_)), sigma3(std::move(sigma3_)), mu_sigma(detail::ones_like(e)) {}
+  State(T e_, T sigma3_)
+      : e(std::move(e_)), sigma3(std::move(sigma3_)), mu_sigma(detail::ones_like(e)) {}
   State(T e_, T sigma3_, T mu_sigma_)
       : e(std::move(e_)), sigma3(std::move(sigma3_)), mu_sigma(std::move(mu_sigma_)) {}
 };

@@ -11,10 +11,10 @@
 /// The forms are chosen to avoid cancellation (see each comment).
 #pragma once
 
+#include <cmath>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
-
-#include <cmath>
 
 namespace gapstiff {
 
@@ -146,7 +146,8 @@ T coarse_volume_fraction_from_volumes(const T& V_a, const T& V_f, const T& V_v) 
   throw_if_invalid(detail::first_failure(detail::check_non_negative("V_a", V_a),
                                          detail::check_positive("V_f", V_f),
                                          detail::check_non_negative("V_v", V_v)));
-  return detail::checked_result("phi_a", coarse_volume_fraction_from_volumes_unchecked(V_a, V_f, V_v));
+  return detail::checked_result("phi_a",
+                                coarse_volume_fraction_from_volumes_unchecked(V_a, V_f, V_v));
 }
 
 template <class T, class S>
@@ -183,16 +184,21 @@ T coarse_volume_fraction(const T& e, const P& psi_a, const S& rho_f, const S& rh
 
 template <class T>
 T coarse_volume_fraction_from_void_ratios(const T& e, const T& e_m) {
-  throw_if_invalid(detail::first_failure(detail::check_positive("e", e),
-                                         detail::check_positive("e_m", e_m)));
+  throw_if_invalid(
+      detail::first_failure(detail::check_positive("e", e), detail::check_positive("e_m", e_m)));
   bool ordered = true;
   Diagnostic d;
   const T diff = T(e_m - e);
   detail::all_elements(diff, [&](long i, long double v) {
     if (v >= 0.0L) return true;
     ordered = false;
-    d = Diagnostic{Status::out_of_range, "e_m - e", static_cast<double>(v),
-                   ">= 0 (the matrix void ratio is never below the overall one)", nullptr, 0.0, i};
+    d = Diagnostic{Status::out_of_range,
+                   "e_m - e",
+                   static_cast<double>(v),
+                   ">= 0 (the matrix void ratio is never below the overall one)",
+                   nullptr,
+                   0.0,
+                   i};
     return false;
   });
   if (!ordered) throw invalid_state(d);
@@ -208,8 +214,8 @@ T void_ratio_from_matrix(const T& e_m, const T& phi_a) {
 
 template <class T>
 T matrix_void_ratio_from_fraction(const T& e, const T& phi_a) {
-  throw_if_invalid(detail::first_failure(detail::check_positive("e", e),
-                                         detail::check_volume_fraction(phi_a)));
+  throw_if_invalid(
+      detail::first_failure(detail::check_positive("e", e), detail::check_volume_fraction(phi_a)));
   using S = detail::element_t<T>;
   const T solids_share = T(phi_a * (S(1) + e));
   throw_if_invalid(detail::check_range("phi_a (1 + e)", solids_share, 0.0L, true, 1.0L, false,
@@ -232,7 +238,7 @@ template <class T>
 T void_ratio_after_volumetric_strain(const T& e0, const T& eps_v) {
   throw_if_invalid(detail::first_failure(detail::check_positive("e0", e0),
                                          detail::check_finite("eps_v", eps_v)));
-  const T e = void_ratio_after_volumetric_strain_unchecked(e0, eps_v);
+  T e = void_ratio_after_volumetric_strain_unchecked(e0, eps_v);
   throw_if_invalid(detail::check_range(
       "e", e, 0.0L, false, detail::inf, false,
       "> 0 (the volumetric strain would close every void: eps_v < ln(1 + e0))"));

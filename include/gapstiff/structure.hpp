@@ -10,11 +10,11 @@
 /// `name(...)` checks and throws gapstiff::invalid_state; `name_unchecked(...)` is the kernel.
 #pragma once
 
+#include <cmath>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/phase.hpp"
-
-#include <cmath>
 
 namespace gapstiff {
 
@@ -49,16 +49,19 @@ T densest_packing_fraction_unchecked(const T& e_min_a) {
 
 /// Which structure a coarse volume fraction gives (paper §6.1).
 enum class Regime {
-  matrix_sustained,  ///< phi_a <= phi_hat (or phi_hat unknown): the model's domain
-  transitional,      ///< phi_hat < phi_a < phi_tilde: aggregate skeleton forming; use with care
+  matrix_sustained,    ///< phi_a <= phi_hat (or phi_hat unknown): the model's domain
+  transitional,        ///< phi_hat < phi_a < phi_tilde: aggregate skeleton forming; use with care
   aggregate_sustained  ///< phi_a >= phi_tilde: outside the model, refused
 };
 
 inline const char* to_string(Regime r) noexcept {
   switch (r) {
-    case Regime::matrix_sustained: return "matrix-sustained";
-    case Regime::transitional: return "transitional";
-    case Regime::aggregate_sustained: return "aggregate-sustained";
+    case Regime::matrix_sustained:
+      return "matrix-sustained";
+    case Regime::transitional:
+      return "transitional";
+    case Regime::aggregate_sustained:
+      return "aggregate-sustained";
   }
   return "unknown";
 }
@@ -96,7 +99,7 @@ Diagnostic check_structure_inputs(const T& phi_a, const S& eta, const S& phi_til
 template <class T, class S>
 T structure_variable(const T& phi_a, const S& eta, const S& phi_tilde) {
   throw_if_invalid(check_structure_inputs(phi_a, eta, phi_tilde));
-  const T xi = structure_variable_unchecked(phi_a, eta, phi_tilde);
+  T xi = structure_variable_unchecked(phi_a, eta, phi_tilde);
   throw_if_invalid(detail::check_modulus("xi", xi));
   return xi;
 }

@@ -3,9 +3,8 @@
 // as the reference for accuracy tests. It shares no code with the library.
 #pragma once
 
-#include <gapstiff/parameters.hpp>
-
 #include <cmath>
+#include <gapstiff/parameters.hpp>
 
 #if defined(__SIZEOF_FLOAT128__) && !defined(__clang__)
 #include <quadmath.h>
@@ -38,7 +37,8 @@ inline ref_real ref_shear_modulus(const gapstiff::Parameters<double>& p, const R
   const ref_real phi = ref_coarse_volume_fraction(s);
   const ref_real g_m = ref_real(p.A) * p.sigma_r * ref_pow(e_m, -ref_real(p.alpha)) *
                        ref_pow(ref_real(s.mu_sigma) * s.sigma3 / p.sigma_r, ref_real(p.n));
-  const ref_real xi = ref_pow(ref_real(p.phi_tilde) / (ref_real(p.phi_tilde) - phi), ref_real(p.eta));
+  const ref_real xi =
+      ref_pow(ref_real(p.phi_tilde) / (ref_real(p.phi_tilde) - phi), ref_real(p.eta));
   return g_m * xi;
 }
 

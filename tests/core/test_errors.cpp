@@ -1,9 +1,8 @@
 // Bad input is refused with a message naming the quantity, its value and the allowed range; the
 // noexcept entry points return the same diagnostic instead of throwing.
 #include <catch2/catch.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <cmath>
+#include <gapstiff/gapstiff.hpp>
 #include <limits>
 #include <string>
 
@@ -32,35 +31,166 @@ std::vector<BadCase> bad_cases() {
     return c;
   };
   return {
-      with([](BadCase& c) { c = {"phi_a >= phi_tilde", c.p, Mixture{0.9}, State<double>{0.2, 1e5}, "phi_a = 0.75 is aggregate-sustained; allowed: [0, phi_tilde) (aggregate-sustained at and beyond phi_tilde) with phi_tilde = 0.74", Status::aggregate_sustained}; }),
-      with([](BadCase& c) { c.what = "e = 0"; c.s.e = 0.0; c.expected = "e = 0 is out of range; allowed: finite and > 0"; }),
-      with([](BadCase& c) { c.what = "e < 0"; c.s.e = -0.3; c.expected = "e = -0.3 is out of range"; }),
-      with([](BadCase& c) { c.what = "sigma3 = 0"; c.s.sigma3 = 0.0; c.expected = "sigma3 = 0 is out of range; allowed: finite and > 0"; }),
-      with([](BadCase& c) { c.what = "sigma3 < 0 (tension)"; c.s.sigma3 = -5.0; c.expected = "sigma3 = -5 is out of range"; }),
-      with([](BadCase& c) { c.what = "mu_sigma <= 0"; c.s.mu_sigma = 0.0; c.expected = "mu_sigma = 0 is out of range"; }),
-      with([](BadCase& c) { c.what = "psi_a < 0"; c.m.psi_a = -0.01; c.expected = "psi_a = -0.01 is out of range; allowed: [0, 1)"; }),
-      with([](BadCase& c) { c.what = "psi_a = 1"; c.m.psi_a = 1.0; c.expected = "psi_a = 1 is out of range; allowed: [0, 1)"; }),
-      with([](BadCase& c) { c.what = "rho_f <= 0"; c.m.rho_f = 0.0; c.expected = "rho_f = 0 is out of range"; }),
-      with([](BadCase& c) { c.what = "rho_a < 0"; c.m.rho_a = -2650.0; c.expected = "rho_a = -2650 is out of range"; }),
-      with([](BadCase& c) { c.what = "e_max_a <= 0"; c.m.e_max_a = 0.0; c.expected = "e_max_a = 0 is out of range"; }),
-      with([](BadCase& c) { c.what = "A <= 0"; c.p.A = 0.0; c.expected = "A = 0 is out of range; allowed: finite and > 0"; }),
-      with([](BadCase& c) { c.what = "A < 0"; c.p.A = -140.0; c.expected = "A = -140 is out of range"; }),
-      with([](BadCase& c) { c.what = "alpha < 0"; c.p.alpha = -1.0; c.expected = "alpha = -1 is out of range; allowed: finite and >= 0"; }),
-      with([](BadCase& c) { c.what = "n > 1"; c.p.n = 1.5; c.expected = "n = 1.5 is out of range; allowed: [0, 1]"; }),
-      with([](BadCase& c) { c.what = "eta < 0"; c.p.eta = -0.5; c.expected = "eta = -0.5 is out of range"; }),
-      with([](BadCase& c) { c.what = "phi_tilde >= 1"; c.p.phi_tilde = 1.0; c.expected = "phi_tilde = 1 is out of range; allowed: (0, 1)"; }),
-      with([](BadCase& c) { c.what = "sigma_r <= 0"; c.p.sigma_r = 0.0; c.expected = "sigma_r = 0 is out of range"; }),
-      with([](BadCase& c) { c.what = "NaN e"; c.s.e = not_a_number; c.expected = "e = nan is not finite"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN sigma3"; c.s.sigma3 = not_a_number; c.expected = "sigma3 = nan is not finite"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "inf sigma3"; c.s.sigma3 = infinity; c.expected = "sigma3 = inf is not finite"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN psi_a"; c.m.psi_a = not_a_number; c.expected = "psi_a = nan is not finite"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN rho_f"; c.m.rho_f = not_a_number; c.expected = "rho_f = nan"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN A"; c.p.A = not_a_number; c.expected = "A = nan is not finite"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN alpha"; c.p.alpha = not_a_number; c.expected = "alpha = nan"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN n"; c.p.n = not_a_number; c.expected = "n = nan"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN eta"; c.p.eta = not_a_number; c.expected = "eta = nan"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN phi_tilde"; c.p.phi_tilde = not_a_number; c.expected = "phi_tilde = nan"; c.status = Status::not_finite; }),
-      with([](BadCase& c) { c.what = "NaN mu_sigma"; c.s.mu_sigma = not_a_number; c.expected = "mu_sigma = nan"; c.status = Status::not_finite; }),
+      with([](BadCase& c) {
+        c = {"phi_a >= phi_tilde",
+             c.p,
+             Mixture{0.9},
+             State<double>{0.2, 1e5},
+             "phi_a = 0.75 is aggregate-sustained; allowed: [0, phi_tilde) (aggregate-sustained at "
+             "and beyond phi_tilde) with phi_tilde = 0.74",
+             Status::aggregate_sustained};
+      }),
+      with([](BadCase& c) {
+        c.what = "e = 0";
+        c.s.e = 0.0;
+        c.expected = "e = 0 is out of range; allowed: finite and > 0";
+      }),
+      with([](BadCase& c) {
+        c.what = "e < 0";
+        c.s.e = -0.3;
+        c.expected = "e = -0.3 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "sigma3 = 0";
+        c.s.sigma3 = 0.0;
+        c.expected = "sigma3 = 0 is out of range; allowed: finite and > 0";
+      }),
+      with([](BadCase& c) {
+        c.what = "sigma3 < 0 (tension)";
+        c.s.sigma3 = -5.0;
+        c.expected = "sigma3 = -5 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "mu_sigma <= 0";
+        c.s.mu_sigma = 0.0;
+        c.expected = "mu_sigma = 0 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "psi_a < 0";
+        c.m.psi_a = -0.01;
+        c.expected = "psi_a = -0.01 is out of range; allowed: [0, 1)";
+      }),
+      with([](BadCase& c) {
+        c.what = "psi_a = 1";
+        c.m.psi_a = 1.0;
+        c.expected = "psi_a = 1 is out of range; allowed: [0, 1)";
+      }),
+      with([](BadCase& c) {
+        c.what = "rho_f <= 0";
+        c.m.rho_f = 0.0;
+        c.expected = "rho_f = 0 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "rho_a < 0";
+        c.m.rho_a = -2650.0;
+        c.expected = "rho_a = -2650 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "e_max_a <= 0";
+        c.m.e_max_a = 0.0;
+        c.expected = "e_max_a = 0 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "A <= 0";
+        c.p.A = 0.0;
+        c.expected = "A = 0 is out of range; allowed: finite and > 0";
+      }),
+      with([](BadCase& c) {
+        c.what = "A < 0";
+        c.p.A = -140.0;
+        c.expected = "A = -140 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "alpha < 0";
+        c.p.alpha = -1.0;
+        c.expected = "alpha = -1 is out of range; allowed: finite and >= 0";
+      }),
+      with([](BadCase& c) {
+        c.what = "n > 1";
+        c.p.n = 1.5;
+        c.expected = "n = 1.5 is out of range; allowed: [0, 1]";
+      }),
+      with([](BadCase& c) {
+        c.what = "eta < 0";
+        c.p.eta = -0.5;
+        c.expected = "eta = -0.5 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "phi_tilde >= 1";
+        c.p.phi_tilde = 1.0;
+        c.expected = "phi_tilde = 1 is out of range; allowed: (0, 1)";
+      }),
+      with([](BadCase& c) {
+        c.what = "sigma_r <= 0";
+        c.p.sigma_r = 0.0;
+        c.expected = "sigma_r = 0 is out of range";
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN e";
+        c.s.e = not_a_number;
+        c.expected = "e = nan is not finite";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN sigma3";
+        c.s.sigma3 = not_a_number;
+        c.expected = "sigma3 = nan is not finite";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "inf sigma3";
+        c.s.sigma3 = infinity;
+        c.expected = "sigma3 = inf is not finite";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN psi_a";
+        c.m.psi_a = not_a_number;
+        c.expected = "psi_a = nan is not finite";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN rho_f";
+        c.m.rho_f = not_a_number;
+        c.expected = "rho_f = nan";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN A";
+        c.p.A = not_a_number;
+        c.expected = "A = nan is not finite";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN alpha";
+        c.p.alpha = not_a_number;
+        c.expected = "alpha = nan";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN n";
+        c.p.n = not_a_number;
+        c.expected = "n = nan";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN eta";
+        c.p.eta = not_a_number;
+        c.expected = "eta = nan";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN phi_tilde";
+        c.p.phi_tilde = not_a_number;
+        c.expected = "phi_tilde = nan";
+        c.status = Status::not_finite;
+      }),
+      with([](BadCase& c) {
+        c.what = "NaN mu_sigma";
+        c.s.mu_sigma = not_a_number;
+        c.expected = "mu_sigma = nan";
+        c.status = Status::not_finite;
+      }),
   };
 }
 }  // namespace
@@ -130,7 +260,8 @@ TEST_CASE("Low-level functions check their own preconditions", "[errors]") {
   CHECK_THROWS_WITH(coarse_mass_fraction(0.75, 0.5, 2650.0, 2650.0),
                     Catch::Contains("phi_a (1 + e) = 1.125"));
   CHECK_THROWS_WITH(packing_fraction(0.0), Catch::Contains("e_a = 0"));
-  CHECK_THROWS_WITH(void_ratio_after_volumetric_strain(0.6, not_a_number), Catch::Contains("eps_v = nan"));
+  CHECK_THROWS_WITH(void_ratio_after_volumetric_strain(0.6, not_a_number),
+                    Catch::Contains("eps_v = nan"));
   CHECK_FALSE(try_structure_variable(0.74, 2.8, 0.74).ok());
   CHECK(try_structure_variable(0.37, 2.8, 0.74).value == Approx(std::pow(2.0, 2.8)));
   CHECK_FALSE(try_matrix_shear_modulus(p, 0.5, 1e5, -1.0).ok());

@@ -1,13 +1,12 @@
 // The homogenized model (Eqs. 10-17): limits of the equations, and accuracy against an
 // independent quad-precision evaluation, hard cases included.
-#include "reference.hpp"
-
 #include <catch2/catch.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <cfloat>
 #include <cmath>
+#include <gapstiff/gapstiff.hpp>
 #include <random>
+
+#include "reference.hpp"
 
 using namespace gapstiff;
 
@@ -36,8 +35,8 @@ TEST_CASE("psi_a = 0 gives G = G_m exactly (Eq. 15: xi = 1)", "[model][limits]")
   for (const Preset& p : presets::table2) {
     for (double e : {0.4, 0.6, 0.9}) {
       for (double s3 : {50e3, 100e3, 200e3}) {
-        const double g = shear_modulus(p.parameters, Mixture{0.0, p.rho_f, p.rho_a},
-                                       State<double>{e, s3});
+        const double g =
+            shear_modulus(p.parameters, Mixture{0.0, p.rho_f, p.rho_a}, State<double>{e, s3});
         CHECK(g == matrix_shear_modulus(p.parameters, e, s3));
       }
     }
@@ -97,8 +96,8 @@ TEST_CASE("Hard cases: tiny and extreme fractions, the pole, stresses from 1 Pa 
     CHECK(log_structure_variable(1e-300, q.eta, q.phi_tilde) ==
           Approx(q.eta * 1e-300 / q.phi_tilde).epsilon(4 * eps));
     const double phi_near = q.phi_tilde * (1.0 - 1e-12);
-    const ref_real xi_ref =
-        ref_pow(ref_real(q.phi_tilde) / (ref_real(q.phi_tilde) - ref_real(phi_near)), ref_real(q.eta));
+    const ref_real xi_ref = ref_pow(
+        ref_real(q.phi_tilde) / (ref_real(q.phi_tilde) - ref_real(phi_near)), ref_real(q.eta));
     CHECK(std::abs(relative_error(structure_variable(phi_near, q.eta, q.phi_tilde), xi_ref)) <=
           4 * eps);
     // Tiny psi_a (1e-15) and psi_a close to 1 (where phi_a stays below phi_tilde).
@@ -151,7 +150,7 @@ TEST_CASE("The analytic gradient equals central finite differences", "[model][gr
 TEST_CASE("Regime: phi_a above phi_hat is flagged, not refused", "[model][structure]") {
   const Preset& p = presets::dem_spherical;
   Mixture m{0.5, p.rho_f, p.rho_a};
-  m.e_max_a = 1.5;  // phi_hat = 0.4
+  m.e_max_a = 1.5;                                                              // phi_hat = 0.4
   const Evaluation low = evaluate(p.parameters, m, State<double>{0.9, 100e3});  // phi = 0.263
   CHECK(low.phi_hat == Approx(0.4).epsilon(1e-15));
   CHECK(low.regime == Regime::matrix_sustained);

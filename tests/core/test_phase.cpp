@@ -1,11 +1,10 @@
 // Phase relations (Eqs. 1-4) against the paper's Table 1 and against their own inverses.
-#include "table1.hpp"
-
 #include <catch2/catch.hpp>
-#include <gapstiff/phase.hpp>
-
 #include <cmath>
+#include <gapstiff/phase.hpp>
 #include <random>
+
+#include "table1.hpp"
 
 using namespace gapstiff;
 
@@ -87,7 +86,8 @@ TEST_CASE("Inverse phase relations round-trip to 1e-12", "[phase]") {
     // e -> e_m -> phi_a -> psi_a -> e
     REQUIRE(void_ratio_from_matrix(e_m, phi) == Approx(e).epsilon(1e-12));
     REQUIRE(matrix_void_ratio_from_fraction(e, phi) == Approx(e_m).epsilon(1e-12));
-    REQUIRE(coarse_mass_fraction(phi, e, rho_f, rho_a) == Approx(psi).epsilon(1e-12).margin(1e-300));
+    REQUIRE(coarse_mass_fraction(phi, e, rho_f, rho_a) ==
+            Approx(psi).epsilon(1e-12).margin(1e-300));
   }
 }
 

@@ -1,8 +1,7 @@
 // Table 2 of the paper, and what its numbers imply.
 #include <catch2/catch.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <cmath>
+#include <gapstiff/gapstiff.hpp>
 
 using namespace gapstiff;
 

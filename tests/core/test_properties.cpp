@@ -1,11 +1,10 @@
 // Property tests: physical monotonicity and consistency over thousands of seeded random valid
 // states (each GENERATE value is one seed, so a failure names a reproducible state).
 #include <catch2/catch.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <gapstiff/gapstiff.hpp>
 #include <random>
 #include <thread>
 #include <vector>
@@ -24,11 +23,11 @@ RandomCase random_case(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   for (;;) {
-    RandomCase c{Parameters<double>{1.0 + 2000.0 * U(rng), 5.0 * U(rng), U(rng), 4.0 * U(rng),
-                                    0.3 + 0.6 * U(rng), 100e3},
-                 Mixture{0.7 * U(rng), 1500.0 + 2000.0 * U(rng), 1500.0 + 2000.0 * U(rng)},
-                 State<double>{0.2 + 1.2 * U(rng), std::pow(10.0, 1.0 + 6.0 * U(rng)),
-                               0.3 + 0.7 * U(rng)}};
+    RandomCase c{
+        Parameters<double>{1.0 + 2000.0 * U(rng), 5.0 * U(rng), U(rng), 4.0 * U(rng),
+                           0.3 + 0.6 * U(rng), 100e3},
+        Mixture{0.7 * U(rng), 1500.0 + 2000.0 * U(rng), 1500.0 + 2000.0 * U(rng)},
+        State<double>{0.2 + 1.2 * U(rng), std::pow(10.0, 1.0 + 6.0 * U(rng)), 0.3 + 0.7 * U(rng)}};
     const double phi = coarse_volume_fraction(c.s.e, c.m.psi_a, c.m.rho_f, c.m.rho_a);
     if (phi < 0.95 * c.p.phi_tilde) return c;
   }
@@ -63,7 +62,8 @@ TEST_CASE("Properties: G grows with sigma3 and with phi_a, falls with e_m, xi >=
   REQUIRE(matrix_shear_modulus(c.p, 1.05 * e_m, c.s.sigma3, c.s.mu_sigma) <= g_m);
   // psi_a = 0 gives G = G_m exactly.
   const Mixture pure{0.0, c.m.rho_f, c.m.rho_a};
-  REQUIRE(shear_modulus(c.p, pure, c.s) == matrix_shear_modulus(c.p, c.s.e, c.s.sigma3, c.s.mu_sigma));
+  REQUIRE(shear_modulus(c.p, pure, c.s) ==
+          matrix_shear_modulus(c.p, c.s.e, c.s.sigma3, c.s.mu_sigma));
 }
 
 TEST_CASE("Properties: the phase relations agree in every direction", "[properties][phase]") {
@@ -75,15 +75,19 @@ TEST_CASE("Properties: the phase relations agree in every direction", "[properti
   // e -> e_m -> phi_a -> psi_a -> e
   const double e_m = matrix_void_ratio(e, m.psi_a, m.rho_f, m.rho_a);
   const double phi = coarse_volume_fraction_from_void_ratios(e, e_m);
-  REQUIRE(phi == Approx(coarse_volume_fraction(e, m.psi_a, m.rho_f, m.rho_a)).epsilon(1e-12).margin(1e-15));
-  REQUIRE(coarse_mass_fraction(phi, e, m.rho_f, m.rho_a) == Approx(m.psi_a).epsilon(1e-12).margin(1e-15));
+  REQUIRE(
+      phi ==
+      Approx(coarse_volume_fraction(e, m.psi_a, m.rho_f, m.rho_a)).epsilon(1e-12).margin(1e-15));
+  REQUIRE(coarse_mass_fraction(phi, e, m.rho_f, m.rho_a) ==
+          Approx(m.psi_a).epsilon(1e-12).margin(1e-15));
   REQUIRE(void_ratio_from_matrix(e_m, phi) == Approx(e).epsilon(1e-12));
   REQUIRE(matrix_void_ratio_from_fraction(e, phi) == Approx(e_m).epsilon(1e-12));
   // Volumes: with V_f = 1, V_a = r, V_v = e (1 + r): Eq. (1) gives the same phi_a, and the
   // matrix void ratio V_v / V_f is e_m.
   const double r = solid_volume_ratio(m.psi_a, m.rho_f, m.rho_a);
   const double V_v = e * (1.0 + r);
-  REQUIRE(coarse_volume_fraction_from_volumes(r, 1.0, V_v) == Approx(phi).epsilon(1e-12).margin(1e-15));
+  REQUIRE(coarse_volume_fraction_from_volumes(r, 1.0, V_v) ==
+          Approx(phi).epsilon(1e-12).margin(1e-15));
   REQUIRE(V_v / 1.0 == Approx(e_m).epsilon(1e-12));
   // Eq. (4) keeps the solids: a compression then the opposite extension returns e.
   const double e2 = void_ratio_after_volumetric_strain(e, 0.01);

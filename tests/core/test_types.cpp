@@ -1,12 +1,10 @@
 // One template, every scalar: float, long double and Eigen arrays agree with double; ceres::Jet
 // carries the analytic derivatives.
-#include <catch2/catch.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <Eigen/Core>
-
+#include <catch2/catch.hpp>
 #include <cfloat>
 #include <cmath>
+#include <gapstiff/gapstiff.hpp>
 #include <random>
 
 #ifdef GAPSTIFF_TEST_WITH_CERES
@@ -39,8 +37,8 @@ TEST_CASE("float and long double agree with double", "[types]") {
     const auto pl = p.parameters.cast<long double>();
     for (const Sample& s : samples(p, 2000, 11)) {
       const double g = shear_modulus(p.parameters, s.mixture, State<double>{s.e, s.sigma3});
-      const float gf = shear_modulus(pf, s.mixture,
-                                     State<float>{static_cast<float>(s.e), static_cast<float>(s.sigma3)});
+      const float gf = shear_modulus(
+          pf, s.mixture, State<float>{static_cast<float>(s.e), static_cast<float>(s.sigma3)});
       const long double gl = shear_modulus(pl, s.mixture, State<long double>{s.e, s.sigma3});
       CAPTURE(p.key, s.e, s.sigma3, s.mixture.psi_a);
       // float inputs are rounded: (1 + cond) float ulps, cond <= ~20 in this range.
@@ -75,8 +73,8 @@ TEST_CASE("Eigen arrays evaluate a whole set of states in one call", "[types][ei
       }
       // Phase relations element-wise too.
       const Eigen::ArrayXd phi = coarse_volume_fraction(e, psi, p.rho_f, p.rho_a);
-      const Eigen::ArrayXd e_back = void_ratio_from_matrix(
-          Eigen::ArrayXd(matrix_void_ratio(e, psi, p.rho_f, p.rho_a)), phi);
+      const Eigen::ArrayXd e_back =
+          void_ratio_from_matrix(Eigen::ArrayXd(matrix_void_ratio(e, psi, p.rho_f, p.rho_a)), phi);
       REQUIRE(((e_back - e).abs() <= 1e-14 * e).all());
     }
   }
@@ -104,7 +102,8 @@ TEST_CASE("ceres::Jet: value equals double, derivatives equal the analytic gradi
     for (const Sample& s : samples(p, 200, 5)) {
       const State<J> sj{J(s.e, 0), J(s.sigma3, 1)};
       const J g = shear_modulus(p.parameters, s.mixture, sj);
-      const auto grad = shear_modulus_gradient(p.parameters, s.mixture, State<double>{s.e, s.sigma3});
+      const auto grad =
+          shear_modulus_gradient(p.parameters, s.mixture, State<double>{s.e, s.sigma3});
       CAPTURE(p.key, s.e, s.sigma3);
       REQUIRE(g.a == Approx(grad.G).epsilon(4 * DBL_EPSILON));
       REQUIRE(g.v[0] == Approx(grad.dG_de).epsilon(1e-12));
@@ -130,8 +129,8 @@ TEST_CASE("ceres::Jet over the parameters: d G / d theta equals central differen
   pj.phi_tilde.v[4] = 1;
   const J g = shear_modulus(pj, m, State<J>{J(s.e), J(s.sigma3)});
   double Parameters<double>::*members[] = {&Parameters<double>::A, &Parameters<double>::alpha,
-                                          &Parameters<double>::n, &Parameters<double>::eta,
-                                          &Parameters<double>::phi_tilde};
+                                           &Parameters<double>::n, &Parameters<double>::eta,
+                                           &Parameters<double>::phi_tilde};
   for (int k = 0; k < 5; ++k) {
     Parameters<double> up = preset.parameters, down = preset.parameters;
     const double h = 1e-6 * preset.parameters.*members[k];

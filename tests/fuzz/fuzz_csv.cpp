@@ -1,10 +1,9 @@
 // libFuzzer target: the CSV reader on arbitrary bytes. It returns a table or throws
 // gapstiff::io::input_error with a message naming the file; nothing else.
-#include <gapstiff/io/csv.hpp>
-
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <gapstiff/io/csv.hpp>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

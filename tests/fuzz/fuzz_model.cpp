@@ -1,13 +1,12 @@
 // libFuzzer target: the model's entry points on arbitrary doubles (NaN, inf, denormals,
 // negatives). For valid input the result is finite and positive; otherwise the documented
 // refusal. Throwing and non-throwing entry points must agree. Anything else aborts.
-#include <gapstiff/gapstiff.hpp>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <gapstiff/gapstiff.hpp>
 
 namespace {
 [[noreturn]] void fail(const char* what, double value) {
@@ -40,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Outcome<double> lg = try_log_shear_modulus(p, m, s);
   const bool threw = throws_invalid_state([&] { (void)shear_modulus(p, m, s); });
   if (g.ok()) {
-    if (!std::isfinite(g.value) || !(g.value > 0.0)) fail("accepted G not finite and positive", g.value);
+    if (!std::isfinite(g.value) || !(g.value > 0.0))
+      fail("accepted G not finite and positive", g.value);
     if (threw) fail("shear_modulus threw where try_shear_modulus succeeded", g.value);
     if (shear_modulus(p, m, s) != g.value) fail("throwing and non-throwing G differ", g.value);
     const Evaluation ev = evaluate(p, m, s);

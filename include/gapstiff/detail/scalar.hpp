@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <type_traits>
 #include <utility>
@@ -16,8 +15,9 @@ namespace gapstiff::detail {
 template <class T, class = void>
 struct is_jet_like : std::false_type {};
 template <class T>
-struct is_jet_like<T, std::void_t<decltype(std::declval<const T&>().a),
-                                  decltype(std::declval<const T&>().v)>> : std::true_type {};
+struct is_jet_like<
+    T, std::void_t<decltype(std::declval<const T&>().a), decltype(std::declval<const T&>().v)>>
+    : std::true_type {};
 
 /// True for Eigen arrays and array expressions (vectorised evaluation over many states).
 template <class T>

@@ -4,6 +4,9 @@
 /// previous file or the complete new one, never a half-written file.
 #pragma once
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,9 +17,6 @@
 #include <string>
 #include <system_error>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 namespace gapstiff::io {
 
 /// Thrown when an output file cannot be written; the message names the file and the reason.
@@ -25,38 +25,52 @@ class write_error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+namespace detail {
+/// "gapstiff: cannot <action> '<path>': <strerror(errno)>".
+inline write_error io_failure(const char* action, const std::string& path) {
+  std::string m = "gapstiff: cannot ";
+  m += action;
+  m += " '";
+  m += path;
+  m += "': ";
+  m += std::strerror(errno);
+  return write_error{m};
+}
+}  // namespace detail
+
 /// Writes `contents` to `path` atomically (temporary file + fsync + rename).
 inline void write_file_atomically(const std::string& path, const std::string& contents) {
   std::random_device rd;
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd());
+  std::string tmp = path;
+  tmp += ".tmp-";
+  tmp += std::to_string(::getpid());
+  tmp += '-';
+  tmp += std::to_string(rd());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw write_error("gapstiff: cannot create '" + tmp + "' (for '" + path +
-                      "'): " + std::strerror(errno));
-  }
+  if (fd < 0) throw detail::io_failure("create a temporary file for", path);
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, data, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string reason = std::strerror(errno);
+      const write_error failure = detail::io_failure("write", path);
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw write_error("gapstiff: cannot write '" + path + "': " + reason);
+      throw failure;
     }
     data += n;
     left -= static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
+    const write_error failure = detail::io_failure("flush", path);
     ::unlink(tmp.c_str());
-    throw write_error("gapstiff: cannot flush '" + path + "': " + reason);
+    throw failure;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
+    const write_error failure = detail::io_failure("rename a temporary file onto", path);
     ::unlink(tmp.c_str());
-    throw write_error("gapstiff: cannot rename '" + tmp + "' to '" + path + "': " + reason);
+    throw failure;
   }
 }
 

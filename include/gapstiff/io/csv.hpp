@@ -28,13 +28,13 @@ class input_error : public std::runtime_error {
 };
 
 struct CsvRecord {
-  long line = 0;                     ///< 1-based line where the record starts
+  long line = 0;  ///< 1-based line where the record starts
   std::vector<std::string> fields;
 };
 
 struct CsvTable {
   std::string file;
-  std::vector<std::string> header;   ///< trimmed column names
+  std::vector<std::string> header;  ///< trimmed column names
   long header_line = 0;
   std::vector<CsvRecord> rows;
 
@@ -66,8 +66,16 @@ inline std::vector<CsvRecord> split_csv(const std::string& text, const std::stri
   const std::size_t n = text.size();
   while (i < n) {
     // Skip blank and comment lines.
-    if (text[i] == '\n') { ++line; ++i; continue; }
-    if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') { ++line; i += 2; continue; }
+    if (text[i] == '\n') {
+      ++line;
+      ++i;
+      continue;
+    }
+    if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') {
+      ++line;
+      i += 2;
+      continue;
+    }
     if (text[i] == '#') {
       while (i < n && text[i] != '\n') ++i;
       continue;
@@ -88,7 +96,11 @@ inline std::vector<CsvRecord> split_csv(const std::string& text, const std::stri
         bool closed = false;
         while (i < n) {
           if (text[i] == '"') {
-            if (i + 1 < n && text[i + 1] == '"') { field += '"'; i += 2; continue; }
+            if (i + 1 < n && text[i + 1] == '"') {
+              field += '"';
+              i += 2;
+              continue;
+            }
             closed = true;
             ++i;
             break;
@@ -108,11 +120,20 @@ inline std::vector<CsvRecord> split_csv(const std::string& text, const std::stri
         field = detail::trim(field);
       }
       rec.fields.push_back(field);
-      if (i >= n) { end_of_record = true; break; }
-      if (text[i] == ',') { ++i; ++column; continue; }
+      if (i >= n) {
+        end_of_record = true;
+        break;
+      }
+      if (text[i] == ',') {
+        ++i;
+        ++column;
+        continue;
+      }
       if (text[i] == '\r') {
-        if (i + 1 < n && text[i + 1] == '\n') ++i;
-        else throw input_error(file, line, column, "stray carriage return");
+        if (i + 1 < n && text[i + 1] == '\n')
+          ++i;
+        else
+          throw input_error(file, line, column, "stray carriage return");
       }
       ++i;  // '\n'
       ++line;
@@ -133,8 +154,8 @@ inline std::string read_text_file(const std::string& file) {
   return ss.str();
 }
 
-/// Parses CSV text with a header row (`file` names it in messages). Refuses an empty file, a header with empty or duplicate
-/// names, and rows whose field count differs from the header's.
+/// Parses CSV text with a header row (`file` names it in messages). Refuses an empty file, a header
+/// with empty or duplicate names, and rows whose field count differs from the header's.
 inline CsvTable parse_csv(const std::string& text, const std::string& file) {
   CsvTable t;
   t.file = file;
@@ -153,7 +174,8 @@ inline CsvTable parse_csv(const std::string& text, const std::string& file) {
   for (std::size_t r = 1; r < recs.size(); ++r) {
     if (recs[r].fields.size() != t.header.size()) {
       throw input_error(file, recs[r].line, 0,
-                        "expected " + std::to_string(t.header.size()) + " fields (as the header), found " +
+                        "expected " + std::to_string(t.header.size()) +
+                            " fields (as the header), found " +
                             std::to_string(recs[r].fields.size()));
     }
     t.rows.push_back(std::move(recs[r]));
@@ -176,7 +198,8 @@ inline double parse_number(const CsvTable& t, const CsvRecord& row, long column)
     throw input_error(t.file, row.line, column + 1, "not a number in " + where + ": '" + s + "'");
   }
   if (!std::isfinite(v) || errno == ERANGE) {
-    throw input_error(t.file, row.line, column + 1, "not a finite number in " + where + ": '" + s + "'");
+    throw input_error(t.file, row.line, column + 1,
+                      "not a finite number in " + where + ": '" + s + "'");
   }
   return v;
 }

@@ -1,8 +1,7 @@
 // A downstream program: includes the installed headers and evaluates Eq. (12)+(17).
-#include <gapstiff/gapstiff.hpp>
-
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/gapstiff.hpp>
 
 int main() {
   const gapstiff::Preset& p = gapstiff::presets::dem_spherical;

@@ -1,0 +1,9 @@
+# Every public header, instantiated for every scalar type, compiled with the strictest warning
+# set (-Wconversion -Wshadow on top of the project's): the headers must stay clean under it.
+add_executable(all_headers all_headers.cpp)
+target_link_libraries(all_headers PRIVATE gapstiff::core)
+gapstiff_set_warnings(all_headers)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(all_headers PRIVATE -Wconversion -Wsign-conversion -Wshadow -Werror)
+endif()
+add_test(NAME headers:instantiate-all COMMAND all_headers)

@@ -1,0 +1,38 @@
+// One translation unit that includes every public header and instantiates the templates for
+// the scalar types the library supports, so that clang-tidy (see .clang-tidy) and -Wconversion
+// see all of the header code. Built as part of the test suite.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <gapstiff/gapstiff.hpp>
+#include <gapstiff/io/atomic_file.hpp>
+#include <gapstiff/io/csv.hpp>
+
+namespace {
+template <class T, class S>
+T instantiate(const gapstiff::Parameters<S>& p, const gapstiff::State<T>& s) {
+  const gapstiff::Mixture m{0.2};
+  T g = gapstiff::shear_modulus(p, m, s) + gapstiff::log_shear_modulus(p, m, s);
+  g = g + gapstiff::shear_modulus_gradient(p, m, s).dG_de;
+  g = g + gapstiff::try_shear_modulus(p, m, s).value;
+  g = g + gapstiff::matrix_shear_modulus(p, s.e, s.sigma3, s.mu_sigma);
+  g = g + gapstiff::structure_variable(T(s.e * 0.1), p.eta, p.phi_tilde);
+  g = g + gapstiff::coarse_volume_fraction(s.e, 0.2, 2650.0, 2650.0);
+  g = g + gapstiff::void_ratio_after_volumetric_strain(s.e, T(s.e * 0.0));
+  return g;
+}
+}  // namespace
+
+int main() try {
+  const auto& p = gapstiff::presets::dem_spherical.parameters;
+  double sum = instantiate(p, gapstiff::State<double>{0.5, 1e5});
+  sum += static_cast<double>(instantiate(p.cast<float>(), gapstiff::State<float>{0.5F, 1e5F}));
+  sum += static_cast<double>(
+      instantiate(p.cast<long double>(), gapstiff::State<long double>{0.5L, 1e5L}));
+  const Eigen::ArrayXd e = Eigen::ArrayXd::Constant(4, 0.5);
+  const Eigen::ArrayXd s3 = Eigen::ArrayXd::Constant(4, 1e5);
+  sum += instantiate(p, gapstiff::State<Eigen::ArrayXd>{e, s3}).sum();
+  return std::isfinite(sum) ? 0 : 1;
+} catch (...) {
+  return 2;
+}
