@@ -123,12 +123,15 @@ Diagnostic check_range(const char* quantity, const T& x, long double lo, bool lo
                        long double hi, bool hi_closed, const char* allowed,
                        Status out_of_range_status = Status::out_of_range,
                        const char* bound_name = nullptr, double bound = 0.0) noexcept {
+  using W = mixture_real_t<element_t<T>>;
+  const W lo_w = static_cast<W>(lo);
+  const W hi_w = static_cast<W>(hi);
   Diagnostic d;
-  all_elements(x, [&](long i, long double v) {
+  all_elements(x, [&](long i, W v) {
     Status s = Status::ok;
     if (!std::isfinite(v)) {
       s = Status::not_finite;
-    } else if ((lo_closed ? v < lo : v <= lo) || (hi_closed ? v > hi : v >= hi)) {
+    } else if ((lo_closed ? v < lo_w : v <= lo_w) || (hi_closed ? v > hi_w : v >= hi_w)) {
       s = out_of_range_status;
     }
     if (s == Status::ok) return true;
@@ -168,8 +171,8 @@ Diagnostic first_failure(const D&... ds) noexcept {
 template <class T>
 Diagnostic check_result(const char* quantity, const T& x, bool positive = false) noexcept {
   Diagnostic d;
-  all_elements(x, [&](long i, long double v) {
-    if (std::isfinite(v) && (!positive || v > 0.0L)) return true;
+  all_elements(x, [&](long i, auto v) {
+    if (std::isfinite(v) && (!positive || v > 0)) return true;
     d = Diagnostic{Status::overflow,
                    quantity,
                    static_cast<double>(v),

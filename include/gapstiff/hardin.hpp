@@ -22,22 +22,30 @@ T void_ratio_function_unchecked(const T& e_m, const S& alpha) {
 }
 
 /// Eqs. (10)-(11): G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n, in the unit of
-/// sigma_r (Pa). Unchecked; preconditions: e_m > 0, sigma3 > 0, mu_sigma > 0.
-/// Each power is taken by pow (correctly rounded to within an ulp), so the result carries a few
-/// ulps at most; a form through exp(log(...)) would lose |ln G| ulps.
+/// sigma_r (Pa), as (A sigma_r) exp(-alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r)): two
+/// logarithms and an exponential, the same arithmetic as shear_modulus_unchecked so that G = G_m
+/// exactly at psi_a = 0. Unchecked; preconditions: e_m > 0, sigma3 > 0, mu_sigma > 0.
 template <class T, class S>
 T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3,
                                  const T& mu_sigma) {
-  using std::pow;
-  const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
-  return T((p.A * p.sigma_r) * (void_ratio_function_unchecked(e_m, p.alpha) * stress_term));
+  using std::exp;
+  using std::log;
+  const T exponent = T(-p.alpha * log(e_m) + p.n * log(T(mu_sigma * sigma3 / p.sigma_r)));
+  return T((p.A * p.sigma_r) * exp(exponent));
 }
 
 /// Eqs. (10)-(11) with mu_sigma = 1 (the matrix carries the overall stress).
 template <class T, class S>
 T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3) {
+  return matrix_shear_modulus_unchecked(p, e_m, sigma3, detail::ones_like(e_m));
+}
+
+/// Eqs. (10)-(11) from two powers (the slower three-power reference form, see homogenized.hpp).
+template <class T, class S>
+T matrix_shear_modulus_from_powers_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3,
+                                             const T& mu_sigma) {
   using std::pow;
-  const T stress_term = pow(T(sigma3 / p.sigma_r), p.n);
+  const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
   return T((p.A * p.sigma_r) * (void_ratio_function_unchecked(e_m, p.alpha) * stress_term));
 }
 

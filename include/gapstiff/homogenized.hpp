@@ -59,6 +59,28 @@ Diagnostic check_state(const State<T>& s) noexcept {
 /// Everything at once, as the checked entry points do it.
 template <class T, class S>
 Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>& s) noexcept {
+  if constexpr (!detail::is_eigen_array_v<T>) {
+    // Fast path for one state: a single predicate (NaN fails every comparison); the detailed
+    // checks below only run to name what is wrong.
+    using W = detail::mixture_real_t<T>;
+    using std::isfinite;
+    const W A = detail::scalar_part(p.A), alpha = detail::scalar_part(p.alpha);
+    const W n = detail::scalar_part(p.n), eta = detail::scalar_part(p.eta);
+    const W pt = detail::scalar_part(p.phi_tilde), sr = detail::scalar_part(p.sigma_r);
+    const W e = detail::scalar_part(s.e), s3 = detail::scalar_part(s.sigma3);
+    const W mu = detail::scalar_part(s.mu_sigma);
+    const W psi = W(m.psi_a), rf = W(m.rho_f), ra = W(m.rho_a);
+    const bool finite = isfinite(A) && isfinite(alpha) && isfinite(eta) && isfinite(sr) &&
+                        isfinite(e) && isfinite(s3) && isfinite(mu) && isfinite(rf) && isfinite(ra);
+    const bool in_range = A > 0 && alpha >= 0 && n >= 0 && n <= 1 && eta >= 0 && pt > 0 && pt < 1 &&
+                          sr > 0 && e > 0 && s3 > 0 && mu > 0 && psi >= 0 && psi < 1 && rf > 0 &&
+                          ra > 0 && (!m.e_max_a || (*m.e_max_a > 0 && isfinite(*m.e_max_a)));
+    if (finite && in_range) {
+      const W mass_a = psi * rf;
+      const W phi = mass_a / (mass_a + (W(1) - psi) * ra) / (W(1) + e);
+      if (phi < pt) return Diagnostic{};
+    }
+  }
   Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;
@@ -88,15 +110,39 @@ struct MixtureTerms {
 };
 }  // namespace detail
 
-/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa).
+/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa), as
+///     G = (A sigma_r) exp(-alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r) - eta ln(1 -
+///     phi_a/phi_tilde)).
+/// Three logarithms and one exponential (vectorised by Eigen for arrays) instead of three general
+/// powers: about half the cost, and (A sigma_r) is kept out of the exponent so that the argument
+/// stays small and its rounding costs |L| ulps, not |ln G| ~ 20. Measured against quad precision:
+/// within 3 (1 + kappa + |L|) ulps, kappa the inputs' condition number and L = ln(G / (A sigma_r))
+/// (|L| < 10 for soils; it grows only for extreme e_m such as psi_a -> 1).
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using std::exp;
+  using std::log;
   using W = detail::mixture_real_t<T>;
   const detail::MixtureTerms<W> mix(m);
-  const T e_m = T(s.e * mix.one_plus_r);                                       // Eq. (3)
-  const T phi_a = T(mix.share / (W(1) + s.e));                                 // Eq. (2)
-  const T g_m = matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
-  return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
+  const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
+  // ln(1 - phi_a/phi_tilde) rather than log1p: the absolute error (what G's relative error
+  // sees) is the same ulp, and Eigen vectorises log but not log1p (3x the cost for arrays).
+  const T exponent = T(-p.alpha * log(e_m) + p.n * log(T(s.mu_sigma * s.sigma3 / p.sigma_r)) -
+                       p.eta * log(T(W(1) - phi_a / p.phi_tilde)));  // Eqs. (10)-(12), (16)
+  return T((p.A * p.sigma_r) * exp(exponent));                       // Eq. (17)
+}
+
+/// The same G from three powers (pow is correctly rounded to within an ulp): slower, and within
+/// 2 (1 + kappa) ulps whatever L. The reference form for the fast kernel in benchmarks.
+template <class T, class S>
+T shear_modulus_from_powers_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using W = detail::mixture_real_t<T>;
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);
+  const T phi_a = T(mix.share / (W(1) + s.e));
+  const T g_m = matrix_shear_modulus_from_powers_unchecked(p, e_m, s.sigma3, s.mu_sigma);
+  return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);
 }
 
 /// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).

@@ -189,8 +189,8 @@ T coarse_volume_fraction_from_void_ratios(const T& e, const T& e_m) {
   bool ordered = true;
   Diagnostic d;
   const T diff = T(e_m - e);
-  detail::all_elements(diff, [&](long i, long double v) {
-    if (v >= 0.0L) return true;
+  detail::all_elements(diff, [&](long i, auto v) {
+    if (v >= 0) return true;
     ordered = false;
     d = Diagnostic{Status::out_of_range,
                    "e_m - e",

@@ -18,16 +18,23 @@ double G(const Preset& p, const ReferenceState& s) {
                        State<double>{s.e, s.sigma3, s.mu_sigma});
 }
 
-// Within k (1 + cond) ulps of the quad reference (cond: the inputs' condition number).
+// Within k (1 + cond + |L|) ulps of the quad reference, cond the inputs' condition number and
+// L = ln(G / (A sigma_r)) the exponent of the exp/log kernel (measured: up to 2.7 (1 + cond) in the
+// soil range; the three-power form, also checked, stays within 1.3 (1 + cond) whatever L).
 void check_accurate(const Preset& p, const ReferenceState& s, bool psi_exact = false,
-                    double k = 2.0) {
+                    double k = 3.0) {
   const double g = G(p, s);
   const ref_real ref = ref_shear_modulus(p.parameters, s);
   const double cond = condition_number(p.parameters, s, psi_exact);
-  CAPTURE(p.key, s.e, s.psi_a, s.sigma3, g, static_cast<double>(ref), cond);
+  const double L =
+      std::abs(std::log(static_cast<double>(ref) / (p.parameters.A * p.parameters.sigma_r)));
+  CAPTURE(p.key, s.e, s.psi_a, s.sigma3, g, static_cast<double>(ref), cond, L);
   REQUIRE(std::isfinite(g));
   REQUIRE(g > 0.0);
-  REQUIRE(std::abs(relative_error(g, ref)) <= k * cond * eps);
+  REQUIRE(std::abs(relative_error(g, ref)) <= k * (cond + L) * eps);
+  const double g_powers = shear_modulus_from_powers_unchecked(
+      p.parameters, Mixture{s.psi_a, s.rho_f, s.rho_a}, State<double>{s.e, s.sigma3, s.mu_sigma});
+  REQUIRE(std::abs(relative_error(g_powers, ref)) <= 2.0 * cond * eps);
 }
 }  // namespace
 

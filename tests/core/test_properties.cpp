@@ -55,7 +55,11 @@ TEST_CASE("Properties: G grows with sigma3 and with phi_a, falls with e_m, xi >=
   const double g_m = matrix_shear_modulus(c.p, e_m, c.s.sigma3, c.s.mu_sigma);
   const double xi = structure_variable(phi, c.p.eta, c.p.phi_tilde);
   REQUIRE(xi >= 1.0);
-  REQUIRE(g == Approx(xi * g_m).epsilon(4 * DBL_EPSILON));
+  // Same value, different arithmetic (one exponential vs a product of factors): agreement to the
+  // rounding of the exponent, a few ulps times its size and the conditioning.
+  const double exponent = std::abs(std::log(g / (c.p.A * c.p.sigma_r)));
+  const double cond = 1.0 + c.p.alpha + c.p.n + c.p.eta * phi / (c.p.phi_tilde - phi);
+  REQUIRE(g == Approx(xi * g_m).epsilon(4 * (cond + exponent) * DBL_EPSILON));
   const double phi_more = phi + 0.5 * (c.p.phi_tilde - phi);
   REQUIRE(structure_variable(phi_more, c.p.eta, c.p.phi_tilde) >= xi);
   // A looser matrix is softer (alpha >= 0).

@@ -105,7 +105,7 @@ TEST_CASE("ceres::Jet: value equals double, derivatives equal the analytic gradi
       const auto grad =
           shear_modulus_gradient(p.parameters, s.mixture, State<double>{s.e, s.sigma3});
       CAPTURE(p.key, s.e, s.sigma3);
-      REQUIRE(g.a == Approx(grad.G).epsilon(4 * DBL_EPSILON));
+      REQUIRE(g.a == Approx(grad.G).epsilon(16 * DBL_EPSILON));  // same formula, Jet arithmetic
       REQUIRE(g.v[0] == Approx(grad.dG_de).epsilon(1e-12));
       REQUIRE(g.v[1] == Approx(grad.dG_dsigma3).epsilon(1e-12));
       const J lg = log_shear_modulus(p.parameters, s.mixture, sj);

@@ -60,19 +60,20 @@ struct element<T, std::enable_if_t<is_eigen_array_v<T>>> {
 template <class T>
 using element_t = typename element<T>::type;
 
-/// The plain value of a scalar in long double: the value itself for floating-point types, the
-/// scalar part for a Jet (nested Jets too). Used for validity checks and messages only.
+/// The plain value of a scalar, for validity checks and messages: the value itself for
+/// floating-point types (long double stays long double, float widens to double), the scalar part
+/// for a Jet (nested Jets too). Checks run in double unless the scalar is long double.
 template <class T>
-long double scalar_part(const T& x) {
+mixture_real_t<T> scalar_part(const T& x) {
   if constexpr (std::is_floating_point_v<T>) {
-    return static_cast<long double>(x);
+    return static_cast<mixture_real_t<T>>(x);
   } else if constexpr (is_jet_like<T>::value) {
     return scalar_part(x.a);
   } else {
     static_assert(std::is_floating_point_v<T> || is_jet_like<T>::value,
                   "gapstiff: unsupported scalar type (use float, double, long double, ceres::Jet "
                   "or an Eigen array of those)");
-    return 0.0L;
+    return 0.0;
   }
 }
 
