@@ -110,7 +110,8 @@ struct MixtureTerms {
 };
 }  // namespace detail
 
-/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa), as
+namespace detail {
+/// Eq. (12)+(17): the arithmetic of shear_modulus_unchecked, G in the unit of sigma_r (Pa), as
 ///     G = (A sigma_r) exp(-alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r) - eta ln(1 -
 ///     phi_a/phi_tilde)).
 /// Three logarithms and one exponential (vectorised by Eigen for arrays) instead of three general
@@ -119,7 +120,7 @@ struct MixtureTerms {
 /// within 3 (1 + kappa + |L|) ulps, kappa the inputs' condition number and L = ln(G / (A sigma_r))
 /// (|L| < 10 for soils; it grows only for extreme e_m such as psi_a -> 1).
 template <class T, class S>
-T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+T shear_modulus_kernel(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using std::exp;
   using std::log;
   using W = detail::mixture_real_t<T>;
@@ -132,6 +133,7 @@ T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<
                        p.eta * log(T(W(1) - phi_a / p.phi_tilde)));  // Eqs. (10)-(12), (16)
   return T((p.A * p.sigma_r) * exp(exponent));                       // Eq. (17)
 }
+}  // namespace detail
 
 /// The same G from three powers (pow is correctly rounded to within an ulp): slower, and within
 /// 2 (1 + kappa) ulps whatever L. The reference form for the fast kernel in benchmarks.
@@ -145,15 +147,85 @@ T shear_modulus_from_powers_unchecked(const Parameters<S>& p, const Mixture& m, 
   return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);
 }
 
-/// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).
+namespace detail {
+/// ln G of Eq. (17): ln G_m - eta log1p(-phi_a / phi_tilde).
 template <class T, class S>
-T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+T log_shear_modulus_kernel(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
   const detail::MixtureTerms<W> mix(m);
   const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
   const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
   return T(log_matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma) +
            log_structure_variable_unchecked(phi_a, p.eta, p.phi_tilde));
+}
+}  // namespace detail
+
+namespace detail {
+/// Block length for array evaluation: the kernel's temporaries (a few arrays of this length)
+/// stay in L1 cache instead of streaming whole-array temporaries through memory.
+inline constexpr Eigen::Index array_block = 256;
+
+/// Applies kernel(State<Block>) -> Block over a dynamic-size Eigen array of states in blocks of
+/// fixed size (no allocation per block), then the remainder.
+template <class T, class Kernel>
+T blockwise(const State<T>& s, Kernel&& kernel) {
+  using Scalar = typename T::Scalar;
+  using Block = Eigen::Array<Scalar, array_block, 1>;
+  using Tail = Eigen::Array<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, array_block, 1>;
+  T out(s.e.rows(), s.e.cols());
+  const Eigen::Index n = s.e.size();
+  const Scalar* e = s.e.data();
+  const Scalar* s3 = s.sigma3.data();
+  const Scalar* mu = s.mu_sigma.data();
+  Scalar* o = out.data();
+  Eigen::Index i = 0;
+  for (; i + array_block <= n; i += array_block) {
+    const State<Block> b{Block(Eigen::Map<const Block>(e + i)),
+                         Block(Eigen::Map<const Block>(s3 + i)),
+                         Block(Eigen::Map<const Block>(mu + i))};
+    Eigen::Map<Block>(o + i) = kernel(b);
+  }
+  if (i < n) {
+    const Eigen::Index r = n - i;
+    using TailMap = Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
+    const State<Tail> b{Tail(TailMap(e + i, r)), Tail(TailMap(s3 + i, r)),
+                        Tail(TailMap(mu + i, r))};
+    Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(o + i, r) = kernel(b);
+  }
+  return out;
+}
+
+template <class T>
+inline constexpr bool is_dynamic_array_v = [] {
+  if constexpr (is_eigen_array_v<T>) {
+    return T::SizeAtCompileTime == Eigen::Dynamic;
+  } else {
+    return false;
+  }
+}();
+}  // namespace detail
+
+/// Eq. (12)+(17), unchecked: G (Pa). See detail::shear_modulus_kernel for the arithmetic; arrays
+/// of states are evaluated block by block.
+template <class T, class S>
+T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  if constexpr (detail::is_dynamic_array_v<T>) {
+    return detail::blockwise(s,
+                             [&](const auto& b) { return detail::shear_modulus_kernel(p, m, b); });
+  } else {
+    return detail::shear_modulus_kernel(p, m, s);
+  }
+}
+
+/// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).
+template <class T, class S>
+T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  if constexpr (detail::is_dynamic_array_v<T>) {
+    return detail::blockwise(
+        s, [&](const auto& b) { return detail::log_shear_modulus_kernel(p, m, b); });
+  } else {
+    return detail::log_shear_modulus_kernel(p, m, s);
+  }
 }
 
 /// G and its derivatives with respect to the state at fixed mixture (psi_a, hence e_m / e, fixed):
