@@ -12,7 +12,7 @@ function(gapstiff_add_catch_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${ARG_PROPERTIES})
 endfunction()
 
-foreach(component core package examples tidy calibration dem fe models)
+foreach(component core io package examples tidy calibration dem fe models)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

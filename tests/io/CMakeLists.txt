@@ -1,0 +1,1 @@
+gapstiff_add_catch_test(io_tests SOURCES test_atomic_file.cpp test_csv.cpp LIBS gapstiff::core)

@@ -1,0 +1,97 @@
+// Atomic output: a process killed (SIGKILL) while writing leaves the previous file intact and no
+// half-written or temporary file behind.
+#include <dirent.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <gapstiff/io/atomic_file.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+std::string make_temp_dir() {
+  char tmpl[] = "/tmp/gapstiff-atomic-XXXXXX";
+  const char* d = ::mkdtemp(tmpl);
+  REQUIRE(d != nullptr);
+  return d;
+}
+
+std::vector<std::string> list_dir(const std::string& dir) {
+  std::vector<std::string> names;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (const dirent* entry = ::readdir(d)) {
+      const std::string n = entry->d_name;
+      if (n != "." && n != "..") names.push_back(n);
+    }
+    ::closedir(d);
+  }
+  return names;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST_CASE("Atomic write replaces the file whole", "[io][atomic]") {
+  const std::string dir = make_temp_dir();
+  const std::string path = dir + "/results.csv";
+  gapstiff::io::write_file_atomically(path, "old\n");
+  CHECK(slurp(path) == "old\n");
+  gapstiff::io::write_file_atomically(path, "new contents\n");
+  CHECK(slurp(path) == "new contents\n");
+  CHECK(list_dir(dir) == std::vector<std::string>{"results.csv"});
+  {
+    gapstiff::io::AtomicOutput out(path);
+    out.stream() << "never committed\n";
+  }  // destroyed without commit(): nothing written
+  CHECK(slurp(path) == "new contents\n");
+  CHECK_THROWS_WITH(gapstiff::io::write_file_atomically(dir + "/no-such-dir/x.csv", "x"),
+                    Catch::Contains("no-such-dir/x.csv"));
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("SIGKILL during a write leaves the previous file and nothing else", "[io][atomic]") {
+  const std::string dir = make_temp_dir();
+  const std::string path = dir + "/results.csv";
+  const std::string old_contents = "the previous, complete results\n";
+  const std::string new_contents(256u << 20, 'x');  // 256 MiB: the write takes a while
+  int killed_mid_write = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    gapstiff::io::write_file_atomically(path, old_contents);
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      try {
+        gapstiff::io::write_file_atomically(path, new_contents);
+      } catch (...) {
+        ::_exit(3);
+      }
+      ::_exit(0);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5 + 10 * attempt));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    const std::string now = slurp(path);
+    CAPTURE(attempt, now.size());
+    // Either the old file or the whole new one: never a partial file.
+    REQUIRE((now == old_contents || now.size() == new_contents.size()));
+    if (WIFSIGNALED(status) && now == old_contents) ++killed_mid_write;
+    // No temporary or half file left beside it.
+    CHECK(list_dir(dir) == std::vector<std::string>{"results.csv"});
+  }
+  // The test is only meaningful if some kills landed during the write.
+  CHECK(killed_mid_write > 0);
+  std::system(("rm -rf " + dir).c_str());
+}
