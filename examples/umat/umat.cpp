@@ -181,13 +181,21 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
       return;
     }
 
+    // e exactly as Eq. (4) of the total strain at the end of the increment (STRAN + DSTRAN, the
+    // STRAN of the next call); the update's own e differs from it by rounding only.
+    const double eps_v1 = -((STRAN[0] + DSTRAN[0]) + (STRAN[1] + DSTRAN[1]) + (STRAN[2] + DSTRAN[2]));
+    const double e1 = gapstiff::void_ratio_after_volumetric_strain(e0, eps_v1);
+    const double phi_a1 = gapstiff::coarse_volume_fraction(e1, mix.psi_a, mix.rho_f, mix.rho_a);
+    const double G1 = gapstiff::shear_modulus_unchecked(
+        par, mix, gapstiff::State<double>(e1, r.p_mean));
+
     // --- outputs ------------------------------------------------------------------------------
     double work = 0.0;
     for (int i = 0; i < ntens; ++i) work += 0.5 * (s0(i) + r.stress(i)) * de(i);
     for (int i = 0; i < ntens; ++i) STRESS[i] = r.stress(i);
     for (int j = 0; j < ntens; ++j)
       for (int i = 0; i < ntens; ++i) DDSDDE[i + j * ntens] = r.tangent(i, j);
-    const double sv[GAPSTIFF_UMAT_NSTATV_USED] = {r.e, r.phi_a, r.eps_v, r.G, r.p_mean};
+    const double sv[GAPSTIFF_UMAT_NSTATV_USED] = {e1, phi_a1, eps_v1, G1, r.p_mean};
     for (int i = 0; i < std::min(nstatv, GAPSTIFF_UMAT_NSTATV_USED); ++i) STATEV[i] = sv[i];
     if (SSE != nullptr) *SSE += work;  // hypoelastic: the work done, not a stored energy
     if (SPD != nullptr) *SPD += 0.0;

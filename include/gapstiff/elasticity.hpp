@@ -325,6 +325,15 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
                                    Integration rule = Integration::midpoint) noexcept {
   UpdateResult<T> out{s0.stress, s0.e_ref, s0.eps_v, T(0), T(0), T(0), T(0),
                       Tangent6<T>::Zero(), 0, Diagnostic{}};
+  for (int i = 0; i < 6; ++i) {
+    Diagnostic f = detail::first_failure(detail::check_finite("stress", s0.stress(i)),
+                                         detail::check_finite("strain increment", dstrain(i)));
+    if (!f.ok()) {
+      f.index = i;
+      out.diagnostic = f;
+      return out;
+    }
+  }
   const T e0 = s0.void_ratio();
   const T p0 = mean_effective_stress(s0.stress);
   Diagnostic d = detail::first_failure(

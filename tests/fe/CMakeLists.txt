@@ -1,0 +1,30 @@
+# FE integration: elasticity.hpp (always) and the UMAT shared library (when examples are built).
+find_package(Ceres 2.1 QUIET)  # header-only use: ceres::Jet derivatives of the update
+
+set(_fe_libs gapstiff::core)
+set(_fe_sources test_elasticity.cpp)
+if(TARGET gapstiff_umat)
+  list(APPEND _fe_sources test_umat.cpp)
+  list(APPEND _fe_libs gapstiff_umat ${CMAKE_DL_LIBS})
+endif()
+gapstiff_add_catch_test(fe_tests SOURCES ${_fe_sources} LIBS ${_fe_libs})
+if(TARGET gapstiff_umat)
+  target_compile_definitions(fe_tests PRIVATE
+    GAPSTIFF_HAVE_UMAT=1 "GAPSTIFF_UMAT_LIBRARY=\"$<TARGET_FILE:gapstiff_umat>\"")
+endif()
+if(TARGET Ceres::ceres)
+  target_compile_definitions(fe_tests PRIVATE GAPSTIFF_HAVE_CERES=1)
+  target_include_directories(fe_tests PRIVATE
+    $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+
+# Benchmark (not a test): ns per Gauss-point update, scalar and batched, against linear elasticity.
+add_executable(fe_bench bench_fe_update.cpp)
+target_link_libraries(fe_bench PRIVATE gapstiff::core)
+if(TARGET gapstiff_umat)
+  target_link_libraries(fe_bench PRIVATE gapstiff_umat)
+  target_compile_definitions(fe_bench PRIVATE GAPSTIFF_HAVE_UMAT=1)
+endif()
+gapstiff_set_warnings(fe_bench)
+unset(_fe_libs)
+unset(_fe_sources)
