@@ -325,13 +325,16 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
                                    Integration rule = Integration::midpoint) noexcept {
   UpdateResult<T> out{s0.stress, s0.e_ref, s0.eps_v, T(0), T(0), T(0), T(0),
                       Tangent6<T>::Zero(), 0, Diagnostic{}};
-  for (int i = 0; i < 6; ++i) {
-    Diagnostic f = detail::first_failure(detail::check_finite("stress", s0.stress(i)),
-                                         detail::check_finite("strain increment", dstrain(i)));
-    if (!f.ok()) {
-      f.index = i;
-      out.diagnostic = f;
-      return out;
+  // NaN or inf anywhere makes the sum non-finite (fast path); then name the component.
+  if (!std::isfinite(static_cast<double>(detail::scalar_part(T(s0.stress.sum() + dstrain.sum()))))) {
+    for (int i = 0; i < 6; ++i) {
+      Diagnostic f = detail::first_failure(detail::check_finite("stress", s0.stress(i)),
+                                           detail::check_finite("strain increment", dstrain(i)));
+      if (!f.ok()) {
+        f.index = i;
+        out.diagnostic = f;
+        return out;
+      }
     }
   }
   const T e0 = s0.void_ratio();
@@ -366,8 +369,11 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   out.p_mean = mean_effective_stress(out.stress);
   out.G_theta = tp.G_theta;
   out.iterations = tp.iterations;
-  d = detail::with_quantity(check_inputs(p, m, State<T>(out.e, out.p_mean)),
-                            "p' at the end of the increment");
+  // the parameters and the mixture were checked above; only the state can have left the domain
+  d = detail::first_failure(
+      detail::with_quantity(check_state(State<T>(out.e, out.p_mean)),
+                            "p' at the end of the increment"),
+      check_coarse_fraction(out.phi_a, p.phi_tilde));
   if (!d.ok()) {
     out.diagnostic = d;
     return out;
@@ -450,8 +456,10 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   out.G_theta = tp.G_theta;
   out.c = tp.c;
   const A p1 = -(out.stress[0] + out.stress[1] + out.stress[2]) / E(3);
-  out.diagnostic = detail::with_quantity(check_inputs(p, m, State<A>(out.e, p1)),
-                                         "p' at the end of the increment");
+  out.diagnostic = detail::first_failure(
+      detail::with_quantity(check_state(State<A>(out.e, p1)), "p' at the end of the increment"),
+      check_coarse_fraction(A(coarse_volume_fraction(out.e, m.psi_a, m.rho_f, m.rho_a)),
+                            p.phi_tilde));
   return out;
 }
 
