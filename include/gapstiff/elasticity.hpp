@@ -267,14 +267,17 @@ ThetaPoint<T> solve_theta_point(const Parameters<S>& p, const Mixture& m, double
     return ThetaPoint<T>{T(p0 - kt * g.G), e_theta, g.G, T(W(0) * g.G), 0, true};
   }
   // Forward-Euler predictor, then Newton on r(p1) = p1 - p0 + k tr G(e_theta, p_theta).
-  T p1 = p0 - kt * shear_modulus_unchecked(p, m, State<T>(e_theta, p0));
+  // At fixed e_theta, G(e_theta, p') = G(e_theta, p'_0) (p' / p'_0)^n: one pow per iteration.
+  const T G_base = shear_modulus_unchecked(p, m, State<T>(e_theta, p0));
+  T p1 = p0 - kt * G_base;
   p1 = positive_or(p1, T(W(0.5) * p0));
   constexpr long double tol = 4.0L * std::numeric_limits<double>::epsilon();
   bool converged = false;
   int it = 0;
   for (; it < 50; ++it) {
     const T p_theta = T(W(1 - theta) * p0 + W(theta) * p1);
-    const T G = shear_modulus_unchecked(p, m, State<T>(e_theta, p_theta));
+    using std::pow;
+    const T G = T(G_base * pow(T(p_theta / p0), p.n));
     const T dG_dp = T(p.n * G / p_theta);
     const T r = T(p1 - p0 + kt * G);
     const T dr = T(W(1) + W(theta) * kt * dG_dp);
