@@ -71,7 +71,7 @@ struct RawCall {
 
 }  // namespace
 
-TEST_CASE("umat: G along an isotropic path equals shear_modulus; e is Eq. (4); psi_a kept",
+TEST_CASE("umat: isotropic path - G is shear_modulus, e is Eq. (4), psi_a is kept",
           "[umat]") {
   for (int rule : {0, 1, 2}) {
     MaterialPoint mp(props(rule), gapstiff_umat::isotropic_stress(10e3));
