@@ -56,6 +56,7 @@ double probe_secant_G(const MaterialPoint& mp, double dgamma = 1e-6) {
 struct Row {
   std::string path;
   double strain, p, sigma3, e, phi_a, G_secant, G_closed;
+  double G_closed_p = 0.0;  // closed form at (e, p') of the row's state
 };
 
 std::string fmt(const char* f, double v) {
@@ -70,7 +71,8 @@ void print_row(std::ostream& os, const Row& r) {
   os << fmt("%11.3e", r.strain) << fmt("%10.2f", r.p / 1e3) << fmt("%10.2f", r.sigma3 / 1e3)
      << fmt("%9.5f", r.e) << fmt("%9.5f", r.phi_a) << fmt("%12.4f", r.G_secant / 1e6)
      << fmt("%12.4f", r.G_closed / 1e6)
-     << fmt("%11.2e", (r.G_secant - r.G_closed) / r.G_closed) << '\n';
+     << fmt("%11.2e", (r.G_secant - r.G_closed) / r.G_closed) << fmt("%13.4f", r.G_closed_p / 1e6)
+     << '\n';
 }
 
 }  // namespace
@@ -129,7 +131,8 @@ int main(int argc, char** argv) {
                        double sigma3_closed) {
     const double e = mp.statev()[0];
     rows.push_back(Row{path, strain, mp.mean_stress(), sigma3_closed, e, mp.statev()[1],
-                       probe_secant_G(mp), s.closed_form(e, sigma3_closed)});
+                       probe_secant_G(mp), s.closed_form(e, sigma3_closed),
+                       s.closed_form(e, mp.mean_stress())});
   };
   const double p_start = 10e3;
 
@@ -166,7 +169,7 @@ int main(int argc, char** argv) {
       const std::string name = "triaxial-" + std::to_string(int(p0 / 1e3));
       // secant G of the probe, against the closed form at its start (the state a lab reports)
       Row r{name, eps_a, mp.mean_stress(), p0, e, mp.statev()[1], q / (3 * eps_s),
-            s.closed_form(e_start, p0)};
+            s.closed_form(e_start, p0), s.closed_form(e, mp.mean_stress())};
       rows.push_back(r);
       if (k == steps) triax.push_back(r);
     }
@@ -239,9 +242,10 @@ int main(int argc, char** argv) {
             << "sigma3 of the closed form: p' on isotropic and oedometric paths (the UMAT's "
                "convention), the cell pressure for triaxial probes\n"
             << "G_secant: isotropic/oedometric = d tau / d gamma of a 1e-6 shear probe; triaxial = "
-               "q / (3 eps_s) of the probe so far, against G at its start state\n\n";
+               "q / (3 eps_s) of the probe so far, against G_cf at its start state (e0, cell "
+               "pressure); last column: the closed form at the row's own (e, p')\n\n";
   std::cout << "path              strain      p'[kPa] s3[kPa]   e        phi_a    "
-               "G_sec[MPa]  G_cf[MPa]   rel.diff\n";
+               "G_sec[MPa]  G_cf[MPa]   rel.diff  G(e,p')[MPa]\n";
   for (const Row& r : rows) print_row(std::cout, r);
   std::cout << "\noedometric K0 = d sigma_h / d sigma_v = " << k0
             << " (isotropic elasticity: nu / (1 - nu) = " << s.nu / (1 - s.nu) << ")\n";
@@ -285,7 +289,7 @@ int main(int argc, char** argv) {
      << "     '' index 2 using 3:7 with points pt 7 ps 1.5 title 'closed form, triaxial start', "
         "\\\n"
      << "     '' index 2 using 3:6 with points pt 2 ps 2 title 'UMAT q/(3 eps_s) at 1e-4'\n"
-     << "unset logscale\nset title \"closed stress cycle at p' = 100 kPa: strain path (does not close)\"\n"
+     << "unset logscale\nset autoscale xy\nset title \"closed stress cycle at p' = 100 kPa: strain path (does not close)\"\n"
      << "set xlabel 'eps_v'\nset ylabel 'eps_s'\nset key bottom right\n"
      << "plot '" << out << ".dat' index 3 using 1:2 with linespoints pt 7 ps 0.5 title "
         "'UMAT'\n"
