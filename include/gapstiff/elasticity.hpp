@@ -20,7 +20,7 @@
 ///   state, i.e. where FE analyses of soils start). The price: along a drained triaxial probe at
 ///   constant cell pressure sigma3 stays constant while p' rises by q/3, so this G rises by
 ///   about n q / (3 p') relative to one that used the cell pressure. For Table 2's DEM
-///   parameters, a probe to 1e-4 axial strain at 50 kPa ends with a tangent G 4.9 % and a
+///   parameters, a probe to 1e-4 axial strain at 50 kPa ends with a tangent G 4.8 % and a
 ///   secant q / (3 eps_s) 2.4 % above the closed form at the cell pressure (1.6 % at 100 kPa,
 ///   1.0 % at 200 kPa; gapstiff-umat-driver prints these).
 /// - mu_sigma = 1 (the lab convention of the paper's §7.2: matrix stress effects are in eta).
