@@ -8,7 +8,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #ifdef GAPSTIFF_HAVE_CERES
@@ -141,6 +143,7 @@ TEST_CASE("update: DDSDDE equals central differences of the stress update", "[fe
   const auto p = params();
   const auto m = mixture();
   std::mt19937 rng(7);
+  double worst = 0.0;
   for (Integration rule : kRules) {
     for (int trial = 0; trial < 20; ++trial) {
       const V6 s0 = random_stress(rng);
@@ -163,8 +166,12 @@ TEST_CASE("update: DDSDDE equals central differences of the stress update", "[fe
       }
       INFO("rule " << to_string(rule) << " trial " << trial);
       CHECK(rel_max(r.tangent, fd) < 1e-6);
+      worst = std::max(worst, rel_max(r.tangent, fd));
     }
   }
+  std::printf("fe: DDSDDE vs central differences (h = 1e-8) of hypoelastic_update, 60 random "
+              "states and increments, 3 rules: worst relative difference %.2e\n",
+              worst);
 }
 
 TEST_CASE("update: the tangent is symmetric where the law makes it so", "[fe][update]") {

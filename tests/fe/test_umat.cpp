@@ -126,6 +126,9 @@ TEST_CASE("umat: DDSDDE equals central differences of the UMAT's stress", "[umat
       }
       const double err = (t.ddsdde - fd).cwiseAbs().maxCoeff() / fd.cwiseAbs().maxCoeff();
       INFO("NTENS " << ntens << " rule " << rule << " relative error " << err);
+      std::printf("fe: umat_ DDSDDE vs central differences of umat_ STRESS, NTENS %d, rule %d: "
+                  "relative difference %.2e\n",
+                  ntens, rule, err);
       CHECK(err < 1e-6);
       if (rule == 0) CHECK((t.ddsdde - t.ddsdde.transpose()).cwiseAbs().maxCoeff() == 0.0);
     }
