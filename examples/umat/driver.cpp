@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -96,6 +97,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output prefix: <out>.dat, <out>.gp, <out>.png")
       ->capture_default_str();
   app.add_flag("--no-plot", no_plot, "do not run gnuplot");
+  bool check = false;
+  app.add_flag("--check", check,
+               "exit non-zero unless: isotropic/oedometric G == closed form to 1e-12, each "
+               "triaxial secant between the closed form at the probe's start and at its current "
+               "state, K0 == nu/(1 - nu) to 1e-9, and (without --no-plot) the picture is drawn");
   CLI11_PARSE(app, argc, argv);
 
   const gapstiff::Preset* preset = gapstiff::presets::find(preset_key);
@@ -302,10 +308,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::cout << "\nwrote " << out << ".dat and " << out << ".gp\n";
+  bool plotted = false;
   if (!no_plot) {
     const std::string cmd = "gnuplot '" + out + ".gp'";
     if (std::system(cmd.c_str()) == 0 && std::rename((png + ".tmp").c_str(), png.c_str()) == 0) {
       std::cout << "wrote " << png << '\n';
+      plotted = true;
     } else {
       std::cerr << "gapstiff-umat-driver: gnuplot failed; the data and script are written, run "
                    "'gnuplot "
@@ -316,6 +324,31 @@ int main(int argc, char** argv) {
   if (!ok) {
     std::cerr << "gapstiff-umat-driver: the UMAT refused an increment (see the log above)\n";
     return 1;
+  }
+  if (check) {
+    int failures = 0;
+    for (const Row& r : rows) {
+      const double rel = std::abs(r.G_secant - r.G_closed) / r.G_closed;
+      const bool triaxial = r.path.rfind("triaxial", 0) == 0;
+      const bool bad = triaxial ? !(r.G_secant > r.G_closed && r.G_secant < r.G_closed_p)
+                                : !(rel <= 1e-12);
+      if (bad) {
+        ++failures;
+        std::cerr << "check failed: " << r.path << " at strain " << r.strain << ": G_secant "
+                  << r.G_secant << ", closed form " << r.G_closed << " (at own state "
+                  << r.G_closed_p << ")\n";
+      }
+    }
+    if (!(std::abs(k0 - s.nu / (1 - s.nu)) <= 1e-9)) {
+      ++failures;
+      std::cerr << "check failed: K0 = " << k0 << "\n";
+    }
+    if (!no_plot && !plotted) {
+      ++failures;
+      std::cerr << "check failed: no picture\n";
+    }
+    std::cout << "check: " << (failures == 0 ? "passed" : "FAILED") << '\n';
+    if (failures != 0) return 3;
   }
   return 0;
 }

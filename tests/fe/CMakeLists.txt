@@ -18,6 +18,19 @@ if(TARGET Ceres::ceres)
     $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 endif()
 
+# The driver, run as a user would, with its self-check (table + picture).
+if(TARGET gapstiff_umat_driver)
+  find_program(GAPSTIFF_GNUPLOT gnuplot)
+  if(GAPSTIFF_GNUPLOT)
+    set(_fe_plot "")
+  else()
+    set(_fe_plot "--no-plot")
+  endif()
+  add_test(NAME fe_driver_paths
+           COMMAND gapstiff_umat_driver --check ${_fe_plot} --out ${CMAKE_CURRENT_BINARY_DIR}/driver-paths)
+  unset(_fe_plot)
+endif()
+
 # Benchmark (not a test): ns per Gauss-point update, scalar and batched, against linear elasticity.
 add_executable(fe_bench bench_fe_update.cpp)
 target_link_libraries(fe_bench PRIVATE gapstiff::core)
