@@ -31,6 +31,16 @@ if(TARGET gapstiff_umat_driver)
   unset(_fe_plot)
 endif()
 
+# A Fortran caller, as Abaqus is one (CALL UMAT, CHARACTER*80 hidden length, column-major).
+include(CheckLanguage)
+check_language(Fortran)
+if(TARGET gapstiff_umat AND CMAKE_Fortran_COMPILER)
+  enable_language(Fortran)
+  add_executable(fe_fortran_caller fortran_caller.f90)
+  target_link_libraries(fe_fortran_caller PRIVATE gapstiff_umat)
+  add_test(NAME fe_fortran_caller COMMAND fe_fortran_caller)
+endif()
+
 # Benchmark (not a test): ns per Gauss-point update, scalar and batched, against linear elasticity.
 add_executable(fe_bench bench_fe_update.cpp)
 target_link_libraries(fe_bench PRIVATE gapstiff::core)
