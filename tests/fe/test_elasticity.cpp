@@ -409,3 +409,36 @@ TEST_CASE("update: ceres::Jet derivatives equal DDSDDE", "[fe][jet]") {
   }
 }
 #endif
+
+TEST_CASE("update: float scalars and float arrays agree with double", "[fe][float]") {
+  const auto p = params();
+  const auto m = mixture();
+  std::mt19937 rng(17);
+  const V6 s0 = random_stress(rng);
+  const V6 de = random_strain(rng, 1e-4);
+  for (Integration rule : kRules) {
+    const auto rd = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55),
+                                       de, rule);
+    const auto rf = hypoelastic_update(
+        p, m, kRatio, PointState<float>::from_void_ratio(s0.cast<float>(), 0.55f),
+        Voigt6<float>(de.cast<float>()), rule);
+    REQUIRE(rd.ok());
+    REQUIRE(rf.ok());
+    const V6 inc_d = rd.stress - s0;
+    const V6 inc_f = (rf.stress.cast<double>() - s0);
+    // float carries ~7 digits of a stress of 1e5 Pa: compare increments at that resolution
+    CHECK((inc_f - inc_d).cwiseAbs().maxCoeff() < 1e-6 * s0.cwiseAbs().maxCoeff() +
+                                                      1e-4 * inc_d.cwiseAbs().maxCoeff());
+    CHECK(rel_max(rf.tangent.cast<double>(), rd.tangent) < 1e-5);
+    std::array<Eigen::ArrayXf, 6> sa, da;
+    for (int k = 0; k < 6; ++k) {
+      sa[k] = Eigen::ArrayXf::Constant(3, float(s0(k)));
+      da[k] = Eigen::ArrayXf::Constant(3, float(de(k)));
+    }
+    const Eigen::ArrayXf e_ref = Eigen::ArrayXf::Constant(3, 0.55f);
+    const Eigen::ArrayXf eps_v = Eigen::ArrayXf::Zero(3);
+    const auto b = hypoelastic_update_batch(p, m, kRatio, sa, e_ref, eps_v, da, rule);
+    REQUIRE(b.diagnostic.ok());
+    for (int k = 0; k < 6; ++k) CHECK(b.stress[k](1) == Approx(rf.stress(k)).epsilon(1e-5));
+  }
+}
