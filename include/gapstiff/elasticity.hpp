@@ -273,7 +273,8 @@ ThetaPoint<T> solve_theta_point(const Parameters<S>& p, const Mixture& m, double
   const T G_base = shear_modulus_unchecked(p, m, State<T>(e_theta, p0));
   T p1 = p0 - kt * G_base;
   p1 = positive_or(p1, T(W(0.5) * p0));
-  constexpr long double tol = 4.0L * std::numeric_limits<double>::epsilon();
+  // 4 ulp of the underlying floating-point type (float, double, the scalar of a Jet)
+  constexpr long double tol = 4.0L * std::numeric_limits<base_scalar_t<T>>::epsilon();
   bool converged = false;
   int it = 0;
   for (; it < 50; ++it) {

@@ -414,9 +414,11 @@ TEST_CASE("update: float scalars and float arrays agree with double", "[fe][floa
   const auto p = params();
   const auto m = mixture();
   std::mt19937 rng(17);
-  const V6 s0 = random_stress(rng);
-  const V6 de = random_strain(rng, 1e-4);
+  for (int trial = 0; trial < 20; ++trial)
   for (Integration rule : kRules) {
+    const V6 s0 = random_stress(rng);
+    const V6 de = random_strain(rng, trial % 2 ? 1e-5 : 1e-4);
+    INFO("trial " << trial << " rule " << to_string(rule));
     const auto rd = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55),
                                        de, rule);
     const auto rf = hypoelastic_update(
@@ -439,6 +441,7 @@ TEST_CASE("update: float scalars and float arrays agree with double", "[fe][floa
     const Eigen::ArrayXf eps_v = Eigen::ArrayXf::Zero(3);
     const auto b = hypoelastic_update_batch(p, m, kRatio, sa, e_ref, eps_v, da, rule);
     REQUIRE(b.diagnostic.ok());
-    for (int k = 0; k < 6; ++k) CHECK(b.stress[k](1) == Approx(rf.stress(k)).epsilon(1e-5));
+    for (int k = 0; k < 6; ++k)
+      CHECK(b.stress[k](1) == Approx(rf.stress(k)).epsilon(1e-5).margin(1e-6 * s0.cwiseAbs().maxCoeff()));
   }
 }
