@@ -17,7 +17,8 @@ set_target_properties(gapstiff_umat_driver PROPERTIES OUTPUT_NAME gapstiff-umat-
 target_link_libraries(gapstiff_umat_driver PRIVATE gapstiff_umat gapstiff::core CLI11::CLI11)
 gapstiff_set_warnings(gapstiff_umat_driver)
 # The driver finds libgapstiff_umat next to it once installed.
-set_target_properties(gapstiff_umat_driver PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(gapstiff_umat_driver PROPERTIES
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 install(TARGETS gapstiff_umat gapstiff_umat_driver
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

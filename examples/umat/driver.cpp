@@ -29,8 +29,8 @@ struct Setup {
   int rule = 1;
 
   [[nodiscard]] std::vector<double> props() const {
-    return {par.A,   par.alpha, par.n, par.eta, par.phi_tilde, mix.psi_a, mix.rho_f,
-            mix.rho_a, nu, e0, par.sigma_r, double(rule)};
+    return {par.A,     par.alpha, par.n, par.eta, par.phi_tilde, mix.psi_a,
+            mix.rho_f, mix.rho_a, nu,    e0,      par.sigma_r,   double(rule)};
   }
   /// A material point at the isotropic stress p with the initial state variables set.
   [[nodiscard]] MaterialPoint point(double p) const {
@@ -71,9 +71,8 @@ void print_row(std::ostream& os, const Row& r) {
   for (std::size_t i = r.path.size(); i < 16; ++i) os << ' ';
   os << fmt("%11.3e", r.strain) << fmt("%10.2f", r.p / 1e3) << fmt("%10.2f", r.sigma3 / 1e3)
      << fmt("%9.5f", r.e) << fmt("%9.5f", r.phi_a) << fmt("%12.4f", r.G_secant / 1e6)
-     << fmt("%12.4f", r.G_closed / 1e6)
-     << fmt("%11.2e", (r.G_secant - r.G_closed) / r.G_closed) << fmt("%13.4f", r.G_closed_p / 1e6)
-     << '\n';
+     << fmt("%12.4f", r.G_closed / 1e6) << fmt("%11.2e", (r.G_secant - r.G_closed) / r.G_closed)
+     << fmt("%13.4f", r.G_closed_p / 1e6) << '\n';
 }
 
 }  // namespace
@@ -86,8 +85,9 @@ int main(int argc, char** argv) {
   std::string rule_name = "midpoint";
   std::string out = "gapstiff-umat-paths";
   bool no_plot = false;
-  app.add_option("--preset", preset_key, "Table 2 preset: dem-spherical, dem-natural, "
-                                         "gonzalez-hurtado-newson, ruan-et-al")
+  app.add_option("--preset", preset_key,
+                 "Table 2 preset: dem-spherical, dem-natural, "
+                 "gonzalez-hurtado-newson, ruan-et-al")
       ->capture_default_str();
   app.add_option("--psi-a", psi_a, "coarse mass fraction")->capture_default_str();
   app.add_option("--e0", s.e0, "void ratio at 10 kPa (zero strain)")->capture_default_str();
@@ -147,8 +147,7 @@ int main(int argc, char** argv) {
     MaterialPoint mp = s.point(p_start);
     state_row("isotropic", mp, 0.0, p_start);
     ok &= gapstiff_umat::isotropic_path(mp, 400e3, 20, [&](const MaterialPoint& m) {
-      state_row("isotropic", m, -(m.strain()(0) + m.strain()(1) + m.strain()(2)),
-                m.mean_stress());
+      state_row("isotropic", m, -(m.strain()(0) + m.strain()(1) + m.strain()(2)), m.mean_stress());
     });
   }
 
@@ -174,8 +173,15 @@ int main(int argc, char** argv) {
       const double e = mp.statev()[0];
       const std::string name = "triaxial-" + std::to_string(int(p0 / 1e3));
       // secant G of the probe, against the closed form at its start (the state a lab reports)
-      Row r{name, eps_a, mp.mean_stress(), p0, e, mp.statev()[1], q / (3 * eps_s),
-            s.closed_form(e_start, p0), s.closed_form(e, mp.mean_stress())};
+      Row r{name,
+            eps_a,
+            mp.mean_stress(),
+            p0,
+            e,
+            mp.statev()[1],
+            q / (3 * eps_s),
+            s.closed_form(e_start, p0),
+            s.closed_form(e, mp.mean_stress())};
       rows.push_back(r);
       if (k == steps) triax.push_back(r);
     }
@@ -243,8 +249,7 @@ int main(int argc, char** argv) {
 
   // --- the table --------------------------------------------------------------------------------
   std::cout << "gapstiff-umat-driver: preset " << preset->key << ", psi_a = " << psi_a
-            << ", e0 = " << s.e0 << " at 10 kPa, nu = " << s.nu << ", rule = " << rule_name
-            << "\n"
+            << ", e0 = " << s.e0 << " at 10 kPa, nu = " << s.nu << ", rule = " << rule_name << "\n"
             << "sigma3 of the closed form: p' on isotropic and oedometric paths (the UMAT's "
                "convention), the cell pressure for triaxial probes\n"
             << "G_secant: isotropic/oedometric = d tau / d gamma of a 1e-6 shear probe; triaxial = "
@@ -269,12 +274,12 @@ int main(int argc, char** argv) {
   auto block = [&](const std::string& prefix) {
     for (const Row& r : rows)
       if (r.path.rfind(prefix, 0) == 0)
-        dat << r.strain << ' ' << r.p / 1e3 << ' ' << r.sigma3 / 1e3 << ' ' << r.e << ' '
-            << r.phi_a << ' ' << r.G_secant / 1e6 << ' ' << r.G_closed / 1e6 << '\n';
+        dat << r.strain << ' ' << r.p / 1e3 << ' ' << r.sigma3 / 1e3 << ' ' << r.e << ' ' << r.phi_a
+            << ' ' << r.G_secant / 1e6 << ' ' << r.G_closed / 1e6 << '\n';
     dat << "\n\n";
   };
-  block("isotropic");   // index 0
-  block("oedometric");  // index 1
+  block("isotropic");         // index 0
+  block("oedometric");        // index 1
   for (const Row& r : triax)  // index 2: end of each triaxial probe
     dat << r.strain << ' ' << r.p / 1e3 << ' ' << r.sigma3 / 1e3 << ' ' << r.e << ' ' << r.phi_a
         << ' ' << r.G_secant / 1e6 << ' ' << r.G_closed / 1e6 << '\n';
@@ -286,8 +291,10 @@ int main(int argc, char** argv) {
      << "set termoption noenhanced\nset multiplot layout 1,2\n"
      << "set title 'G of libgapstiff_umat vs closed-form shear_modulus (" << preset->key
      << ", psi_a = " << psi_a << ")'\n"
-     << "set xlabel \"sigma_3 [kPa]\"\nset ylabel 'G [MPa]'\nset logscale xy\nset xrange [8:500]\nset key top left\n"
-     << "plot '" << out << ".dat' index 0 using 3:7 with lines lw 2 title \"closed form, "
+     << "set xlabel \"sigma_3 [kPa]\"\nset ylabel 'G [MPa]'\nset logscale xy\nset xrange "
+        "[8:500]\nset key top left\n"
+     << "plot '" << out
+     << ".dat' index 0 using 3:7 with lines lw 2 title \"closed form, "
         "isotropic (e, p')\", \\\n"
      << "     '' index 0 using 3:6 with points pt 6 ps 1.5 title 'UMAT, isotropic', \\\n"
      << "     '' index 1 using 3:7 with lines lw 2 dt 2 title 'closed form, oedometric', \\\n"
@@ -295,9 +302,11 @@ int main(int argc, char** argv) {
      << "     '' index 2 using 3:7 with points pt 7 ps 1.5 title 'closed form, triaxial start', "
         "\\\n"
      << "     '' index 2 using 3:6 with points pt 2 ps 2 title 'UMAT q/(3 eps_s) at 1e-4'\n"
-     << "unset logscale\nset autoscale xy\nset title \"closed stress cycle at p' = 100 kPa: strain path (does not close)\"\n"
+     << "unset logscale\nset autoscale xy\nset title \"closed stress cycle at p' = 100 kPa: strain "
+        "path (does not close)\"\n"
      << "set xlabel 'eps_v'\nset ylabel 'eps_s'\nset key bottom right\n"
-     << "plot '" << out << ".dat' index 3 using 1:2 with linespoints pt 7 ps 0.5 title "
+     << "plot '" << out
+     << ".dat' index 3 using 1:2 with linespoints pt 7 ps 0.5 title "
         "'UMAT'\n"
      << "unset multiplot\nset output\n";
   try {
@@ -330,8 +339,8 @@ int main(int argc, char** argv) {
     for (const Row& r : rows) {
       const double rel = std::abs(r.G_secant - r.G_closed) / r.G_closed;
       const bool triaxial = r.path.rfind("triaxial", 0) == 0;
-      const bool bad = triaxial ? !(r.G_secant > r.G_closed && r.G_secant < r.G_closed_p)
-                                : !(rel <= 1e-12);
+      const bool bad =
+          triaxial ? !(r.G_secant > r.G_closed && r.G_secant < r.G_closed_p) : !(rel <= 1e-12);
       if (bad) {
         ++failures;
         std::cerr << "check failed: " << r.path << " at strain " << r.strain << ": G_secant "

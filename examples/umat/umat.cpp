@@ -58,8 +58,8 @@ void refuse(const Call& call, const std::string& why, double* DDSDDE, int ntens,
       for (int i = 0; i < ntens; ++i) DDSDDE[i + j * ntens] = D(i, j);
   }
   try {
-    log_line(where(call) + why + "; increment refused, PNEWDT = " +
-             num(PNEWDT != nullptr ? *PNEWDT : kCutBack));
+    log_line(where(call) + why +
+             "; increment refused, PNEWDT = " + num(PNEWDT != nullptr ? *PNEWDT : kCutBack));
   } catch (...) {
   }
 }
@@ -76,13 +76,13 @@ extern "C" GAPSTIFF_UMAT_API void gapstiff_umat_set_log_handler(gapstiff_umat_lo
 extern "C" GAPSTIFF_UMAT_API void umat_(
     double* STRESS, double* STATEV, double* DDSDDE, double* SSE, double* SPD, double* SCD,
     double* RPL, double* DDSDDT, double* DRPLDE, double* DRPLDT, const double* STRAN,
-    const double* DSTRAN, const double* /*TIME*/, const double* /*DTIME*/,
-    const double* /*TEMP*/, const double* /*DTEMP*/, const double* /*PREDEF*/,
-    const double* /*DPRED*/, const char* /*CMNAME*/, const int* NDI, const int* NSHR,
-    const int* NTENS, const int* NSTATV, const double* PROPS, const int* NPROPS,
-    const double* /*COORDS*/, const double* /*DROT*/, double* PNEWDT, const double* /*CELENT*/,
-    const double* /*DFGRD0*/, const double* /*DFGRD1*/, const int* NOEL, const int* NPT,
-    const int* /*LAYER*/, const int* /*KSPT*/, const int* /*JSTEP*/, const int* KINC,
+    const double* DSTRAN, const double* /*TIME*/, const double* /*DTIME*/, const double* /*TEMP*/,
+    const double* /*DTEMP*/, const double* /*PREDEF*/, const double* /*DPRED*/,
+    const char* /*CMNAME*/, const int* NDI, const int* NSHR, const int* NTENS, const int* NSTATV,
+    const double* PROPS, const int* NPROPS, const double* /*COORDS*/, const double* /*DROT*/,
+    double* PNEWDT, const double* /*CELENT*/, const double* /*DFGRD0*/, const double* /*DFGRD1*/,
+    const int* NOEL, const int* NPT, const int* /*LAYER*/, const int* /*KSPT*/,
+    const int* /*JSTEP*/, const int* KINC,
     size_t /*CMNAME_len: never read, CMNAME is CHARACTER*80*/) {
   const Call call{NOEL ? *NOEL : -1, NPT ? *NPT : -1, KINC ? *KINC : -1};
   const int ntens = NTENS ? *NTENS : -1;
@@ -123,8 +123,9 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
     }
 
     // --- PROPS ---------------------------------------------------------------------------------
-    gapstiff::Parameters<double> par{PROPS[0], PROPS[1], PROPS[2], PROPS[3], PROPS[4],
-                                     nprops >= 11 ? PROPS[10] : gapstiff::units::reference_stress};
+    gapstiff::Parameters<double> par{
+        PROPS[0], PROPS[1], PROPS[2],
+        PROPS[3], PROPS[4], nprops >= 11 ? PROPS[10] : gapstiff::units::reference_stress};
     gapstiff::Mixture mix;
     mix.psi_a = PROPS[5];
     mix.rho_f = PROPS[6];
@@ -141,16 +142,16 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
       } else if (code == 2.0) {
         rule = gapstiff::Integration::backward_euler;
       } else {
-        refuse(call, "PROPS(12) (integration rule) = " + num(code) +
-                         "; expected 0 (forward Euler), 1 (midpoint) or 2 (backward Euler)",
+        refuse(call,
+               "PROPS(12) (integration rule) = " + num(code) +
+                   "; expected 0 (forward Euler), 1 (midpoint) or 2 (backward Euler)",
                DDSDDE, ntens, 1.0, 1.0, PNEWDT);
         return;
       }
     }
     gapstiff::Diagnostic d = gapstiff::detail::first_failure(
         gapstiff::check_parameters(par), gapstiff::check_mixture(mix),
-        gapstiff::detail::check_range("nu (PROPS(9))", nu, -1.0L, false, 0.5L, false,
-                                      "(-1, 0.5)"),
+        gapstiff::detail::check_range("nu (PROPS(9))", nu, -1.0L, false, 0.5L, false, "(-1, 0.5)"),
         gapstiff::detail::check_positive("e0 (PROPS(10))", e0));
     if (!d.ok()) {
       refuse(call, "invalid PROPS: " + d.message(), DDSDDE, ntens, 1.0, 1.0, PNEWDT);
@@ -175,19 +176,20 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
     if (!r.ok()) {
       refuse(call,
              "invalid state (p' = " + num(gapstiff::mean_effective_stress(s0)) +
-                 ", e = " + num(state.void_ratio()) + ", d eps_v = " +
-                 num(-(de(0) + de(1) + de(2))) + "): " + r.diagnostic.message(),
+                 ", e = " + num(state.void_ratio()) +
+                 ", d eps_v = " + num(-(de(0) + de(1) + de(2))) + "): " + r.diagnostic.message(),
              DDSDDE, ntens, g_fallback, k_fallback, PNEWDT);
       return;
     }
 
     // e exactly as Eq. (4) of the total strain at the end of the increment (STRAN + DSTRAN, the
     // STRAN of the next call); the update's own e differs from it by rounding only.
-    const double eps_v1 = -((STRAN[0] + DSTRAN[0]) + (STRAN[1] + DSTRAN[1]) + (STRAN[2] + DSTRAN[2]));
+    const double eps_v1 =
+        -((STRAN[0] + DSTRAN[0]) + (STRAN[1] + DSTRAN[1]) + (STRAN[2] + DSTRAN[2]));
     const double e1 = gapstiff::void_ratio_after_volumetric_strain(e0, eps_v1);
     const double phi_a1 = gapstiff::coarse_volume_fraction(e1, mix.psi_a, mix.rho_f, mix.rho_a);
-    const double G1 = gapstiff::shear_modulus_unchecked(
-        par, mix, gapstiff::State<double>(e1, r.p_mean));
+    const double G1 =
+        gapstiff::shear_modulus_unchecked(par, mix, gapstiff::State<double>(e1, r.p_mean));
 
     // --- outputs ------------------------------------------------------------------------------
     double work = 0.0;
@@ -210,7 +212,7 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
     refuse(call, std::string("internal error: ") + ex.what(),
            (ntens > 0 && ntens <= 6) ? DDSDDE : nullptr, ntens, g_fallback, k_fallback, PNEWDT);
   } catch (...) {
-    refuse(call, "internal error (unknown exception)",
-           (ntens > 0 && ntens <= 6) ? DDSDDE : nullptr, ntens, g_fallback, k_fallback, PNEWDT);
+    refuse(call, "internal error (unknown exception)", (ntens > 0 && ntens <= 6) ? DDSDDE : nullptr,
+           ntens, g_fallback, k_fallback, PNEWDT);
   }
 }

@@ -161,8 +161,12 @@ TangentWithDerivative<T> elastic_tangent_with_derivative(const Parameters<S>& p,
                                                          const T& p_mean) {
   const auto g = shear_modulus_gradient_unchecked(p, m, State<T>(e, p_mean));
   const Tangent6<T> Dh = unit_isotropic_tangent(r).template cast<T>();
-  return TangentWithDerivative<T>{Tangent6<T>(Dh * g.G), Tangent6<T>(Dh * g.dG_de),
-                                  Tangent6<T>(Dh * g.dG_dsigma3), g.G, g.dG_de, g.dG_dsigma3};
+  return TangentWithDerivative<T>{Tangent6<T>(Dh * g.G),
+                                  Tangent6<T>(Dh * g.dG_de),
+                                  Tangent6<T>(Dh * g.dG_dsigma3),
+                                  g.G,
+                                  g.dG_de,
+                                  g.dG_dsigma3};
 }
 
 /// Time-integration rule of the hypoelastic update (the theta of the generalised midpoint rule).
@@ -209,15 +213,15 @@ struct PointState {
 /// The result of one increment.
 template <class T>
 struct UpdateResult {
-  Voigt6<T> stress;   ///< end-of-increment stress, Pa
-  T e;                ///< end-of-increment void ratio, Eq. (4)
-  T eps_v;            ///< end-of-increment compressive volumetric strain (since e_ref)
-  T phi_a;            ///< end-of-increment coarse volume fraction, Eq. (2) (psi_a conserved)
-  T p_mean;           ///< end-of-increment p', Pa
-  T G;                ///< G(e, p') at the end of the increment, Pa
-  T G_theta;          ///< the G the increment used (at the theta-point), Pa
-  Tangent6<T> tangent;  ///< consistent tangent d sigma_1 / d(d eps) (DDSDDE), Pa
-  int iterations = 0;   ///< Newton iterations for p'_1 (0 for forward Euler)
+  Voigt6<T> stress;       ///< end-of-increment stress, Pa
+  T e;                    ///< end-of-increment void ratio, Eq. (4)
+  T eps_v;                ///< end-of-increment compressive volumetric strain (since e_ref)
+  T phi_a;                ///< end-of-increment coarse volume fraction, Eq. (2) (psi_a conserved)
+  T p_mean;               ///< end-of-increment p', Pa
+  T G;                    ///< G(e, p') at the end of the increment, Pa
+  T G_theta;              ///< the G the increment used (at the theta-point), Pa
+  Tangent6<T> tangent;    ///< consistent tangent d sigma_1 / d(d eps) (DDSDDE), Pa
+  int iterations = 0;     ///< Newton iterations for p'_1 (0 for forward Euler)
   Diagnostic diagnostic;  ///< not ok: the increment is refused (cut it); values unspecified
   [[nodiscard]] bool ok() const noexcept { return diagnostic.ok(); }
 };
@@ -303,11 +307,14 @@ ThetaPoint<T> solve_theta_point(const Parameters<S>& p, const Mixture& m, double
 }
 
 inline Diagnostic newton_failure(long double p1) noexcept {
-  return Diagnostic{Status::out_of_range, "p' at the end of the increment",
+  return Diagnostic{Status::out_of_range,
+                    "p' at the end of the increment",
                     static_cast<double>(p1),
                     "a root of the midpoint equation; none found (tension or an increment too "
                     "large for the stress level: cut the increment)",
-                    nullptr, 0.0, -1};
+                    nullptr,
+                    0.0,
+                    -1};
 }
 
 inline Diagnostic with_quantity(Diagnostic d, const char* quantity) noexcept {
@@ -329,10 +336,11 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
                                    const BulkShearRatio& r, const PointState<T>& s0,
                                    const Voigt6<T>& dstrain,
                                    Integration rule = Integration::midpoint) noexcept {
-  UpdateResult<T> out{s0.stress, s0.e_ref, s0.eps_v, T(0), T(0), T(0), T(0),
-                      Tangent6<T>::Zero(), 0, Diagnostic{}};
+  UpdateResult<T> out{s0.stress,           s0.e_ref, s0.eps_v,    T(0), T(0), T(0), T(0),
+                      Tangent6<T>::Zero(), 0,        Diagnostic{}};
   // NaN or inf anywhere makes the sum non-finite (fast path); then name the component.
-  if (!std::isfinite(static_cast<double>(detail::scalar_part(T(s0.stress.sum() + dstrain.sum()))))) {
+  if (!std::isfinite(
+          static_cast<double>(detail::scalar_part(T(s0.stress.sum() + dstrain.sum()))))) {
     for (int i = 0; i < 6; ++i) {
       Diagnostic f = detail::first_failure(detail::check_finite("stress", s0.stress(i)),
                                            detail::check_finite("strain increment", dstrain(i)));
@@ -345,9 +353,9 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   }
   const T e0 = s0.void_ratio();
   const T p0 = mean_effective_stress(s0.stress);
-  Diagnostic d = detail::first_failure(
-      check_bulk(r), detail::with_quantity(check_inputs(p, m, State<T>(e0, p0)),
-                                           "p' at the start of the increment"));
+  Diagnostic d = detail::first_failure(check_bulk(r),
+                                       detail::with_quantity(check_inputs(p, m, State<T>(e0, p0)),
+                                                             "p' at the start of the increment"));
   if (!d.ok()) {
     out.diagnostic = d;
     return out;
@@ -376,10 +384,9 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   out.G_theta = tp.G_theta;
   out.iterations = tp.iterations;
   // the parameters and the mixture were checked above; only the state can have left the domain
-  d = detail::first_failure(
-      detail::with_quantity(check_state(State<T>(out.e, out.p_mean)),
-                            "p' at the end of the increment"),
-      check_coarse_fraction(out.phi_a, p.phi_tilde));
+  d = detail::first_failure(detail::with_quantity(check_state(State<T>(out.e, out.p_mean)),
+                                                  "p' at the end of the increment"),
+                            check_coarse_fraction(out.phi_a, p.phi_tilde));
   if (!d.ok()) {
     out.diagnostic = d;
     return out;
@@ -431,21 +438,21 @@ struct BatchUpdate {
 /// Validity is checked for the whole batch; the diagnostic names the first bad point.
 template <class A, class S>
 BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m,
-                                        const BulkShearRatio& r,
-                                        const std::array<A, 6>& stress0, const A& e_ref,
-                                        const A& eps_v0, const std::array<A, 6>& dstrain,
+                                        const BulkShearRatio& r, const std::array<A, 6>& stress0,
+                                        const A& e_ref, const A& eps_v0,
+                                        const std::array<A, 6>& dstrain,
                                         Integration rule = Integration::midpoint) {
   using E = typename A::Scalar;
   BatchUpdate<A> out;
   const A p0 = -(stress0[0] + stress0[1] + stress0[2]) / E(3);
   const A e0 = void_ratio_after_volumetric_strain(e_ref, eps_v0);
-  out.diagnostic = detail::first_failure(
-      check_bulk(r), detail::with_quantity(check_inputs(p, m, State<A>(e0, p0)),
-                                           "p' at the start of the increment"));
+  out.diagnostic = detail::first_failure(check_bulk(r),
+                                         detail::with_quantity(check_inputs(p, m, State<A>(e0, p0)),
+                                                               "p' at the start of the increment"));
   if (!out.diagnostic.ok()) return out;
   const A tr = dstrain[0] + dstrain[1] + dstrain[2];
-  const auto tp = detail::solve_theta_point(p, m, r.k_over_g, integration_theta(rule), p0, e_ref,
-                                            eps_v0, tr);
+  const auto tp =
+      detail::solve_theta_point(p, m, r.k_over_g, integration_theta(rule), p0, e_ref, eps_v0, tr);
   out.iterations = tp.iterations;
   if (!tp.converged) {
     out.diagnostic = detail::newton_failure(0.0L);

@@ -27,7 +27,8 @@ if(TARGET gapstiff_umat_driver)
     set(_fe_plot "--no-plot")
   endif()
   add_test(NAME fe_driver_paths
-           COMMAND gapstiff_umat_driver --check ${_fe_plot} --out ${CMAKE_CURRENT_BINARY_DIR}/driver-paths)
+           COMMAND gapstiff_umat_driver --check ${_fe_plot}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/driver-paths)
   unset(_fe_plot)
 endif()
 

@@ -145,14 +145,15 @@ int main(int argc, char** argv) {
 
 #ifdef GAPSTIFF_HAVE_UMAT
   // The UMAT entry per point (checks, PROPS parsing, STATEV, column-major DDSDDE), midpoint.
-  const std::vector<double> props{par.A, par.alpha, par.n, par.eta, par.phi_tilde, mix.psi_a,
-                                  mix.rho_f, mix.rho_a, 0.2, 0.55, par.sigma_r, 1.0};
+  const std::vector<double> props{par.A,     par.alpha, par.n, par.eta, par.phi_tilde, mix.psi_a,
+                                  mix.rho_f, mix.rho_a, 0.2,   0.55,    par.sigma_r,   1.0};
   const double t_umat = best_ns_per_point(reps, n, [&] {
     double stress[6], statev[5], ddsdde[36], sse = 0, spd = 0, scd = 0, rpl = 0, ddsddt[6],
-        drplde[6], drpldt = 0, stran[6] = {0}, dstran[6], pnewdt = 1e36;
-    const double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef[1] = {0},
-                 dpred[1] = {0}, coords[3] = {0, 0, 0}, drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1},
-                 celent = 1, dfgrd[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+                                             drplde[6], drpldt = 0, stran[6] = {0}, dstran[6],
+                                             pnewdt = 1e36;
+    const double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef[1] = {0}, dpred[1] = {0},
+                 coords[3] = {0, 0, 0}, drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, celent = 1,
+                 dfgrd[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     const char cmname[80] = "GAPSTIFF";
     const int ndi = 3, nshr = 3, ntens = 6, nstatv = 5, nprops = int(props.size()), noel = 1,
               npt = 1, layer = 1, kspt = 1, jstep[4] = {1, 1, 0, 0}, kinc = 1;
@@ -161,10 +162,10 @@ int main(int argc, char** argv) {
         stress[k] = P.stress[k](i);
         dstran[k] = P.dstrain[k](i);
       }
-      umat_(stress, statev, ddsdde, &sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt, stran,
-            dstran, time, &dtime, &temp, &dtemp, predef, dpred, cmname, &ndi, &nshr, &ntens,
-            &nstatv, props.data(), &nprops, coords, drot, &pnewdt, &celent, dfgrd, dfgrd, &noel,
-            &npt, &layer, &kspt, jstep, &kinc, sizeof cmname);
+      umat_(stress, statev, ddsdde, &sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt, stran, dstran,
+            time, &dtime, &temp, &dtemp, predef, dpred, cmname, &ndi, &nshr, &ntens, &nstatv,
+            props.data(), &nprops, coords, drot, &pnewdt, &celent, dfgrd, dfgrd, &noel, &npt,
+            &layer, &kspt, jstep, &kinc, sizeof cmname);
       for (int k = 0; k < 6; ++k) out_stress[k](i) = stress[k];
       g_sink = g_sink + ddsdde[21];
     }
@@ -180,18 +181,19 @@ int main(int argc, char** argv) {
   const double t_lin_b = best_ns_per_point(reps, n, [&] {
     for (Eigen::Index b = 0; b < n; b += chunk) {
       const Eigen::Index m = std::min(chunk, n - b);
-      const auto tr = (P.dstrain[0].segment(b, m) + P.dstrain[1].segment(b, m) +
-                       P.dstrain[2].segment(b, m))
-                          .eval();
+      const auto tr =
+          (P.dstrain[0].segment(b, m) + P.dstrain[1].segment(b, m) + P.dstrain[2].segment(b, m))
+              .eval();
       for (int k = 0; k < 3; ++k)
         out_stress[k].segment(b, m) =
             P.stress[k].segment(b, m) + lambda * tr + 2 * g_lin * P.dstrain[k].segment(b, m);
       for (int k = 3; k < 6; ++k)
-        out_stress[k].segment(b, m) = P.stress[k].segment(b, m) + g_lin * P.dstrain[k].segment(b, m);
+        out_stress[k].segment(b, m) =
+            P.stress[k].segment(b, m) + g_lin * P.dstrain[k].segment(b, m);
       for (int j = 0; j < 6; ++j)
         for (int i = 0; i < 6; ++i)
-          tan_soa[i + 6 * j].head(m).setConstant(
-              i == j ? (i < 3 ? two_g_plus_lambda : g_lin) : (i < 3 && j < 3 ? lambda : 0.0));
+          tan_soa[i + 6 * j].head(m).setConstant(i == j ? (i < 3 ? two_g_plus_lambda : g_lin)
+                                                        : (i < 3 && j < 3 ? lambda : 0.0));
     }
     g_sink = g_sink + out_stress[0](n / 2) + tan_soa[0](0);
   });
@@ -207,8 +209,9 @@ int main(int argc, char** argv) {
           s0[k] = P.stress[k].segment(b, m);
           d0[k] = P.dstrain[k].segment(b, m);
         }
-        const auto r = hypoelastic_update_batch(par, mix, ratio, s0, Eigen::ArrayXd(P.e_ref.segment(b, m)),
-                                                Eigen::ArrayXd(P.eps_v.segment(b, m)), d0, rule);
+        const auto r =
+            hypoelastic_update_batch(par, mix, ratio, s0, Eigen::ArrayXd(P.e_ref.segment(b, m)),
+                                     Eigen::ArrayXd(P.eps_v.segment(b, m)), d0, rule);
         failures += r.diagnostic.ok() ? 0 : 1;
         for (int k = 0; k < 6; ++k) out_stress[k].segment(b, m) = r.stress[k];
         for (int j = 0; j < 6; ++j)
@@ -227,9 +230,10 @@ int main(int argc, char** argv) {
   const double t_fe_b = batched_hypo(Integration::forward_euler);
   const double t_mp_b = batched_hypo(Integration::midpoint);
 
-  std::printf("fe_bench: %ld Gauss points, best of %d runs, thread CPU ns per point update (stress + 6x6 "
-              "tangent)\n",
-              long(n), reps);
+  std::printf(
+      "fe_bench: %ld Gauss points, best of %d runs, thread CPU ns per point update (stress + 6x6 "
+      "tangent)\n",
+      long(n), reps);
   std::printf("  %-44s %9s %14s\n", "", "ns/update", "x linear");
   std::printf("  %-44s %9.1f %14s\n", "scalar linear elastic (reference)", t_lin, "1.0");
   std::printf("  %-44s %9.1f %14.1f\n", "scalar hypoelastic, forward Euler", t_fe, t_fe / t_lin);
@@ -242,10 +246,10 @@ int main(int argc, char** argv) {
   std::printf("  %-44s %9.1f %14s\n", "batched linear elastic (reference)", t_lin_b, "1.0");
   std::printf("  %-44s %9.1f %14.1f\n", "batched hypoelastic, forward Euler", t_fe_b,
               t_fe_b / t_lin_b);
-  std::printf("  %-44s %9.1f %14.1f\n", "batched hypoelastic, midpoint", t_mp_b,
-              t_mp_b / t_lin_b);
-  std::printf("  (batched: Eigen arrays in chunks of %ld points; tangent assembled per point as "
-              "a 36-array structure of arrays)\n",
-              long(chunk));
+  std::printf("  %-44s %9.1f %14.1f\n", "batched hypoelastic, midpoint", t_mp_b, t_mp_b / t_lin_b);
+  std::printf(
+      "  (batched: Eigen arrays in chunks of %ld points; tangent assembled per point as "
+      "a 36-array structure of arrays)\n",
+      long(chunk));
   return g_sink == 12345.678 ? 1 : 0;
 }

@@ -169,9 +169,10 @@ TEST_CASE("update: DDSDDE equals central differences of the stress update", "[fe
       worst = std::max(worst, rel_max(r.tangent, fd));
     }
   }
-  std::printf("fe: DDSDDE vs central differences (h = 1e-8) of hypoelastic_update, 60 random "
-              "states and increments, 3 rules: worst relative difference %.2e\n",
-              worst);
+  std::printf(
+      "fe: DDSDDE vs central differences (h = 1e-8) of hypoelastic_update, 60 random "
+      "states and increments, 3 rules: worst relative difference %.2e\n",
+      worst);
 }
 
 TEST_CASE("update: the tangent is symmetric where the law makes it so", "[fe][update]") {
@@ -202,8 +203,7 @@ TEST_CASE("update: the tangent is symmetric where the law makes it so", "[fe][up
   }
 }
 
-TEST_CASE("update: a rotated strain increment gives the rotated stress increment",
-          "[fe][update]") {
+TEST_CASE("update: a rotated strain increment gives the rotated stress increment", "[fe][update]") {
   const auto p = params();
   const auto m = mixture();
   std::mt19937 rng(3);
@@ -214,8 +214,8 @@ TEST_CASE("update: a rotated strain increment gives the rotated stress increment
       const M3 R = q.toRotationMatrix();
       const V6 s0 = random_stress(rng);
       const V6 de = random_strain(rng, 5e-4);
-      const auto a = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55),
-                                        de, rule);
+      const auto a =
+          hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55), de, rule);
       const V6 de_rot = strain_voigt(R * strain_tensor(de) * R.transpose());
       // the same start stress, and the rotated start stress: both rotate the increment
       const auto b = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55),
@@ -244,10 +244,9 @@ TEST_CASE("update: convergence orders against the closed-form isotropic solution
   p.eta = 0.0;
   const auto m = mixture();
   const double p0 = 10e3, eps_total = 2e-3, k = kRatio.k_over_g;
-  const double exact = std::pow(std::pow(p0, 1 - p.n) + (1 - p.n) * k * p.A *
-                                                             std::pow(p.sigma_r, 1 - p.n) *
-                                                             eps_total,
-                                1 / (1 - p.n));
+  const double exact = std::pow(
+      std::pow(p0, 1 - p.n) + (1 - p.n) * k * p.A * std::pow(p.sigma_r, 1 - p.n) * eps_total,
+      1 / (1 - p.n));
   auto run = [&](Integration rule, int steps) {
     auto st = PointState<double>::from_total_strain(iso(p0), 0.55, 0.0);
     V6 de = V6::Zero();
@@ -259,15 +258,17 @@ TEST_CASE("update: convergence orders against the closed-form isotropic solution
     }
     return std::abs(mean_effective_stress(st.stress) - exact) / exact;
   };
-  const double order_fe = std::log2(run(Integration::forward_euler, 20) /
-                                    run(Integration::forward_euler, 40));
-  const double order_mp = std::log2(run(Integration::midpoint, 20) / run(Integration::midpoint, 40));
-  const double order_be = std::log2(run(Integration::backward_euler, 20) /
-                                    run(Integration::backward_euler, 40));
-  std::printf("fe: relative p' error after eps_v = 2e-3 from 10 kPa in 40 steps: forward Euler "
-              "%.2e, midpoint %.2e, backward Euler %.2e; orders %.2f %.2f %.2f\n",
-              run(Integration::forward_euler, 40), run(Integration::midpoint, 40),
-              run(Integration::backward_euler, 40), order_fe, order_mp, order_be);
+  const double order_fe =
+      std::log2(run(Integration::forward_euler, 20) / run(Integration::forward_euler, 40));
+  const double order_mp =
+      std::log2(run(Integration::midpoint, 20) / run(Integration::midpoint, 40));
+  const double order_be =
+      std::log2(run(Integration::backward_euler, 20) / run(Integration::backward_euler, 40));
+  std::printf(
+      "fe: relative p' error after eps_v = 2e-3 from 10 kPa in 40 steps: forward Euler "
+      "%.2e, midpoint %.2e, backward Euler %.2e; orders %.2f %.2f %.2f\n",
+      run(Integration::forward_euler, 40), run(Integration::midpoint, 40),
+      run(Integration::backward_euler, 40), order_fe, order_mp, order_be);
   CHECK(order_fe == Approx(1.0).margin(0.1));
   CHECK(order_mp == Approx(2.0).margin(0.1));
   CHECK(order_be == Approx(1.0).margin(0.1));
@@ -306,7 +307,8 @@ TEST_CASE("update: invalid states are refused with a named quantity, never throw
   const V6 de = V6::Constant(1e-5);
   {  // tension
     V6 s = iso(-10e3);
-    const auto r = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s, 0.5), de);
+    const auto r =
+        hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s, 0.5), de);
     CHECK_FALSE(r.ok());
     CHECK_THAT(r.diagnostic.message(), Catch::Contains("p' at the start"));
   }
@@ -321,9 +323,8 @@ TEST_CASE("update: invalid states are refused with a named quantity, never throw
     V6 big = V6::Zero();
     big.head<3>().setConstant(5e-3);
     for (Integration rule : kRules) {
-      const auto r = hypoelastic_update(p, m, kRatio,
-                                        PointState<double>::from_void_ratio(iso(10e3), 0.5), big,
-                                        rule);
+      const auto r = hypoelastic_update(
+          p, m, kRatio, PointState<double>::from_void_ratio(iso(10e3), 0.5), big, rule);
       INFO(to_string(rule) << ": " << r.diagnostic.message());
       CHECK_FALSE(r.ok());
     }
@@ -331,8 +332,8 @@ TEST_CASE("update: invalid states are refused with a named quantity, never throw
   {  // NaN strain
     V6 bad = de;
     bad(2) = std::nan("");
-    const auto r = hypoelastic_update(p, m, kRatio,
-                                      PointState<double>::from_void_ratio(iso(10e3), 0.5), bad);
+    const auto r =
+        hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(iso(10e3), 0.5), bad);
     CHECK_FALSE(r.ok());
   }
   {  // nu = 0.5 (K/G infinite)
@@ -415,33 +416,34 @@ TEST_CASE("update: float scalars and float arrays agree with double", "[fe][floa
   const auto m = mixture();
   std::mt19937 rng(17);
   for (int trial = 0; trial < 20; ++trial)
-  for (Integration rule : kRules) {
-    const V6 s0 = random_stress(rng);
-    const V6 de = random_strain(rng, trial % 2 ? 1e-5 : 1e-4);
-    INFO("trial " << trial << " rule " << to_string(rule));
-    const auto rd = hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55),
-                                       de, rule);
-    const auto rf = hypoelastic_update(
-        p, m, kRatio, PointState<float>::from_void_ratio(s0.cast<float>(), 0.55f),
-        Voigt6<float>(de.cast<float>()), rule);
-    REQUIRE(rd.ok());
-    REQUIRE(rf.ok());
-    const V6 inc_d = rd.stress - s0;
-    const V6 inc_f = (rf.stress.cast<double>() - s0);
-    // float carries ~7 digits of a stress of 1e5 Pa: compare increments at that resolution
-    CHECK((inc_f - inc_d).cwiseAbs().maxCoeff() < 1e-6 * s0.cwiseAbs().maxCoeff() +
-                                                      1e-4 * inc_d.cwiseAbs().maxCoeff());
-    CHECK(rel_max(rf.tangent.cast<double>(), rd.tangent) < 1e-5);
-    std::array<Eigen::ArrayXf, 6> sa, da;
-    for (int k = 0; k < 6; ++k) {
-      sa[k] = Eigen::ArrayXf::Constant(3, float(s0(k)));
-      da[k] = Eigen::ArrayXf::Constant(3, float(de(k)));
+    for (Integration rule : kRules) {
+      const V6 s0 = random_stress(rng);
+      const V6 de = random_strain(rng, trial % 2 ? 1e-5 : 1e-4);
+      INFO("trial " << trial << " rule " << to_string(rule));
+      const auto rd =
+          hypoelastic_update(p, m, kRatio, PointState<double>::from_void_ratio(s0, 0.55), de, rule);
+      const auto rf = hypoelastic_update(
+          p, m, kRatio, PointState<float>::from_void_ratio(s0.cast<float>(), 0.55f),
+          Voigt6<float>(de.cast<float>()), rule);
+      REQUIRE(rd.ok());
+      REQUIRE(rf.ok());
+      const V6 inc_d = rd.stress - s0;
+      const V6 inc_f = (rf.stress.cast<double>() - s0);
+      // float carries ~7 digits of a stress of 1e5 Pa: compare increments at that resolution
+      CHECK((inc_f - inc_d).cwiseAbs().maxCoeff() <
+            1e-6 * s0.cwiseAbs().maxCoeff() + 1e-4 * inc_d.cwiseAbs().maxCoeff());
+      CHECK(rel_max(rf.tangent.cast<double>(), rd.tangent) < 1e-5);
+      std::array<Eigen::ArrayXf, 6> sa, da;
+      for (int k = 0; k < 6; ++k) {
+        sa[k] = Eigen::ArrayXf::Constant(3, float(s0(k)));
+        da[k] = Eigen::ArrayXf::Constant(3, float(de(k)));
+      }
+      const Eigen::ArrayXf e_ref = Eigen::ArrayXf::Constant(3, 0.55f);
+      const Eigen::ArrayXf eps_v = Eigen::ArrayXf::Zero(3);
+      const auto b = hypoelastic_update_batch(p, m, kRatio, sa, e_ref, eps_v, da, rule);
+      REQUIRE(b.diagnostic.ok());
+      for (int k = 0; k < 6; ++k)
+        CHECK(b.stress[k](1) ==
+              Approx(rf.stress(k)).epsilon(1e-5).margin(1e-6 * s0.cwiseAbs().maxCoeff()));
     }
-    const Eigen::ArrayXf e_ref = Eigen::ArrayXf::Constant(3, 0.55f);
-    const Eigen::ArrayXf eps_v = Eigen::ArrayXf::Zero(3);
-    const auto b = hypoelastic_update_batch(p, m, kRatio, sa, e_ref, eps_v, da, rule);
-    REQUIRE(b.diagnostic.ok());
-    for (int k = 0; k < 6; ++k)
-      CHECK(b.stress[k](1) == Approx(rf.stress(k)).epsilon(1e-5).margin(1e-6 * s0.cwiseAbs().maxCoeff()));
-  }
 }

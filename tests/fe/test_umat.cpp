@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-using gapstiff_umat::MaterialPoint;
 using gapstiff_umat::Mat6;
+using gapstiff_umat::MaterialPoint;
 using gapstiff_umat::Vec6;
 
 namespace {
@@ -22,8 +22,8 @@ const gapstiff::Parameters<double> kPar = gapstiff::presets::dem_spherical.param
 constexpr double kPsi = 0.2, kRho = 2650.0, kNu = 0.2, kE0 = 0.55;
 
 std::vector<double> props(int rule = 1, double psi_a = kPsi, double e0 = kE0) {
-  return {kPar.A, kPar.alpha, kPar.n, kPar.eta, kPar.phi_tilde, psi_a, kRho, kRho, kNu, e0,
-          kPar.sigma_r, double(rule)};
+  return {kPar.A, kPar.alpha, kPar.n, kPar.eta, kPar.phi_tilde, psi_a,
+          kRho,   kRho,       kNu,    e0,       kPar.sigma_r,   double(rule)};
 }
 gapstiff::Mixture mixture(double psi_a = kPsi) {
   gapstiff::Mixture m;
@@ -46,7 +46,7 @@ struct LogCapture {
 // A raw call with arbitrary NTENS/NDI/NSHR/NSTATV/PROPS, as a misconfigured input deck would.
 struct RawCall {
   double stress[6], statev[8] = {0}, ddsdde[36], sse = 0, spd = 0, scd = 0, rpl = 0, ddsddt[6],
-                                                drplde[6], drpldt = 0;
+                    drplde[6], drpldt = 0;
   double stran[6] = {0}, dstran[6] = {-1e-5, -1e-5, -1e-5, 0, 0, 0};
   double pnewdt = 1e36;
   int ndi = 3, nshr = 3, ntens = 6, nstatv = 5;
@@ -56,23 +56,22 @@ struct RawCall {
     for (double& d : ddsdde) d = std::nan("");
   }
   void call() {
-    const double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef[1] = {0},
-                 dpred[1] = {0}, coords[3] = {0, 0, 0}, drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1},
-                 celent = 1, dfgrd[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef[1] = {0}, dpred[1] = {0},
+                 coords[3] = {0, 0, 0}, drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, celent = 1,
+                 dfgrd[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     const char cmname[80] = "GAPSTIFF";
     const int nprops = static_cast<int>(pr.size()), noel = 7, npt = 3, layer = 1, kspt = 1,
               jstep[4] = {1, 1, 0, 0}, kinc = 2;
-    umat_(stress, statev, ddsdde, &sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt, stran,
-          dstran, time, &dtime, &temp, &dtemp, predef, dpred, cmname, &ndi, &nshr, &ntens,
-          &nstatv, pr.data(), &nprops, coords, drot, &pnewdt, &celent, dfgrd, dfgrd, &noel, &npt,
-          &layer, &kspt, jstep, &kinc, sizeof cmname);
+    umat_(stress, statev, ddsdde, &sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt, stran, dstran,
+          time, &dtime, &temp, &dtemp, predef, dpred, cmname, &ndi, &nshr, &ntens, &nstatv,
+          pr.data(), &nprops, coords, drot, &pnewdt, &celent, dfgrd, dfgrd, &noel, &npt, &layer,
+          &kspt, jstep, &kinc, sizeof cmname);
   }
 };
 
 }  // namespace
 
-TEST_CASE("umat: isotropic path - G is shear_modulus, e is Eq. (4), psi_a is kept",
-          "[umat]") {
+TEST_CASE("umat: isotropic path - G is shear_modulus, e is Eq. (4), psi_a is kept", "[umat]") {
   for (int rule : {0, 1, 2}) {
     MaterialPoint mp(props(rule), gapstiff_umat::isotropic_stress(10e3));
     const bool ok = gapstiff_umat::isotropic_path(mp, 400e3, 25, [&](const MaterialPoint& m) {
@@ -126,9 +125,10 @@ TEST_CASE("umat: DDSDDE equals central differences of the UMAT's stress", "[umat
       }
       const double err = (t.ddsdde - fd).cwiseAbs().maxCoeff() / fd.cwiseAbs().maxCoeff();
       INFO("NTENS " << ntens << " rule " << rule << " relative error " << err);
-      std::printf("fe: umat_ DDSDDE vs central differences of umat_ STRESS, NTENS %d, rule %d: "
-                  "relative difference %.2e\n",
-                  ntens, rule, err);
+      std::printf(
+          "fe: umat_ DDSDDE vs central differences of umat_ STRESS, NTENS %d, rule %d: "
+          "relative difference %.2e\n",
+          ntens, rule, err);
       CHECK(err < 1e-6);
       if (rule == 0) CHECK((t.ddsdde - t.ddsdde.transpose()).cwiseAbs().maxCoeff() == 0.0);
     }
@@ -145,9 +145,8 @@ TEST_CASE("umat: plane strain (NTENS 4) is the 3D answer restricted", "[umat]") 
   REQUIRE(t6.accepted());
   REQUIRE(t4.accepted());
   CHECK((t4.stress.head<4>() - t6.stress.head<4>()).cwiseAbs().maxCoeff() == 0.0);
-  CHECK((t4.ddsdde.topLeftCorner<4, 4>() - t6.ddsdde.topLeftCorner<4, 4>())
-            .cwiseAbs()
-            .maxCoeff() == 0.0);
+  CHECK((t4.ddsdde.topLeftCorner<4, 4>() - t6.ddsdde.topLeftCorner<4, 4>()).cwiseAbs().maxCoeff() ==
+        0.0);
 }
 
 TEST_CASE("umat: bad states set PNEWDT and log, never crash or throw", "[umat][invalid]") {
@@ -157,23 +156,28 @@ TEST_CASE("umat: bad states set PNEWDT and log, never crash or throw", "[umat][i
     void (*setup)(RawCall&);
   };
   const Case cases[] = {
-      {"tension", "p' at the start", [](RawCall& c) {
+      {"tension", "p' at the start",
+       [](RawCall& c) {
          for (int i = 0; i < 3; ++i) c.stress[i] = 5e3;
        }},
-      {"zero stress", "p' at the start", [](RawCall& c) {
+      {"zero stress", "p' at the start",
+       [](RawCall& c) {
          for (int i = 0; i < 3; ++i) c.stress[i] = 0.0;
        }},
-      {"phi_a beyond phi_tilde", "phi_a", [](RawCall& c) {
+      {"phi_a beyond phi_tilde", "phi_a",
+       [](RawCall& c) {
          c.pr = props(1, 0.9, 0.2);  // phi_a = 0.9 / 1.2 = 0.75 > 0.74
        }},
-      {"compressed into the aggregate-sustained regime", "phi_a", [](RawCall& c) {
+      {"compressed into the aggregate-sustained regime", "phi_a",
+       [](RawCall& c) {
          c.pr = props(0, 0.9, 0.22);  // phi_a = 0.738; -0.33% volume pushes it past 0.74
          for (int i = 0; i < 3; ++i) c.dstran[i] = -1.1e-3;
          for (int i = 0; i < 3; ++i) c.stress[i] = -100e3;
        }},
       {"PROPS too short", "NPROPS = 9", [](RawCall& c) { c.pr.resize(9); }},
       {"PROPS too long", "NPROPS = 13", [](RawCall& c) { c.pr.push_back(1.0); }},
-      {"plane stress", "NTENS = 3", [](RawCall& c) {
+      {"plane stress", "NTENS = 3",
+       [](RawCall& c) {
          c.ntens = 3;
          c.ndi = 2;
          c.nshr = 1;
@@ -184,7 +188,8 @@ TEST_CASE("umat: bad states set PNEWDT and log, never crash or throw", "[umat][i
       {"negative A", "A", [](RawCall& c) { c.pr[0] = -1.0; }},
       {"unknown rule", "PROPS(12)", [](RawCall& c) { c.pr[11] = 3.0; }},
       {"NaN strain increment", "not finite", [](RawCall& c) { c.dstran[1] = std::nan(""); }},
-      {"huge extension", "p' at the end", [](RawCall& c) {
+      {"huge extension", "p' at the end",
+       [](RawCall& c) {
          for (int i = 0; i < 3; ++i) c.dstran[i] = 1e-2;
        }},
   };
@@ -265,10 +270,11 @@ TEST_CASE("umat: energy drift over a closed stress cycle (hypoelasticity)", "[um
       const double G_lo = gapstiff::shear_modulus(kPar, m, gapstiff::State<double>(kE0, 100e3));
       const double G_hi = gapstiff::shear_modulus(kPar, m, gapstiff::State<double>(c.e_hi, 120e3));
       const double expected = 20e3 * 20e3 / 6 * (1 / G_hi - 1 / G_lo);
-      std::printf("fe: hypoelastic energy drift over the closed stress cycle p' 100-120 kPa, q "
-                  "0-20 kPa (rule %d, %2d increments per leg): W = %.9e J/m^3 (closed form "
-                  "%.9e) = %.4f %% of the first leg's work %.4f J/m^3\n",
-                  rule, per_leg, c.work, expected, 100 * c.work / c.leg_work, c.leg_work);
+      std::printf(
+          "fe: hypoelastic energy drift over the closed stress cycle p' 100-120 kPa, q "
+          "0-20 kPa (rule %d, %2d increments per leg): W = %.9e J/m^3 (closed form "
+          "%.9e) = %.4f %% of the first leg's work %.4f J/m^3\n",
+          rule, per_leg, c.work, expected, 100 * c.work / c.leg_work, c.leg_work);
       CHECK(std::abs(expected) > 1e-3 * c.leg_work);  // not zero: not hyperelastic
       err[idx++] = std::abs(c.work - expected);
       // The midpoint rule is time-reversible: its volumetric legs cancel to rounding and it
