@@ -339,8 +339,11 @@ int main(int argc, char** argv) {
     for (const Row& r : rows) {
       const double rel = std::abs(r.G_secant - r.G_closed) / r.G_closed;
       const bool triaxial = r.path.rfind("triaxial", 0) == 0;
-      const bool bad =
-          triaxial ? !(r.G_secant > r.G_closed && r.G_secant < r.G_closed_p) : !(rel <= 1e-12);
+      // the secant averages G over the probe: between the start and the current state
+      // (inclusive: forward Euler's first step uses the start G, backward Euler's the end G)
+      const bool bad = triaxial ? !(r.G_secant >= r.G_closed * (1 - 1e-12) &&
+                                    r.G_secant <= r.G_closed_p * (1 + 1e-12))
+                                : !(rel <= 1e-12);
       if (bad) {
         ++failures;
         std::cerr << "check failed: " << r.path << " at strain " << r.strain << ": G_secant "

@@ -29,6 +29,12 @@ if(TARGET gapstiff_umat_driver)
   add_test(NAME fe_driver_paths
            COMMAND gapstiff_umat_driver --check ${_fe_plot}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/driver-paths)
+  foreach(_fe_rule forward-euler backward-euler)
+    add_test(NAME fe_driver_paths_${_fe_rule}
+             COMMAND gapstiff_umat_driver --check --no-plot --rule ${_fe_rule}
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/driver-paths-${_fe_rule})
+  endforeach()
+  unset(_fe_rule)
   unset(_fe_plot)
 endif()
 
