@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 using gapstiff_umat::Mat6;
@@ -292,4 +293,35 @@ TEST_CASE("umat: energy drift over a closed stress cycle (hypoelasticity)", "[um
   lin[3] = 0.0;
   const Cycle c_lin = cycle(lin, 10);
   CHECK(std::abs(c_lin.work) < 1e-9 * c_lin.leg_work);
+}
+
+TEST_CASE("umat: concurrent calls from several threads (Abaqus runs UMATs in threads)",
+          "[umat][threads]") {
+  RawCall ref;
+  ref.call();
+  REQUIRE(ref.pnewdt == 1e36);
+  LogCapture log;  // the handler is called under the UMAT's lock
+  constexpr int kThreads = 4, kCalls = 500;
+  std::vector<int> mismatches(kThreads, 0), cuts(kThreads, 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t) {
+    pool.emplace_back([&, t] {
+      for (int i = 0; i < kCalls; ++i) {
+        RawCall c(i % 2 ? 50e3 : -5e3);  // every other call in tension: refused and logged
+        c.call();
+        if (i % 2) {
+          for (int k = 0; k < 6; ++k) mismatches[t] += c.stress[k] != ref.stress[k];
+          for (int k = 0; k < 36; ++k) mismatches[t] += c.ddsdde[k] != ref.ddsdde[k];
+        } else {
+          cuts[t] += c.pnewdt < 1.0;
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    CHECK(mismatches[t] == 0);
+    CHECK(cuts[t] == kCalls / 2);
+  }
+  CHECK(log.lines.size() == std::size_t(kThreads * kCalls / 2));
 }
