@@ -292,7 +292,7 @@ ThetaPoint<T> solve_theta_point(const Parameters<S>& p, const Mixture& m, double
     const T next = positive_or(T(p1 - delta), T(W(0.5) * p1));
     const long double change = max_relative(T(next - p1), next);
     p1 = next;
-    if (!(change <= 1.0L)) break;  // NaN or wild: give up
+    if (change != change) break;  // NaN: give up
     if (change <= tol) {
       converged = true;
       ++it;

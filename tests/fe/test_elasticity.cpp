@@ -319,15 +319,28 @@ TEST_CASE("update: invalid states are refused with a named quantity, never throw
     CHECK(r.diagnostic.status == Status::aggregate_sustained);
     CHECK_THAT(r.diagnostic.message(), Catch::Contains("phi_a"));
   }
-  {  // an extension the stress cannot take: p' would become negative
+  {  // an extension the stress cannot take: forward Euler and midpoint have no admissible p'_1
     V6 big = V6::Zero();
     big.head<3>().setConstant(5e-3);
-    for (Integration rule : kRules) {
-      const auto r = hypoelastic_update(
-          p, m, kRatio, PointState<double>::from_void_ratio(iso(10e3), 0.5), big, rule);
+    const auto st = PointState<double>::from_void_ratio(iso(10e3), 0.5);
+    for (Integration rule : {Integration::forward_euler, Integration::midpoint}) {
+      const auto r = hypoelastic_update(p, m, kRatio, st, big, rule);
       INFO(to_string(rule) << ": " << r.diagnostic.message());
       CHECK_FALSE(r.ok());
     }
+    // backward Euler always has a root in (0, p'_0): it returns one, and it solves its equation
+    const auto r = hypoelastic_update(p, m, kRatio, st, big, Integration::backward_euler);
+    INFO(r.diagnostic.message());
+    REQUIRE(r.ok());
+    const double p1 = mean_effective_stress(r.stress);
+    CHECK(p1 > 0.0);
+    CHECK(p1 < 10e3);
+    // residual of p1 = p0 - k G(e1, p1) tr, relative to p0. p1 = -tr(sigma1)/3 is a
+    // cancellation (0.03 Pa from 1e4 Pa), carrying ~1e-12 Pa, and G ~ p^n amplifies that
+    // relative error by n k G tr / p1 ~ 1e5, hence the tolerance.
+    const double residual =
+        p1 - (10e3 - kRatio.k_over_g * 15e-3 * shear_modulus(p, m, State<double>(r.e, p1)));
+    CHECK(std::abs(residual) < 1e-9 * 10e3);
   }
   {  // NaN strain
     V6 bad = de;
