@@ -3,7 +3,7 @@
 /// the elastic tangent as an Eigen 6x6, its derivative with respect to the state, and a
 /// small-strain hypoelastic update of one Gauss point over one strain increment.
 ///
-/// Conventions (Abaqus/Standard, and every adapter in examples/umat):
+/// Conventions (Abaqus/Standard, and the UMAT in examples/umat):
 /// - Voigt order 11, 22, 33, 12, 13, 23. Strains carry **engineering** shear (gamma = 2 eps), so
 ///   the isotropic tangent has D(3,3) = D(4,4) = D(5,5) = G. OpenSees orders 11,22,33,12,23,31:
 ///   swap 0-based entries 4 and 5. MFront/Mandel: multiply the shear strains by 1/sqrt(2).
@@ -11,8 +11,9 @@
 ///   effective stress is p' = -(s11 + s22 + s33) / 3 (> 0 in compression) and the volumetric
 ///   strain of Eq. (4) is eps_v = -(eps11 + eps22 + eps33) (> 0 in compression).
 /// - The confining stress of the model, sigma3 in Eqs. (10)-(12), is taken as **p'**. Reasons:
-///   (1) every test the paper fits (isotropic consolidation, resonant column, bender elements,
-///   DEM at isotropic stress) has sigma3 = p' at the state where G is measured; (2) a modulus
+///   (1) the paper's DEM moduli are measured by small probes from isotropic states, where
+///   sigma3 = p', and its lab data carry one confining stress per test, so the paper does not
+///   distinguish the two; (2) a modulus
 ///   that depends on the stress only through an invariant keeps the elastic law isotropic and
 ///   objective (a rotated strain increment gives the rotated stress increment, tested); (3) p' is
 ///   a smooth function of the stress, so the consistent tangent exists everywhere, whereas the
@@ -22,7 +23,8 @@
 ///   about n q / (3 p') relative to one that used the cell pressure. For Table 2's DEM
 ///   parameters, a probe to 1e-4 axial strain at 50 kPa ends with a tangent G 4.8 % and a
 ///   secant q / (3 eps_s) 2.4 % above the closed form at the cell pressure (1.6 % at 100 kPa,
-///   1.0 % at 200 kPa; gapstiff-umat-driver prints these).
+///   1.0 % at 200 kPa; gapstiff-umat-driver prints these). A caller who wants the minor
+///   principal stress instead can evaluate shear_modulus with it; the update does not offer it.
 /// - mu_sigma = 1 (the lab convention of the paper's §7.2: matrix stress effects are in eta).
 ///
 /// Bulk modulus: K = k_over_g G with a constant ratio, given either by a constant Poisson's
@@ -33,13 +35,16 @@
 /// generalised midpoint rule: G is evaluated at the theta-point
 ///     p_theta = (1 - theta) p'_0 + theta p'_1,   e_theta = Eq.(4)(e_0, eps_v0 + theta d eps_v),
 /// sigma_1 = sigma_0 + G(e_theta, p_theta) D_hat d eps, and p'_1 = -tr(sigma_1)/3 is found by a
-/// scalar Newton iteration (tr(D_hat d eps) = 3 k tr(d eps), so only p' couples back).
+/// scalar Newton iteration (tr(D_hat d eps) = 3 k tr(d eps), so only p' couples back; 3
+/// iterations to 4 ulp at |d eps| = 1e-5, 4 at 1e-4; at most 50; an iterate that would be
+/// negative is halved instead).
 /// - theta = 0, forward Euler: explicit, local error O(d eps^2), global error O(d eps). The
 ///   relative error of one stress increment is about (1/2) |d ln G / d eps| |d eps|
 ///   ~ (1/2) n k G |tr d eps| / p' (e.g. 0.3 % for |tr d eps| = 1e-5 at 100 kPa).
 /// - theta = 1/2, implicit midpoint (the default): local error O(d eps^3), global O(d eps^2).
-/// - theta = 1, backward Euler: first order, like forward Euler, but its p'_1 is never negative
-///   in extension (a root of the Newton equation always exists in (0, p'_0)).
+/// - theta = 1, backward Euler: first order, like forward Euler, but it never fails in
+///   extension (a root of its equation always exists in (0, p'_0), and is found), where forward
+///   Euler and the midpoint rule refuse increments that would take p' through zero.
 /// tests/fe measures the orders against the closed-form solution p'(eps_v) of a model with
 /// alpha = eta = 0.
 /// The tangent returned is the **consistent** one, d sigma_1 / d(d eps), including the
