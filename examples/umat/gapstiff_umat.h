@@ -2,7 +2,10 @@
  *
  * The entry point has the exact Abaqus/Standard UMAT argument list, every argument by reference
  * as Fortran passes it, plus the hidden length of CMNAME (CHARACTER*80) that gfortran and Intel
- * Fortran append by value. The symbol is `umat_` (the Linux Fortran mangling of UMAT).
+ * Fortran append by value (size_t since gfortran 8, int before; it is last and never read, so
+ * either caller works). The 36th argument is JSTEP(4) in current manuals, KSTEP in older ones
+ * (read neither). The symbol is `umat_` (the Linux Fortran mangling of UMAT); tests/fe calls it
+ * from Fortran as `CALL UMAT(...)`.
  *
  * PROPS (1-based, stresses in the model's stress unit, SI Pa unless PROPS(11) says otherwise):
  *    1 A          Hardin coefficient of Eq. (11), dimensionless (Table 2's printed A x 1000)

@@ -275,6 +275,39 @@ TEST_CASE("update: convergence orders against the closed-form isotropic solution
   CHECK(run(Integration::midpoint, 40) < 0.1 * run(Integration::forward_euler, 40));
 }
 
+TEST_CASE("update: convergence orders of the full model on a mixed path",
+          "[fe][update][accuracy]") {
+  // Full Eq. (17) (e enters through alpha and eta), a strain path with volumetric and shear parts;
+  // the reference is the midpoint rule with 2560 steps (its error is 4^-6 of the 40-step one).
+  const auto p = params();
+  const auto m = mixture(0.3);
+  V6 total;
+  total << -1.5e-3, -0.5e-3, -0.5e-3, 4e-4, -2e-4, 1e-4;
+  auto run = [&](Integration rule, int steps) {
+    auto st = PointState<double>::from_total_strain(iso(20e3), 0.6, 0.0);
+    const V6 de = total / steps;
+    for (int i = 0; i < steps; ++i) {
+      const auto r = hypoelastic_update(p, m, kRatio, st, de, rule);
+      REQUIRE(r.ok());
+      st = PointState<double>::from_total_strain(r.stress, st.e_ref, r.eps_v);
+    }
+    return st.stress;
+  };
+  const V6 ref = run(Integration::midpoint, 2560);
+  auto err = [&](Integration rule, int steps) {
+    return (run(rule, steps) - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+  };
+  for (Integration rule : kRules) {
+    const double e20 = err(rule, 20), e40 = err(rule, 40);
+    const double order = std::log2(e20 / e40);
+    std::printf(
+        "fe: full model, mixed path, %s: relative stress error %.2e (20 steps), %.2e "
+        "(40 steps), order %.2f\n",
+        to_string(rule), e20, e40, order);
+    CHECK(order == Approx(rule == Integration::midpoint ? 2.0 : 1.0).margin(0.15));
+  }
+}
+
 TEST_CASE("update: e follows Eq. (4), phi_a Eq. (2), psi_a is conserved", "[fe][update]") {
   const auto p = params();
   const auto m = mixture(0.3);
