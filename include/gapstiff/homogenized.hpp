@@ -1,8 +1,9 @@
 /// @file
 /// The homogenized small-strain shear modulus of a gap-graded soil, Eq. (12) + Eq. (17):
 ///     G = xi(phi_a) G_m(e_m, sigma3),
-///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3, 10-12)
-///     xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs. 2, 16)
+///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3,
+///     10-12) xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs.
+///     2, 16)
 /// with s = psi_a rho_f / (psi_a rho_f + (1 - psi_a) rho_a) the aggregates' share of the solids.
 ///
 /// Three ways to call it:
@@ -13,14 +14,14 @@
 /// Every one works with T = float, double, long double, ceres::Jet or an Eigen array of states.
 #pragma once
 
+#include <cmath>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/hardin.hpp"
 #include "gapstiff/parameters.hpp"
 #include "gapstiff/phase.hpp"
 #include "gapstiff/structure.hpp"
-
-#include <cmath>
 
 namespace gapstiff {
 
@@ -34,12 +35,9 @@ Diagnostic check_parameters(const Parameters<S>& p) noexcept {
   using detail::check_range;
   using detail::inf;
   return detail::first_failure(
-      detail::check_positive("A", p.A),
-      check_range("alpha", p.alpha, 0.0L, true, inf, false, "finite and >= 0"),
-      check_range("n", p.n, 0.0L, true, 1.0L, true, "[0, 1]"),
+      detail::check_matrix_parameters(p),
       check_range("eta", p.eta, 0.0L, true, inf, false, "finite and >= 0"),
-      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"),
-      detail::check_positive("sigma_r", p.sigma_r));
+      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
 }
 
 /// Checks a mixture: 0 <= psi_a < 1, rho_f > 0, rho_a > 0, e_max_a > 0 if given.
@@ -58,48 +56,104 @@ Diagnostic check_state(const State<T>& s) noexcept {
                                detail::check_positive("mu_sigma", s.mu_sigma));
 }
 
-/// Checks that phi_a lies in the model's domain [0, phi_tilde) (Eq. 15).
-template <class T, class S>
-Diagnostic check_coarse_fraction(const T& phi_a, const S& phi_tilde) noexcept {
-  const long double limit = detail::scalar_part(phi_tilde);
-  return detail::check_range("phi_a", phi_a, 0.0L, true, limit, false,
-                             "[0, phi_tilde) (aggregate-sustained at and beyond phi_tilde)",
-                             Status::aggregate_sustained, "phi_tilde", static_cast<double>(limit));
-}
-
 /// Everything at once, as the checked entry points do it.
 template <class T, class S>
 Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>& s) noexcept {
+  if constexpr (!detail::is_eigen_array_v<T>) {
+    // Fast path for one state: a single predicate (NaN fails every comparison); the detailed
+    // checks below only run to name what is wrong.
+    using W = detail::mixture_real_t<T>;
+    using std::isfinite;
+    const W A = detail::scalar_part(p.A), alpha = detail::scalar_part(p.alpha);
+    const W n = detail::scalar_part(p.n), eta = detail::scalar_part(p.eta);
+    const W pt = detail::scalar_part(p.phi_tilde), sr = detail::scalar_part(p.sigma_r);
+    const W e = detail::scalar_part(s.e), s3 = detail::scalar_part(s.sigma3);
+    const W mu = detail::scalar_part(s.mu_sigma);
+    const W psi = W(m.psi_a), rf = W(m.rho_f), ra = W(m.rho_a);
+    const bool finite = isfinite(A) && isfinite(alpha) && isfinite(eta) && isfinite(sr) &&
+                        isfinite(e) && isfinite(s3) && isfinite(mu) && isfinite(rf) && isfinite(ra);
+    const bool in_range = A > 0 && alpha >= 0 && n >= 0 && n <= 1 && eta >= 0 && pt > 0 && pt < 1 &&
+                          sr > 0 && e > 0 && s3 > 0 && mu > 0 && psi >= 0 && psi < 1 && rf > 0 &&
+                          ra > 0 && (!m.e_max_a || (*m.e_max_a > 0 && isfinite(*m.e_max_a)));
+    if (finite && in_range) {
+      const W mass_a = psi * rf;
+      const W phi = mass_a / (mass_a + (W(1) - psi) * ra) / (W(1) + e);
+      if (phi < pt) return Diagnostic{};
+    }
+  }
   Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;
-  const T phi_a = coarse_volume_fraction(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const T phi_a = coarse_volume_fraction_unchecked(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
   return check_coarse_fraction(phi_a, p.phi_tilde);
 }
 
 // ---------------------------------------------------------------------------------------------
 // The branch-free kernels.
 
-/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa).
+namespace detail {
+/// The two mixture factors of Eqs. (2)-(3), from the masses m_a = psi_a rho_f and
+/// m_f = (1 - psi_a) rho_a (both scaled by rho_f rho_a): 1 + r = (m_a + m_f) / m_f multiplies e
+/// into e_m, and s = m_a / (m_a + m_f), the aggregates' share of the solids, gives phi_a = s/(1+e).
+/// No subtraction of nearly equal numbers at either end of psi_a.
+template <class W>
+struct MixtureTerms {
+  W one_plus_r;
+  W share;
+  explicit MixtureTerms(const Mixture& m) {
+    const W mass_f = (W(1) - W(m.psi_a)) * W(m.rho_a);
+    const W mass_a = W(m.psi_a) * W(m.rho_f);
+    const W total = mass_a + mass_f;
+    one_plus_r = total / mass_f;
+    share = mass_a / total;
+  }
+};
+}  // namespace detail
+
+/// Eq. (12)+(17), unchecked: G in the unit of sigma_r (Pa), as
+///     G = (A sigma_r) exp(-alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r) - eta ln(1 -
+///     phi_a/phi_tilde)).
+/// Three logarithms and one exponential (vectorised by Eigen for arrays) instead of three general
+/// powers: about half the cost, and (A sigma_r) is kept out of the exponent so that the argument
+/// stays small and its rounding costs |L| ulps, not |ln G| ~ 20. Measured against quad precision:
+/// within 3 (1 + kappa + |L|) ulps, kappa the inputs' condition number and L = ln(G / (A sigma_r))
+/// (|L| < 10 for soils; it grows only for extreme e_m such as psi_a -> 1).
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using std::exp;
+  using std::log;
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
-  const T e_m = T(s.e / (W(1) - share));    // Eq. (3)
-  const T phi_a = T(share / (W(1) + s.e));  // Eq. (2)
-  const T g_m = matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma);  // Eqs. (10)-(12)
-  return T(structure_variable(phi_a, p.eta, p.phi_tilde) * g_m);     // Eqs. (16)-(17)
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
+  // ln(1 - phi_a/phi_tilde) rather than log1p: the absolute error (what G's relative error
+  // sees) is the same ulp, and Eigen vectorises log but not log1p (3x the cost for arrays).
+  const T exponent = T(-p.alpha * log(e_m) + p.n * log(T(s.mu_sigma * s.sigma3 / p.sigma_r)) -
+                       p.eta * log(T(W(1) - phi_a / p.phi_tilde)));  // Eqs. (10)-(12), (16)
+  return T((p.A * p.sigma_r) * exp(exponent));                       // Eq. (17)
+}
+
+/// The same G from three powers (pow is correctly rounded to within an ulp): slower, and within
+/// 2 (1 + kappa) ulps whatever L. The reference form for the fast kernel in benchmarks.
+template <class T, class S>
+T shear_modulus_from_powers_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  using W = detail::mixture_real_t<T>;
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);
+  const T phi_a = T(mix.share / (W(1) + s.e));
+  const T g_m = matrix_shear_modulus_from_powers_unchecked(p, e_m, s.sigma3, s.mu_sigma);
+  return T(structure_variable_unchecked(phi_a, p.eta, p.phi_tilde) * g_m);
 }
 
 /// ln G of Eq. (17), unchecked: ln G_m - eta log1p(-phi_a / phi_tilde).
 template <class T, class S>
 T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
-  const T e_m = T(s.e / (W(1) - share));
-  const T phi_a = T(share / (W(1) + s.e));
-  return T(log_matrix_shear_modulus(p, e_m, s.sigma3, s.mu_sigma) +
-           log_structure_variable(phi_a, p.eta, p.phi_tilde));
+  const detail::MixtureTerms<W> mix(m);
+  const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
+  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
+  return T(log_matrix_shear_modulus_unchecked(p, e_m, s.sigma3, s.mu_sigma) +
+           log_structure_variable_unchecked(phi_a, p.eta, p.phi_tilde));
 }
 
 /// G and its derivatives with respect to the state at fixed mixture (psi_a, hence e_m / e, fixed):
@@ -107,9 +161,9 @@ T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const St
 ///   d ln G / d sigma3 = n / sigma3.
 template <class T>
 struct ShearModulusGradient {
-  T G;          ///< Pa
-  T dG_de;      ///< Pa
-  T dG_dsigma3; ///< dimensionless (Pa / Pa)
+  T G;           ///< Pa
+  T dG_de;       ///< Pa
+  T dG_dsigma3;  ///< dimensionless (Pa / Pa)
   T dlnG_de;
   T dlnG_dsigma3;  ///< 1/Pa
 };
@@ -118,9 +172,9 @@ template <class T, class S>
 ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p, const Mixture& m,
                                                          const State<T>& s) {
   using W = detail::mixture_real_t<T>;
-  const W share = aggregate_solid_share(W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  const detail::MixtureTerms<W> mix(m);
   const T one_plus_e = T(W(1) + s.e);
-  const T phi_a = T(share / one_plus_e);
+  const T phi_a = T(mix.share / one_plus_e);
   const T g = shear_modulus_unchecked(p, m, s);
   const T dlnG_de = T(-p.alpha / s.e - p.eta * phi_a / (one_plus_e * (p.phi_tilde - phi_a)));
   const T dlnG_dsigma3 = T(p.n / s.sigma3);
@@ -135,8 +189,8 @@ ShearModulusGradient<T> shear_modulus_gradient_unchecked(const Parameters<S>& p,
 template <class T, class S>
 T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const T g = shear_modulus_unchecked(p, m, s);
-  throw_if_invalid(detail::check_result("G", g));
+  T g = shear_modulus_unchecked(p, m, s);
+  throw_if_invalid(detail::check_modulus("G", g));
   return g;
 }
 
@@ -144,7 +198,7 @@ T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
 template <class T, class S>
 T log_shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const T lg = log_shear_modulus_unchecked(p, m, s);
+  T lg = log_shear_modulus_unchecked(p, m, s);
   throw_if_invalid(detail::check_result("ln G", lg));
   return lg;
 }
@@ -154,9 +208,10 @@ template <class T, class S>
 ShearModulusGradient<T> shear_modulus_gradient(const Parameters<S>& p, const Mixture& m,
                                                const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
-  const auto g = shear_modulus_gradient_unchecked(p, m, s);
-  throw_if_invalid(detail::first_failure(detail::check_result("G", g.G),
-                                         detail::check_result("dG/de", g.dG_de)));
+  auto g = shear_modulus_gradient_unchecked(p, m, s);
+  throw_if_invalid(detail::first_failure(detail::check_modulus("G", g.G),
+                                         detail::check_result("dG/de", g.dG_de),
+                                         detail::check_result("dG/dsigma3", g.dG_dsigma3)));
   return g;
 }
 
@@ -168,7 +223,7 @@ Outcome<T> try_shear_modulus(const Parameters<S>& p, const Mixture& m, const Sta
   Diagnostic d = check_inputs(p, m, s);
   if (!d.ok()) return Outcome<T>{s.e, d};
   T g = shear_modulus_unchecked(p, m, s);
-  d = detail::check_result("G", g);
+  d = detail::check_modulus("G", g);
   return Outcome<T>{std::move(g), d};
 }
 
@@ -205,17 +260,17 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   const Parameters<double> pd = p.template cast<double>();
   Evaluation r{};
   r.e = s.e;
-  r.e_m = matrix_void_ratio(s.e, m.psi_a, m.rho_f, m.rho_a);
-  r.phi_a = coarse_volume_fraction(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.e_m = matrix_void_ratio_unchecked(s.e, m.psi_a, m.rho_f, m.rho_a);
+  r.phi_a = coarse_volume_fraction_unchecked(s.e, m.psi_a, m.rho_f, m.rho_a);
   r.psi_a = m.psi_a;
   r.sigma3 = s.sigma3;
-  r.G_m = matrix_shear_modulus(pd, r.e_m, s.sigma3, s.mu_sigma);
-  r.xi = structure_variable(r.phi_a, pd.eta, pd.phi_tilde);
+  r.G_m = matrix_shear_modulus_unchecked(pd, r.e_m, s.sigma3, s.mu_sigma);
+  r.xi = structure_variable_unchecked(r.phi_a, pd.eta, pd.phi_tilde);
   r.G = shear_modulus_unchecked(pd, m, s);
-  r.phi_hat = m.e_max_a ? matrix_sustained_limit(*m.e_max_a) : -1.0;
+  r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
-  throw_if_invalid(detail::first_failure(detail::check_result("G_m", r.G_m),
-                                         detail::check_result("G", r.G)));
+  throw_if_invalid(
+      detail::first_failure(detail::check_modulus("G_m", r.G_m), detail::check_modulus("G", r.G)));
   return r;
 }
 
