@@ -2,19 +2,17 @@
 // (isotropic compression 10 -> 400 kPa; drained triaxial probes to 1e-4 axial strain at 50, 100,
 // 200 kPa; an oedometric path; a small strain cycle), prints the secant G next to the closed-form
 // shear_modulus at each state, and plots both with gnuplot.
-#include "umat_caller.hpp"
-
-#include <gapstiff/gapstiff.hpp>
-#include <gapstiff/io/atomic_file.hpp>
-
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <gapstiff/gapstiff.hpp>
+#include <gapstiff/io/atomic_file.hpp>
 #include <iostream>
 #include <sstream>
 #include <string>
+
+#include "umat_caller.hpp"
 
 using gapstiff_umat::MaterialPoint;
 using gapstiff_umat::Vec6;

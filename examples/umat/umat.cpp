@@ -1,17 +1,16 @@
 // libgapstiff_umat: an Abaqus/Standard-style UMAT for the hypoelastic law of
 // gapstiff/elasticity.hpp (G of Eq. 17 with sigma3 = p', constant Poisson's ratio).
 // See gapstiff_umat.h for PROPS, STATEV and the conventions.
-#include "gapstiff_umat.h"
-
-#include <gapstiff/elasticity.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <gapstiff/elasticity.hpp>
+#include <gapstiff/gapstiff.hpp>
 #include <mutex>
 #include <string>
+
+#include "gapstiff_umat.h"
 
 namespace {
 
@@ -186,8 +185,9 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
     // STRAN of the next call); the update's own e differs from it by rounding only.
     const double eps_v1 =
         -((STRAN[0] + DSTRAN[0]) + (STRAN[1] + DSTRAN[1]) + (STRAN[2] + DSTRAN[2]));
-    const double e1 = gapstiff::void_ratio_after_volumetric_strain(e0, eps_v1);
-    const double phi_a1 = gapstiff::coarse_volume_fraction(e1, mix.psi_a, mix.rho_f, mix.rho_a);
+    const double e1 = gapstiff::void_ratio_after_volumetric_strain_unchecked(e0, eps_v1);
+    const double phi_a1 =
+        gapstiff::coarse_volume_fraction_unchecked(e1, mix.psi_a, mix.rho_f, mix.rho_a);
     const double G1 =
         gapstiff::shear_modulus_unchecked(par, mix, gapstiff::State<double>(e1, r.p_mean));
 

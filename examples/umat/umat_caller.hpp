@@ -7,14 +7,13 @@
 /// reached by Newton iterations on DDSDDE. Used by gapstiff-umat-driver and by tests/fe.
 #pragma once
 
-#include "gapstiff_umat.h"
-
 #include <Eigen/Dense>
-
 #include <array>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "gapstiff_umat.h"
 
 namespace gapstiff_umat {
 

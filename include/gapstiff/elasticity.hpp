@@ -63,18 +63,17 @@
 /// use this law alone for cyclic ratcheting studies.
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/homogenized.hpp"
 #include "gapstiff/parameters.hpp"
 #include "gapstiff/phase.hpp"
-
-#include <Eigen/Core>
-
-#include <array>
-#include <cmath>
-#include <cstring>
-#include <limits>
 
 namespace gapstiff {
 
@@ -179,18 +178,24 @@ enum class Integration { forward_euler, midpoint, backward_euler };
 
 inline double integration_theta(Integration k) noexcept {
   switch (k) {
-    case Integration::forward_euler: return 0.0;
-    case Integration::midpoint: return 0.5;
-    case Integration::backward_euler: return 1.0;
+    case Integration::forward_euler:
+      return 0.0;
+    case Integration::midpoint:
+      return 0.5;
+    case Integration::backward_euler:
+      return 1.0;
   }
   return 0.5;
 }
 
 inline const char* to_string(Integration k) noexcept {
   switch (k) {
-    case Integration::forward_euler: return "forward-euler";
-    case Integration::midpoint: return "midpoint";
-    case Integration::backward_euler: return "backward-euler";
+    case Integration::forward_euler:
+      return "forward-euler";
+    case Integration::midpoint:
+      return "midpoint";
+    case Integration::backward_euler:
+      return "backward-euler";
   }
   return "unknown";
 }
@@ -212,7 +217,9 @@ struct PointState {
   static PointState from_total_strain(const Voigt6<T>& stress, const T& e0, const T& eps_v) {
     return PointState{stress, e0, eps_v};
   }
-  [[nodiscard]] T void_ratio() const { return void_ratio_after_volumetric_strain(e_ref, eps_v); }
+  [[nodiscard]] T void_ratio() const {
+    return void_ratio_after_volumetric_strain_unchecked(e_ref, eps_v);
+  }
 };
 
 /// The result of one increment.
@@ -271,7 +278,7 @@ template <class T, class S>
 ThetaPoint<T> solve_theta_point(const Parameters<S>& p, const Mixture& m, double k, double theta,
                                 const T& p0, const T& e_ref, const T& eps_v0, const T& tr) {
   using W = double;
-  const T e_theta = void_ratio_after_volumetric_strain(e_ref, T(eps_v0 - W(theta) * tr));
+  const T e_theta = void_ratio_after_volumetric_strain_unchecked(e_ref, T(eps_v0 - W(theta) * tr));
   const T kt = T(W(k) * tr);
   if (theta == 0.0) {
     const auto g = shear_modulus_gradient_unchecked(p, m, State<T>(e_theta, p0));
@@ -383,8 +390,8 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   out.tangent = unit_isotropic_tangent(r).template cast<T>() * tp.G_theta;
   for (int j = 0; j < 3; ++j) out.tangent.col(j) += tp.c * Dde;
   out.eps_v = T(s0.eps_v - tr);
-  out.e = void_ratio_after_volumetric_strain(s0.e_ref, out.eps_v);
-  out.phi_a = coarse_volume_fraction(out.e, m.psi_a, m.rho_f, m.rho_a);
+  out.e = void_ratio_after_volumetric_strain_unchecked(s0.e_ref, out.eps_v);
+  out.phi_a = coarse_volume_fraction_unchecked(out.e, m.psi_a, m.rho_f, m.rho_a);
   out.p_mean = mean_effective_stress(out.stress);
   out.G_theta = tp.G_theta;
   out.iterations = tp.iterations;
@@ -450,7 +457,7 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   using E = typename A::Scalar;
   BatchUpdate<A> out;
   const A p0 = -(stress0[0] + stress0[1] + stress0[2]) / E(3);
-  const A e0 = void_ratio_after_volumetric_strain(e_ref, eps_v0);
+  const A e0 = void_ratio_after_volumetric_strain_unchecked(e_ref, eps_v0);
   out.diagnostic = detail::first_failure(check_bulk(r),
                                          detail::with_quantity(check_inputs(p, m, State<A>(e0, p0)),
                                                                "p' at the start of the increment"));
@@ -470,13 +477,13 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   }
   for (int i = 0; i < 6; ++i) out.stress[i] = stress0[i] + tp.G_theta * out.Dde[i];
   out.eps_v = eps_v0 - tr;
-  out.e = void_ratio_after_volumetric_strain(e_ref, out.eps_v);
+  out.e = void_ratio_after_volumetric_strain_unchecked(e_ref, out.eps_v);
   out.G_theta = tp.G_theta;
   out.c = tp.c;
   const A p1 = -(out.stress[0] + out.stress[1] + out.stress[2]) / E(3);
   out.diagnostic = detail::first_failure(
       detail::with_quantity(check_state(State<A>(out.e, p1)), "p' at the end of the increment"),
-      check_coarse_fraction(A(coarse_volume_fraction(out.e, m.psi_a, m.rho_f, m.rho_a)),
+      check_coarse_fraction(A(coarse_volume_fraction_unchecked(out.e, m.psi_a, m.rho_f, m.rho_a)),
                             p.phi_tilde));
   return out;
 }

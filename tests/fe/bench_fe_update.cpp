@@ -15,12 +15,11 @@
 #endif
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <array>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <vector>
 

@@ -1,16 +1,13 @@
 // Tests of gapstiff/elasticity.hpp against independent derivations: textbook isotropic
 // elasticity, finite differences, a closed-form solution of the rate equation, Eq. (4), Eq. (2)
 // as printed, rotations of 3x3 tensors, and (with Ceres) forward-mode automatic differentiation.
-#include <catch2/catch.hpp>
-
-#include <gapstiff/elasticity.hpp>
-#include <gapstiff/gapstiff.hpp>
-
 #include <Eigen/Dense>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/elasticity.hpp>
+#include <gapstiff/gapstiff.hpp>
 #include <random>
 
 #ifdef GAPSTIFF_HAVE_CERES
@@ -417,7 +414,10 @@ TEST_CASE("update: the batched update equals the scalar one point by point", "[f
           p, m, kRatio, PointState<double>::from_total_strain(ss[i], e_ref(i), eps_v(i)), dd[i],
           rule);
       REQUIRE(r.ok());
-      for (int k = 0; k < 6; ++k) CHECK(b.stress[k](i) == Approx(r.stress(k)).epsilon(1e-14));
+      // Eigen's vectorised log/exp differ from std:: by an ulp or two: compare on the stress scale
+      const double scale = r.stress.cwiseAbs().maxCoeff();
+      for (int k = 0; k < 6; ++k)
+        CHECK(b.stress[k](i) == Approx(r.stress(k)).epsilon(1e-14).margin(1e-14 * scale));
       CHECK(b.e(i) == r.e);
       CHECK(rel_max(b.tangent(i, kRatio), r.tangent) < 1e-13);
     }

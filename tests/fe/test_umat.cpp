@@ -1,17 +1,15 @@
 // Tests of libgapstiff_umat through its extern "C" entry, called as an FE code calls it.
-#include <catch2/catch.hpp>
-
-#include "umat_caller.hpp"
-
-#include <gapstiff/gapstiff.hpp>
-
 #include <dlfcn.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/gapstiff.hpp>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "umat_caller.hpp"
 
 using gapstiff_umat::Mat6;
 using gapstiff_umat::MaterialPoint;
