@@ -66,6 +66,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 
@@ -440,7 +441,7 @@ struct BatchUpdate {
     using E = typename A::Scalar;
     Tangent6<E> D = unit_isotropic_tangent(r).template cast<E>() * G_theta(i);
     Voigt6<E> v;
-    for (int k = 0; k < 6; ++k) v(k) = Dde[k](i);
+    for (std::size_t k = 0; k < 6; ++k) v(static_cast<Eigen::Index>(k)) = Dde[k](i);
     for (int j = 0; j < 3; ++j) D.col(j) += c(i) * v;
     return D;
   }
@@ -471,11 +472,11 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
     return out;
   }
   const A vol = E(r.k_over_g - 2.0 / 3.0) * tr;
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     out.Dde[i] = vol + E(2) * dstrain[i];
     out.Dde[i + 3] = dstrain[i + 3];
   }
-  for (int i = 0; i < 6; ++i) out.stress[i] = stress0[i] + tp.G_theta * out.Dde[i];
+  for (std::size_t i = 0; i < 6; ++i) out.stress[i] = stress0[i] + tp.G_theta * out.Dde[i];
   out.eps_v = eps_v0 - tr;
   out.e = void_ratio_after_volumetric_strain_unchecked(e_ref, out.eps_v);
   out.G_theta = tp.G_theta;
