@@ -12,6 +12,14 @@ option(GAPSTIFF_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
 option(GAPSTIFF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in tests and examples" OFF)
 option(GAPSTIFF_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
+if(PROJECT_IS_TOP_LEVEL)
+  # Explicit -std=c++17 on every compile line (compile_commands.json feeds clang-tidy, whose
+  # default standard differs from GCC's).
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GapstiffWarnings)
 

@@ -9,6 +9,7 @@
 #define GAPSTIFF_VERSION_PATCH 0
 
 #include "gapstiff/diagnostic.hpp"
+#include "gapstiff/elasticity.hpp"
 #include "gapstiff/hardin.hpp"
 #include "gapstiff/homogenized.hpp"
 #include "gapstiff/mixture_laws.hpp"

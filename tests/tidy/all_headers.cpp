@@ -2,7 +2,6 @@
 // the scalar types the library supports, so that clang-tidy (see .clang-tidy) and -Wconversion
 // see all of the header code. Built as part of the test suite.
 #include <Eigen/Core>
-
 #include <cmath>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/atomic_file.hpp>
@@ -19,6 +18,9 @@ T instantiate(const gapstiff::Parameters<S>& p, const gapstiff::State<T>& s) {
   g = g + gapstiff::structure_variable(T(s.e * 0.1), p.eta, p.phi_tilde);
   g = g + gapstiff::coarse_volume_fraction(s.e, 0.2, 2650.0, 2650.0);
   g = g + gapstiff::void_ratio_after_volumetric_strain(s.e, T(s.e * 0.0));
+  g = g + gapstiff::matrix_shear_modulus(gapstiff::VoidRatioFunction::hardin_1978, p, s.e, s.sigma3,
+                                         s.mu_sigma);
+  g = g + gapstiff::equivalent_void_ratio(s.e, 0.2, 0.5);
   return g;
 }
 }  // namespace
@@ -32,6 +34,8 @@ int main() try {
   const Eigen::ArrayXd e = Eigen::ArrayXd::Constant(4, 0.5);
   const Eigen::ArrayXd s3 = Eigen::ArrayXd::Constant(4, 1e5);
   sum += instantiate(p, gapstiff::State<Eigen::ArrayXd>{e, s3}).sum();
+  sum += gapstiff::mixture_law_ratio(gapstiff::MixtureLaw::self_consistent, 0.2, 0.25);
+  sum += gapstiff::isotropic_tangent(1e8, 2e8)(3, 3);
   return std::isfinite(sum) ? 0 : 1;
 } catch (...) {
   return 2;
