@@ -405,9 +405,11 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
     return out;
   }
   out.G = shear_modulus_unchecked(p, m, State<T>(out.e, out.p_mean));
-  out.diagnostic = detail::first_failure(detail::check_result("G", out.G),
-                                         detail::check_result("G_theta", out.G_theta),
-                                         detail::check_result("c", tp.c));
+  // A finite state can still overflow in the update (a huge strain increment): refuse it.
+  out.diagnostic = detail::first_failure(
+      detail::check_result("G", out.G), detail::check_result("G_theta", out.G_theta),
+      detail::check_result("c", tp.c), detail::check_result("stress", out.stress.array()),
+      detail::check_result("tangent", out.tangent.array()));
   return out;
 }
 
@@ -485,7 +487,9 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   out.diagnostic = detail::first_failure(
       detail::with_quantity(check_state(State<A>(out.e, p1)), "p' at the end of the increment"),
       check_coarse_fraction(A(coarse_volume_fraction_unchecked(out.e, m.psi_a, m.rho_f, m.rho_a)),
-                            p.phi_tilde));
+                            p.phi_tilde),
+      detail::check_result("G_theta", out.G_theta), detail::check_result("stress", out.stress[3]),
+      detail::check_result("stress", out.stress[4]), detail::check_result("stress", out.stress[5]));
   return out;
 }
 
