@@ -1,0 +1,171 @@
+/// @file
+/// Quantities measured from the particles (never from targets), per state:
+///  - e, e_m, phi_a, psi_a from the actual solid volumes and the cell volume (Eqs 1-3),
+///  - phase stresses by the volume-average scheme (Eq. 5) from per-body Love sums
+///    s_p = sum_c (x_c - x_p) (x) f_c, so that sigma = (1 - phi_a) sigma_m + phi_a sigma_a exactly,
+///    and mu_sigma = sigma3_m / sigma3,
+///  - coordination numbers (total 2 Nc / (N_f + N_a), fine-fine 2 N_ff / N_f, fine-coarse
+///    N_fa / N_f), sliding-contact percentage, contact anisotropy beta (Eqs 8-9), unbalanced force.
+/// Stresses: compression positive, sigma_ij = -(1/V) sum f_i d_j; "sigma3" is the mean of the two
+/// lateral (x, y) normal stresses, the axial direction of the probe being z.
+#pragma once
+
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/phase.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace gapstiff::dem {
+
+using Tensor3 = std::array<double, 9>;
+
+struct PhaseVolumes {
+  double cell = 0, fines = 0, coarse = 0;  ///< m^3
+  std::size_t n_fines = 0, n_coarse = 0;
+  [[nodiscard]] double voids() const noexcept { return cell - fines - coarse; }
+  [[nodiscard]] double void_ratio() const noexcept { return voids() / (fines + coarse); }
+  /// e_m = V_v / V_f (Eq. 3's matrix void ratio, from volumes)
+  [[nodiscard]] double matrix_void_ratio() const noexcept { return voids() / fines; }
+  [[nodiscard]] double coarse_volume_fraction() const noexcept {
+    return gapstiff::coarse_volume_fraction_from_volumes(coarse, fines, voids());
+  }
+  /// psi_a: mass fraction of the aggregates (one density for all particles).
+  [[nodiscard]] double coarse_mass_fraction() const noexcept { return coarse / (coarse + fines); }
+};
+
+inline PhaseVolumes phase_volumes(const Simulation& sim) {
+  PhaseVolumes v;
+  v.cell = sim.cell.volume();
+  for (std::size_t i = 0; i < sim.bodies.size(); ++i) {
+    if (sim.bodies.phase[i] == Phase::coarse) { v.coarse += sim.bodies.volume[i]; ++v.n_coarse; }
+    else { v.fines += sim.bodies.volume[i]; ++v.n_fines; }
+  }
+  return v;
+}
+
+/// Per-phase Love sums S_phase = sum_{p in phase} sum_c (x_c - x_p) (x) f_c (row i: force, col j:
+/// arm), and the resulting stresses (compression positive).
+struct PhaseStress {
+  Tensor3 total{}, matrix{}, aggregates{};  ///< Pa
+  double phi_a = 0.0;
+  [[nodiscard]] static double lateral(const Tensor3& s) noexcept { return 0.5 * (s[0] + s[4]); }
+  [[nodiscard]] double mu_sigma() const noexcept { return lateral(matrix) / lateral(total); }
+};
+
+inline PhaseStress phase_stress(const Simulation& sim) {
+  const auto& B = sim.bodies;
+  const auto& S = sim.spheres;
+  const auto& NL = sim.neighbors;
+  Tensor3 sf{}, sa{};
+  for (std::size_t i = 0; i < B.size(); ++i) {
+    Tensor3& acc = (B.phase[i] == Phase::coarse) ? sa : sf;
+    for (std::uint32_t e = NL.body_offset[i]; e < NL.body_offset[i + 1]; ++e) {
+      const Contact& c = NL.pairs[NL.body_entries[e] >> 1];
+      if (c.delta <= 0.0) continue;
+      const bool side_b = (NL.body_entries[e] & 1u) != 0;
+      const double sg = side_b ? -1.0 : 1.0;
+      const std::uint32_t s = side_b ? c.b : c.a;
+      double f[3], arm[3];
+      const double l = sg * (S.radius[s] - 0.5 * c.delta);
+      for (int k = 0; k < 3; ++k) {
+        f[k] = sg * (-c.fn * c.n[k] + c.ft[k]);
+        arm[k] = l * c.n[k];
+      }
+      if (B.clumps) { arm[0] += S.ox[s]; arm[1] += S.oy[s]; arm[2] += S.oz[s]; }
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) acc[3 * r + q] += f[r] * arm[q];
+    }
+  }
+  const PhaseVolumes v = phase_volumes(sim);
+  PhaseStress out;
+  out.phi_a = v.coarse / v.cell;
+  for (int k = 0; k < 9; ++k) {
+    out.total[k] = -(sf[k] + sa[k]) / v.cell;
+    out.matrix[k] = -sf[k] / (v.cell - v.coarse);
+    out.aggregates[k] = v.coarse > 0.0 ? -sa[k] / v.coarse : 0.0;
+  }
+  return out;
+}
+
+struct ContactStatistics {
+  std::size_t n_contacts = 0, n_ff = 0, n_fa = 0, n_aa = 0, n_sliding = 0;
+  double cn_total = 0, cn_ff = 0, cn_fa = 0;  ///< coordination numbers (definitions above)
+  double sliding_percent = 0;
+  double beta_total = 0, beta_ff = 0, beta_fa = 0;  ///< Eq. (8) anisotropy
+};
+
+/// Eq. (8): beta = sign(a : sigma') sqrt(3/2 a : a), a = 15/2 phi', phi = <n n> (Eq. 9).
+inline double contact_anisotropy(const Tensor3& fabric_sum, std::size_t n, const Tensor3& stress) {
+  if (n == 0) return 0.0;
+  Tensor3 a{}, sd = stress;
+  double tr = (fabric_sum[0] + fabric_sum[4] + fabric_sum[8]) / static_cast<double>(n);
+  const double ps = (stress[0] + stress[4] + stress[8]) / 3.0;
+  for (int k = 0; k < 9; ++k) a[k] = 7.5 * fabric_sum[k] / static_cast<double>(n);
+  for (int k : {0, 4, 8}) { a[k] -= 7.5 * tr / 3.0; sd[k] -= ps; }
+  double aa = 0, as = 0;
+  for (int k = 0; k < 9; ++k) { aa += a[k] * a[k]; as += a[k] * sd[k]; }
+  const double mag = std::sqrt(1.5 * aa);
+  return as < 0.0 ? -mag : mag;
+}
+
+inline ContactStatistics contact_statistics(const Simulation& sim) {
+  const auto& B = sim.bodies;
+  const auto& S = sim.spheres;
+  ContactStatistics st;
+  Tensor3 ft{}, fff{}, ffa{};
+  for (const auto& c : sim.neighbors.pairs) {
+    if (c.delta <= 0.0) continue;
+    ++st.n_contacts;
+    if (c.sliding) ++st.n_sliding;
+    const bool ca = B.phase[S.body[c.a]] == Phase::coarse, cb = B.phase[S.body[c.b]] == Phase::coarse;
+    Tensor3* dst = nullptr;
+    if (!ca && !cb) { ++st.n_ff; dst = &fff; }
+    else if (ca != cb) { ++st.n_fa; dst = &ffa; }
+    else ++st.n_aa;
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) {
+        const double v = c.n[r] * c.n[q];
+        ft[3 * r + q] += v;
+        if (dst) (*dst)[3 * r + q] += v;
+      }
+  }
+  const PhaseVolumes v = phase_volumes(sim);
+  const double nb = static_cast<double>(v.n_fines + v.n_coarse);
+  // coordination counts bodies, not clump members: contacts between two bodies through several
+  // sphere pairs count once per sphere pair (as PFC's clump contacts do)
+  st.cn_total = nb > 0 ? 2.0 * st.n_contacts / nb : 0.0;
+  st.cn_ff = v.n_fines > 0 ? 2.0 * st.n_ff / v.n_fines : 0.0;
+  st.cn_fa = v.n_fines > 0 ? static_cast<double>(st.n_fa) / v.n_fines : 0.0;
+  st.sliding_percent = st.n_contacts ? 100.0 * st.n_sliding / st.n_contacts : 0.0;
+  const Tensor3& sg = sim.stress;
+  st.beta_total = contact_anisotropy(ft, st.n_contacts, sg);
+  st.beta_ff = contact_anisotropy(fff, st.n_ff, sg);
+  st.beta_fa = contact_anisotropy(ffa, st.n_fa, sg);
+  return st;
+}
+
+/// Mean |net force| on bodies over mean |contact force|: 0 in static equilibrium.
+inline double unbalanced_force_ratio(const Simulation& sim) {
+  const auto& B = sim.bodies;
+  double fb = 0.0;
+  for (std::size_t i = 0; i < B.size(); ++i)
+    fb += std::sqrt(B.fx[i] * B.fx[i] + B.fy[i] * B.fy[i] + B.fz[i] * B.fz[i]);
+  double fc = 0.0;
+  std::size_t nc = 0;
+  for (const auto& c : sim.neighbors.pairs) {
+    if (c.delta <= 0.0) continue;
+    fc += std::sqrt(c.fn * c.fn + c.ft[0] * c.ft[0] + c.ft[1] * c.ft[1] + c.ft[2] * c.ft[2]);
+    ++nc;
+  }
+  if (nc == 0) return 1.0;
+  return (fb / static_cast<double>(B.size())) / (fc / static_cast<double>(nc));
+}
+
+/// Mean normal stress (compression positive) of the last force update.
+inline double mean_stress(const Simulation& sim) {
+  return (sim.stress[0] + sim.stress[4] + sim.stress[8]) / 3.0;
+}
+
+}  // namespace gapstiff::dem
