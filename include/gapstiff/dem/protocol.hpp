@@ -238,11 +238,11 @@ inline std::vector<std::array<double, 3>> place_aggregates(std::size_t n, const 
         const double ov = D - std::sqrt(d2);
         worst = std::max(worst, ov);
         for (int k = 0; k < 3; ++k) {
-          const double m = 0.5 * 1.01 * ov * d[k] / dist;
-          move[i][k] -= 0.5 * m; move[j][k] += 0.5 * m;
+          const double m = 0.5 * (1.02 * ov + 1e-6 * D) * d[k] / dist;
+          move[i][k] -= m; move[j][k] += m;
         }
       }
-    if (worst <= 0.0) return c;
+    if (worst <= 1e-9 * D) return c;
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < 3; ++k) {
         c[i][k] += move[i][k];

@@ -1,0 +1,82 @@
+// Clump mass properties against exact cases and an independent, finer voxel integration.
+#include "gapstiff/dem/clump.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace gapstiff::dem;
+
+namespace {
+const double PI = 3.14159265358979323846;
+// independent reference: brute-force voxel test of every sphere at each cell (n^3), offset grid
+MassProperties brute_voxels(const ClumpShape& s, int n) {
+  double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+  const std::vector<double>* c[3] = {&s.x, &s.y, &s.z};
+  for (std::size_t k = 0; k < s.r.size(); ++k)
+    for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], (*c[a])[k] - s.r[k]); hi[a] = std::max(hi[a], (*c[a])[k] + s.r[k]); }
+  const double h = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / n;
+  MassProperties m;
+  Eigen::Matrix3d S2 = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d S1 = Eigen::Vector3d::Zero();
+  for (double x = lo[0] + 0.5 * h; x < hi[0]; x += h)
+    for (double y = lo[1] + 0.5 * h; y < hi[1]; y += h)
+      for (double z = lo[2] + 0.5 * h; z < hi[2]; z += h) {
+        bool in = false;
+        for (std::size_t k = 0; k < s.r.size() && !in; ++k) {
+          const double dx = x - s.x[k], dy = y - s.y[k], dz = z - s.z[k];
+          in = dx * dx + dy * dy + dz * dz < s.r[k] * s.r[k];
+        }
+        if (!in) continue;
+        const Eigen::Vector3d p(x, y, z);
+        m.volume += h * h * h; S1 += h * h * h * p; S2 += h * h * h * p * p.transpose();
+      }
+  m.centre = S1 / m.volume;
+  const Eigen::Matrix3d C = S2 - m.volume * m.centre * m.centre.transpose();
+  m.inertia = Eigen::Matrix3d::Identity() * C.trace() - C;
+  return m;
+}
+}  // namespace
+
+TEST_CASE("Clump of one sphere and of two disjoint spheres: exact volume and centre and inertia") {
+  const double r = 1e-3;
+  auto one = make_clump_shape({0.3e-3}, {0}, {-0.2e-3}, {r}, 128);
+  CHECK(one.volume == Approx(4.0 / 3.0 * PI * r * r * r).epsilon(2e-3));
+  for (int a = 0; a < 3; ++a) CHECK(one.inertia_per_density[a] == Approx(0.4 * one.volume * r * r).epsilon(4e-3));
+  CHECK(std::abs(one.x[0]) + std::abs(one.y[0]) + std::abs(one.z[0]) < 1e-3 * r);
+  // two spheres of radii r and r/2, centres 3r apart: parallel-axis theorem
+  auto two = make_clump_shape({0, 3 * r}, {0, 0}, {0, 0}, {r, 0.5 * r}, 160);
+  const double V1 = 4.0 / 3.0 * PI * r * r * r, V2 = V1 / 8.0, V = V1 + V2;
+  const double xc = V2 * 3 * r / V;
+  const double Iaxis = 0.4 * V1 * r * r + 0.4 * V2 * 0.25 * r * r;
+  const double Iperp = Iaxis + V1 * xc * xc + V2 * (3 * r - xc) * (3 * r - xc);
+  CHECK(two.volume == Approx(V).epsilon(3e-3));
+  std::vector<double> I(two.inertia_per_density, two.inertia_per_density + 3);
+  std::sort(I.begin(), I.end());
+  CHECK(I[0] == Approx(Iaxis).epsilon(5e-3));
+  CHECK(I[1] == Approx(Iperp).epsilon(5e-3));
+  CHECK(I[2] == Approx(Iperp).epsilon(5e-3));
+}
+
+TEST_CASE("Natural aggregate of 123 spheres with the 6 mm sphere volume and aspect about 0.83 matches fine voxels") {
+  const ClumpShape s = natural_aggregate(2024);
+  REQUIRE(s.r.size() == 123);
+  const double V6 = PI * 6e-3 * 6e-3 * 6e-3 / 6.0;
+  CHECK(s.volume == Approx(V6).epsilon(5e-3));
+  const auto d = clump_descriptors(s);
+  CHECK(d.aspect_ratio > 0.7);
+  CHECK(d.aspect_ratio < 0.95);
+  CHECK(d.sphericity > 0.6);
+  CHECK(d.sphericity < 1.0);
+  const MassProperties ref = brute_voxels(s, 150);  // independent integration, centre in the frame
+  CHECK(ref.volume == Approx(s.volume).epsilon(3e-3));
+  CHECK(ref.centre.norm() < 2e-3 * 6e-3);  // the shape is stored about its centre of mass
+  for (int a = 0; a < 3; ++a) {
+    CHECK(ref.inertia(a, a) == Approx(s.inertia_per_density[a]).epsilon(5e-3));  // principal frame
+    for (int b = a + 1; b < 3; ++b) CHECK(std::abs(ref.inertia(a, b)) < 5e-3 * ref.inertia.trace());
+  }
+  // reproducible from the seed, different for another seed
+  const ClumpShape s2 = natural_aggregate(2024), s3 = natural_aggregate(7);
+  CHECK(s2.x == s.x);
+  CHECK(s3.x != s.x);
+}

@@ -1,0 +1,149 @@
+// Packings through the paper's protocol: frozen-contact affine stiffness, G ~ p^n, sliding,
+// coordination, linearity of the probe, and the Series-1 trend (G rises with phi_a).
+#include "gapstiff/dem/protocol.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace gapstiff::dem;
+
+namespace {
+ProtocolSettings quick_settings() {
+  ProtocolSettings ps;
+  ps.max_equilibration_steps = 200000;
+  return ps;
+}
+const FinesSpecimen& fines500() {
+  static const FinesSpecimen f = prepare_fines(500, 0.05, quick_settings(), 7);
+  return f;
+}
+}  // namespace
+
+TEST_CASE("Fines preparation reaches equilibrium at 10 kPa and phase stresses add up exactly") {
+  const auto& f = fines500();
+  REQUIRE(f.equilibrium.converged);
+  const auto s = measure_state(f.sim, 10e3);
+  CHECK(s.p == Approx(10e3).epsilon(5e-3));
+  CHECK(s.e > 0.55);
+  CHECK(s.e < 0.75);
+  CHECK(s.phase_identity_error < 1e-12);
+  CHECK(s.contacts.cn_total > 4.0);
+  CHECK(s.contacts.cn_total < 7.0);
+}
+
+TEST_CASE("Affine strain with frozen contacts gives the stress increment the contact stiffnesses predict") {
+  Simulation sim = fines500().sim;
+  const HertzMindlin hm(sim.material);
+  sim.material.friction = 1e9;  // no sliding: the elastic increment only
+  for (auto* v : {&sim.bodies.vx, &sim.bodies.vy, &sim.bodies.vz, &sim.bodies.wx, &sim.bodies.wy, &sim.bodies.wz})
+    std::fill(v->begin(), v->end(), 0.0);
+  sim.cell.strain_rate = {0, 0, 0};
+  sim.neighbors.dirty = true;
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  sim.compute_forces();
+  const auto s0 = sim.stress;
+  const double V0 = sim.cell.volume();
+  const std::array<double, 3> eps{2e-9, -1e-9, -3e-9};
+  // prediction from the contact list: dsigma_ij = -(1/V) sum (df_i D_j + f_i dD_j) - sigma_ij dV/V
+  std::array<double, 9> pred{};
+  for (const auto& c : sim.neighbors.pairs) {
+    if (c.delta <= 0) continue;
+    const double ra = sim.spheres.radius[c.a], rb = sim.spheres.radius[c.b], Rs = ra * rb / (ra + rb);
+    const std::uint32_t i = sim.spheres.body[c.a], j = sim.spheres.body[c.b];
+    const double D[3] = {sim.bodies.x[j] + c.shift[0] * sim.cell.length[0] - sim.bodies.x[i],
+                         sim.bodies.y[j] + c.shift[1] * sim.cell.length[1] - sim.bodies.y[i],
+                         sim.bodies.z[j] + c.shift[2] * sim.cell.length[2] - sim.bodies.z[i]};
+    const double dist = std::sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2]);
+    double du[3], un = 0, dn[3], dnft = 0;
+    for (int k = 0; k < 3; ++k) { du[k] = eps[k] * D[k]; un += c.n[k] * du[k]; }
+    for (int k = 0; k < 3; ++k) { dn[k] = (du[k] - un * c.n[k]) / dist; dnft += dn[k] * c.ft[k]; }
+    const double kn = hm.normal_stiffness(Rs, c.delta), kt = hm.tangential_stiffness(Rs, c.delta);
+    for (int r = 0; r < 3; ++r) {
+      const double f = -c.fn * c.n[r] + c.ft[r];
+      const double df = kn * un * c.n[r] - c.fn * dn[r] + kt * (du[r] - un * c.n[r]) - c.n[r] * dnft;
+      for (int q = 0; q < 3; ++q) pred[3 * r + q] -= (df * D[q] + f * du[q]) / V0;
+    }
+  }
+  const double dV = (eps[0] + eps[1] + eps[2]);
+  for (int k = 0; k < 9; ++k) pred[k] -= s0[k] * dV;
+  // the kernel: one step of affine deformation with every body frozen in the affine field
+  sim.dt = 1e-7;
+  for (int k = 0; k < 3; ++k) sim.cell.strain_rate[k] = eps[k] / sim.dt;
+  sim.compute_forces();  // tangential increment from the affine relative motion
+  for (std::size_t i = 0; i < sim.bodies.size(); ++i) {
+    sim.bodies.x[i] *= 1 + eps[0]; sim.bodies.y[i] *= 1 + eps[1]; sim.bodies.z[i] *= 1 + eps[2];
+  }
+  sim.cell.advance(sim.dt);
+  sim.cell.strain_rate = {0, 0, 0};
+  sim.compute_forces();  // new geometry, normals, rotated tangential forces
+  const double scale = std::abs(pred[8]);
+  REQUIRE(scale > 0);
+  for (int k = 0; k < 9; ++k) CHECK((sim.stress[k] - s0[k]) == Approx(pred[k]).epsilon(1e-3).margin(1e-3 * scale));
+  // the affine axial modulus is the frozen-contact stiffness: much larger than the stress
+  CHECK(std::abs(pred[8] / eps[2]) > 100 * 10e3);
+}
+
+TEST_CASE("Fines at 50 100 200 kPa: G ~ p^n with n in 0.30-0.45 and sliding under 1% and physical coordination") {
+  const ProtocolSettings ps = quick_settings();
+  Simulation spec = fines500().sim;
+  std::vector<double> G, p;
+  for (double s3 : {50e3, 100e3, 200e3}) {
+    const auto r = consolidate_and_probe(spec, s3, 0.05, ps, ps.probe_strain, ps.probe_steps);
+    CHECK(r.sigma3 == Approx(s3).epsilon(5e-3));
+    CHECK(r.probe.curve.back().eps_a == Approx(1e-5).epsilon(1e-3));
+    CHECK(r.probe.end.sliding_percent < 1.0);
+    CHECK(r.contacts.cn_total > 4.0);
+    CHECK(r.contacts.cn_total < 7.0);
+    CHECK(r.contacts.cn_ff == Approx(r.contacts.cn_total));
+    CHECK(r.phase_identity_error < 1e-12);
+    CHECK(r.probe.G > 20e6);
+    CHECK(r.probe.G < 400e6);
+    G.push_back(r.probe.G);
+    p.push_back(r.sigma3);
+  }
+  // least-squares slope of ln G against ln p
+  double mx = 0, my = 0;
+  for (int k = 0; k < 3; ++k) { mx += std::log(p[k]) / 3; my += std::log(G[k]) / 3; }
+  double sxy = 0, sxx = 0;
+  for (int k = 0; k < 3; ++k) { sxy += (std::log(p[k]) - mx) * (std::log(G[k]) - my); sxx += std::pow(std::log(p[k]) - mx, 2); }
+  const double n = sxy / sxx;
+  INFO("n = " << n << ", G = " << G[0] << ", " << G[1] << ", " << G[2]);
+  CHECK(n > 0.30);
+  CHECK(n < 0.45);
+}
+
+TEST_CASE("Halving the probe strain changes G by under 2% (linear range)") {
+  const ProtocolSettings ps = quick_settings();
+  Simulation spec = fines500().sim;
+  set_stage_time_step(spec, ps, 100e3);
+  equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  equilibrate_isotropic(spec, 100e3, 0.3, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  Simulation a = spec, b = spec;
+  const auto full = dynamic_probe(a, 100e3, 1e-5, 4000, 20, ps);
+  const auto half = dynamic_probe(b, 100e3, 0.5e-5, 4000, 20, ps);
+  INFO("G(1e-5) = " << full.G << ", G(5e-6) = " << half.G);
+  CHECK(std::abs(half.G - full.G) < 0.02 * full.G);
+}
+
+TEST_CASE("Series-1 mixture: G rises with phi_a for the dense matrix") {
+  ProtocolSettings ps = quick_settings();
+  FinesSpecimen f = prepare_fines(1000, 0.05, ps, 3);
+  REQUIRE(f.equilibrium.converged);
+  Simulation fines = f.sim, mix = f.sim;
+  // about Table 1's psi_a = 28.9 % (101 aggregates per 20,000 fines -> 5 per 1,000)
+  const auto centres = place_aggregates(5, mix.cell, ps, 5);
+  insert_aggregates(mix, centres, 0.05, ps);
+  equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  const auto rf = consolidate_and_probe(fines, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
+  const auto rm = consolidate_and_probe(mix, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
+  INFO("fines: G = " << rf.probe.G << " e = " << rf.e << "; mixture: G = " << rm.probe.G
+       << " e = " << rm.e << " phi_a = " << rm.phi_a);
+  CHECK(rm.volumes.n_coarse == 5);
+  CHECK(rm.phi_a > 0.12);
+  CHECK(rm.phi_a < 0.25);
+  CHECK(rm.e < rf.e);
+  CHECK(rm.e_m > rm.e);
+  CHECK(rm.phase_identity_error < 1e-12);
+  CHECK(rm.probe.G > rf.probe.G);
+}
