@@ -180,6 +180,11 @@ inline FinesSpecimen prepare_fines(std::size_t n, double mu_prep, const Protocol
   f.equilibrium = equilibrate_isotropic(f.sim, ps.preparation_stress, mu_prep, ps,
                                         ps.unbalanced_tolerance, ps.max_equilibration_steps);
   f.void_ratio = phase_volumes(f.sim).void_ratio();
+  if (ps.log)
+    ps.log("fines: mu_prep = " + std::to_string(mu_prep) + " -> e = " + std::to_string(f.void_ratio) +
+           " at " + std::to_string(ps.preparation_stress) + " Pa after " +
+           std::to_string(f.equilibrium.steps) + " steps" +
+           (f.equilibrium.converged ? "" : " (NOT converged)"));
   return f;
 }
 
@@ -215,6 +220,8 @@ inline FinesSpecimen prepare_fines_to_void_ratio(std::size_t n, double target_e,
 inline std::vector<std::array<double, 3>> place_aggregates(std::size_t n, const PeriodicCell& cell,
                                                            const ProtocolSettings& ps,
                                                            std::uint64_t seed) {
+  // clumps are placed by their volume-equivalent sphere (d_coarse); their random orientations
+  // may then touch, which the growth under the servo resolves gradually
   std::vector<std::array<double, 3>> c(n);
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   for (auto& p : c)

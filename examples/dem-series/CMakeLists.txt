@@ -1,0 +1,23 @@
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  find_path(GAPSTIFF_CLI11_INCLUDE CLI/CLI.hpp)
+  if(NOT GAPSTIFF_CLI11_INCLUDE)
+    message(WARNING "gapstiff-dem-series needs CLI11 (Debian: libcli11-dev); skipped")
+    return()
+  endif()
+  add_library(gapstiff_cli11_dem INTERFACE)
+  target_include_directories(gapstiff_cli11_dem INTERFACE "${GAPSTIFF_CLI11_INCLUDE}")
+  add_library(CLI11::CLI11 ALIAS gapstiff_cli11_dem)
+endif()
+
+add_executable(gapstiff-dem-series main.cpp)
+target_link_libraries(gapstiff-dem-series PRIVATE gapstiff::dem CLI11::CLI11)
+gapstiff_set_warnings(gapstiff-dem-series)
+
+add_executable(gapstiff-dem-benchmark benchmark.cpp)
+target_link_libraries(gapstiff-dem-benchmark PRIVATE gapstiff::dem CLI11::CLI11)
+gapstiff_set_warnings(gapstiff-dem-benchmark)
+
+if(GAPSTIFF_INSTALL)
+  install(TARGETS gapstiff-dem-series gapstiff-dem-benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,157 @@
+// gapstiff-dem-benchmark: speed figures of the DEM kernel. Prints contact updates per second
+// (1 thread and all threads), particle-steps per second, bytes per particle and peak memory for a
+// quick packing and a paper-sized one (the quick packing tiled periodically: same state), and the
+// time per stage of one Series-1 case at quick scale.
+#include "gapstiff/dem/series.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+using namespace gapstiff::dem;
+using clk = std::chrono::steady_clock;
+
+namespace {
+double secs(clk::time_point a) { return std::chrono::duration<double>(clk::now() - a).count(); }
+
+template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+
+std::size_t memory_bytes(const Simulation& s) {
+  const auto& B = s.bodies;
+  std::size_t b = 0;
+  for (auto* v : {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, &B.wx, &B.wy, &B.wz, &B.fx, &B.fy, &B.fz,
+                  &B.tx, &B.ty, &B.tz, &B.inv_mass, &B.volume, &B.inv_inertia, &B.qw, &B.qx, &B.qy,
+                  &B.qz, &B.inv_inertia_principal})
+    b += bytes(*v);
+  b += bytes(B.phase) + bytes(B.sphere_begin) + bytes(B.sphere_count);
+  const auto& S = s.spheres;
+  b += bytes(S.radius) + bytes(S.body);
+  for (auto* v : {&S.lx, &S.ly, &S.lz, &S.ox, &S.oy, &S.oz}) b += bytes(*v);
+  b += bytes(s.neighbors.pairs) * 2;  // the list and its rebuild buffer
+  b += bytes(s.neighbors.body_offset) + bytes(s.neighbors.body_entries);
+  b += s.spheres.size() * (6 * sizeof(double) + 3 * sizeof(std::int32_t));  // build scratch
+  return b;
+}
+
+long peak_rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string k;
+  while (f >> k) {
+    if (k == "VmHWM:") { long v; f >> v; return v; }
+  }
+  return -1;
+}
+
+Simulation tile(const Simulation& s, int n) {
+  Simulation t = s;
+  t.bodies = Bodies{};
+  t.spheres = Spheres{};
+  const auto L = s.cell.length;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+          const auto id = add_sphere(t.bodies, t.spheres, s.bodies.phase[b], s.bodies.x[b] + i * L[0],
+                                     s.bodies.y[b] + j * L[1], s.bodies.z[b] + k * L[2],
+                                     s.spheres.radius[b], 1.0 / (s.bodies.inv_mass[b] * s.bodies.volume[b]));
+          (void)id;
+        }
+  t.cell.length = {n * L[0], n * L[1], n * L[2]};
+  t.invalidate();
+  return t;
+}
+
+void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#else
+  if (threads > 1) return;
+#endif
+  sim.servo.isotropic(100e3);
+  sim.run(10);
+  const auto u0 = sim.contact_updates;
+  const auto b0 = sim.neighbors.builds;
+  const auto t = clk::now();
+  sim.run(steps);
+  const double s = secs(t);
+  std::size_t touching = 0;
+  for (const auto& c : sim.neighbors.pairs) touching += c.delta > 0;
+  std::printf("| %s | %d | %zu | %zu | %.3g | %.3g | %.3g | %llu | %zu |\n", label, threads,
+              sim.bodies.size(), touching, (sim.contact_updates - u0) / s,
+              static_cast<double>(sim.bodies.size()) * steps / s, s / steps * 1e3,
+              static_cast<unsigned long long>(sim.neighbors.builds - b0),
+              memory_bytes(sim) / sim.bodies.size());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Speed figures of the gapstiff DEM kernel"};
+  std::size_t fines = 2000;
+  int tiles = 2, max_threads = 2;
+  std::uint64_t steps = 2000;
+  bool no_case = false;
+  app.add_option("--fines", fines, "fines of the quick packing")->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
+  app.add_option("--tile", tiles, "paper-size packing = quick packing tiled n x n x n")->check(CLI::Range(1, 8));
+  app.add_option("--steps", steps, "timed steps per measurement")->check(CLI::Range(std::uint64_t{10}, std::uint64_t{10000000}));
+  app.add_option("--threads", max_threads, "largest thread count measured")->check(CLI::Range(1, 256));
+  app.add_flag("--no-case", no_case, "skip the per-stage timing of one case");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    ProtocolSettings ps;
+    auto t = clk::now();
+    FinesSpecimen f = prepare_fines(fines, 0.035, ps, 1);
+    const double t_prep = secs(t);
+    std::printf("preparation of %zu fines to 10 kPa: %.1f s, %llu steps, e = %.4f\n\n", fines, t_prep,
+                static_cast<unsigned long long>(f.equilibrium.steps), f.void_ratio);
+    Simulation quick = f.sim;
+    set_stage_time_step(quick, ps, 100e3);
+    equilibrate_isotropic(quick, 100e3, 0.035, ps, 1e-3, 100000);
+    const Simulation big = tile(quick, tiles);
+    std::printf("| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step | list builds | bytes/particle |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    for (int th = 1; th <= max_threads; th *= 2) rate("quick", quick, steps, th);
+    for (int th = 1; th <= max_threads; th *= 2) rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
+    std::printf("\npeak resident memory: %.1f MiB\n", peak_rss_kib() / 1024.0);
+    if (!no_case) {
+#ifdef _OPENMP
+      omp_set_num_threads(max_threads);
+#endif
+      // time per stage of Series 1, psi_a = 28.9 %, quick scale
+      const auto cases = table1_cases();
+      const CaseSpec& c = cases[3];
+      Simulation sim = f.sim;
+      t = clk::now();
+      const auto centres = place_aggregates(static_cast<std::size_t>(scaled_aggregates(c, fines)), sim.cell, ps, 1);
+      set_stage_time_step(sim, ps, 5.0 * ps.preparation_stress);
+      insert_aggregates(sim, centres, 0.035, ps);
+      equilibrate_isotropic(sim, ps.preparation_stress, 0.035, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+      const double t_ins = secs(t);
+      double t_cons = 0, t_probe = 0;
+      for (double s3 : {50e3, 100e3, 200e3}) {
+        t = clk::now();
+        set_stage_time_step(sim, ps, s3);
+        equilibrate_isotropic(sim, s3, 0.035, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+        Simulation p = sim;
+        equilibrate_isotropic(p, s3, 0.3, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+        t_cons += secs(t);
+        t = clk::now();
+        dynamic_probe(p, s3, ps.probe_strain, ps.probe_steps, ps.probe_samples, ps);
+        t_probe += secs(t);
+      }
+      std::printf("\ntime per stage (%s, %d threads): preparation %.1f s | insertion + 10 kPa %.1f s | "
+                  "consolidation 50/100/200 kPa %.1f s | probes %.1f s\n",
+                  c.name.c_str(), max_threads, t_prep, t_ins, t_cons, t_probe);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gapstiff-dem-benchmark: error: %s\n", e.what());
+    return 1;
+  }
+}
