@@ -18,6 +18,11 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <algorithm>
+#include <thread>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -56,7 +61,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Regenerate the paper's DEM reference data (Table 1) with gapstiff's DEM kernel"};
-  std::string scale = "quick", cases_opt, out, shard_opt, mu_opt;
+  std::string scale = "quick", cases_opt, out, shard_opt, mu_opt, parts_opt;
   std::uint64_t seed = 1;
   std::size_t fines = 0;
   bool merge_only = false, list = false, target_e = false, force = false;
@@ -70,6 +75,7 @@ int main(int argc, char** argv) {
                  "comma-separated case names or prefixes (S1, S2, S3, A, S1-psi8.1, ...); default all");
   app.add_option("--seed", seed, "random seed (gas, aggregate placement, clump shape)");
   app.add_option("--out", out, "output CSV (default dem-<scale>.csv)");
+  app.add_option("--parts", parts_opt, "folder of per-case results and matrix checkpoints (default <out>.parts)");
   app.add_option("--shard", shard_opt, "k/N: run only the cases i with i % N == k - 1");
   app.add_flag("--merge", merge_only, "merge the finished case files into --out and exit");
   app.add_flag("--list", list, "list the cases and exit");
@@ -96,7 +102,7 @@ int main(int argc, char** argv) {
 #endif
     if (fines == 0) fines = (scale == "paper") ? 20000 : 2000;
     if (out.empty()) out = "dem-" + scale + ".csv";
-    const fs::path parts = out + ".parts";
+    const fs::path parts = parts_opt.empty() ? fs::path(out + ".parts") : fs::path(parts_opt);
 
     // case selection
     const auto all = table1_cases();
@@ -189,6 +195,16 @@ int main(int argc, char** argv) {
       todo.push_back(c);
       states_total += c.stresses_kPa.size();
     }
+    // shards start on different matrices (rotated order) so they prepare them in parallel
+    {
+      const std::vector<std::string> order{"dense", "medium", "loose"};
+      auto rank = [&](const CaseSpec& c) {
+        const auto pos = std::find(order.begin(), order.end(), c.matrix) - order.begin();
+        return (pos - (shard_k - 1) % 3 + 3) % 3;
+      };
+      std::stable_sort(todo.begin(), todo.end(),
+                       [&](const CaseSpec& a, const CaseSpec& b) { return rank(a) < rank(b); });
+    }
     std::cerr << "gapstiff-dem-series: " << todo.size() << " case(s), " << states_total
               << " state(s), " << fines << " initial fines, " << nthreads << " thread(s), shard "
               << shard_k << "/" << shard_n << "\n";
@@ -207,6 +223,16 @@ int main(int argc, char** argv) {
             << ".ckpt";
         const fs::path ck = parts / key.str();
         FinesSpecimen f;
+        // another shard preparing the same matrix holds <checkpoint>.lock: wait for its result
+        const fs::path lock = ck.string() + ".lock";
+        bool own_lock = false;
+        for (;;) {
+          if (fs::exists(ck)) break;
+          const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+          if (fd >= 0) { ::close(fd); own_lock = true; break; }
+          std::cerr << "  matrix " << c.matrix << ": waiting for another shard (" << lock.string() << ")\n";
+          std::this_thread::sleep_for(std::chrono::seconds(5));
+        }
         if (fs::exists(ck)) {
           f.sim = load_checkpoint(ck.string());
           f.mu_prep = f.sim.material.friction;
@@ -224,6 +250,7 @@ int main(int argc, char** argv) {
             std::cerr << "  warning: matrix " << c.matrix << " did not reach the equilibrium tolerance ("
                       << f.equilibrium.unbalanced << ")\n";
           save_checkpoint(f.sim, ck.string());
+          if (own_lock) fs::remove(lock);
         }
         cache[c.matrix] = std::move(f);
       }

@@ -64,9 +64,8 @@ TEST_CASE("Natural aggregate of 123 spheres with the 6 mm sphere volume and aspe
   const double V6 = PI * 6e-3 * 6e-3 * 6e-3 / 6.0;
   CHECK(s.volume == Approx(V6).epsilon(5e-3));
   const auto d = clump_descriptors(s);
-  CHECK(d.aspect_ratio > 0.7);
-  CHECK(d.aspect_ratio < 0.95);
-  CHECK(d.sphericity > 0.6);
+  CHECK(d.aspect_ratio == Approx(0.83).margin(0.03));
+  CHECK(d.sphericity > 0.8);
   CHECK(d.sphericity < 1.0);
   const MassProperties ref = brute_voxels(s, 150);  // independent integration, centre in the frame
   CHECK(ref.volume == Approx(s.volume).epsilon(3e-3));

@@ -102,3 +102,33 @@ TEST_CASE("Contact state survives list rebuilds and the skin criterion catches a
   }
   CHECK(touched);
 }
+
+#include "gapstiff/dem/checkpoint.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+TEST_CASE("A checkpointed run resumes exactly where it stopped") {
+  auto sim = two_spheres(0.75e-3, 3e-3, 1e-6);
+  add_sphere(sim.bodies, sim.spheres, Phase::fine, 0.045, 0.0505, 0.05, 0.75e-3, 2650);
+  sim.material.friction = 0.3;
+  sim.local_damping = 0.7;
+  sim.bodies.vy[1] = 1e-3;
+  sim.servo.isotropic(1e3);
+  sim.run(50);
+  const std::string path = (std::filesystem::temp_directory_path() / "gapstiff-dem-ckpt-test.bin").string();
+  save_checkpoint(sim, path);
+  Simulation resumed = load_checkpoint(path);
+  std::remove(path.c_str());
+  sim.neighbors.dirty = true;  // the loaded run rebuilds its list first: do the same
+  sim.run(100);
+  resumed.run(100);
+  CHECK(resumed.step_count == sim.step_count);
+  for (std::size_t i = 0; i < sim.bodies.size(); ++i) {
+    CHECK(resumed.bodies.x[i] == sim.bodies.x[i]);
+    CHECK(resumed.bodies.vy[i] == sim.bodies.vy[i]);
+  }
+  for (int k = 0; k < 9; ++k) CHECK(resumed.stress[k] == sim.stress[k]);
+  CHECK(resumed.cell.length == sim.cell.length);
+  CHECK_THROWS(load_checkpoint(path));  // gone: a clear error, not garbage
+}

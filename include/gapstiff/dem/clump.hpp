@@ -142,10 +142,8 @@ inline ClumpShape make_clump_shape(std::vector<double> x, std::vector<double> y,
   return s;
 }
 
-/// The natural aggregate: n_spheres spheres, union volume equal to a sphere of diameter d, about
-/// the given aspect ratio, reproducible from the seed.
-inline ClumpShape natural_aggregate(std::uint64_t seed, double d = 6.0e-3, int n_spheres = 123,
-                                    double aspect = 0.83) {
+namespace detail {
+inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_spheres, double aspect) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -192,6 +190,26 @@ inline ClumpShape natural_aggregate(std::uint64_t seed, double d = 6.0e-3, int n
   for (std::size_t i = 0; i < s.r.size(); ++i) { s.x[i] *= k; s.y[i] *= k; s.z[i] *= k; s.r[i] *= k; }
   s = make_clump_shape(s.x, s.y, s.z, s.r, 96);
   return s;
+}
+}  // namespace detail
+
+/// The natural aggregate: n_spheres spheres, union volume equal to a sphere of diameter d, aspect
+/// ratio within 0.03 of `aspect` (the random surface harmonics spread it, so candidates drawn from
+/// the seed's sub-stream are tried in turn: deterministic for a seed).
+inline ClumpShape natural_aggregate(std::uint64_t seed, double d = 6.0e-3, int n_spheres = 123,
+                                    double aspect = 0.83) {
+  for (std::uint64_t k = 0; k < 64; ++k) {
+    ClumpShape s = detail::natural_aggregate_attempt(seed * 1000003ULL + k, d, n_spheres, aspect);
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (std::size_t i = 0; i < s.r.size(); ++i) {
+      const double c[3] = {s.x[i], s.y[i], s.z[i]};
+      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], c[a] - s.r[i]); hi[a] = std::max(hi[a], c[a] + s.r[i]); }
+    }
+    const double e0 = hi[0] - lo[0], e1 = hi[1] - lo[1], e2 = hi[2] - lo[2];
+    const double ar = std::min({e0, e1, e2}) / std::max({e0, e1, e2});
+    if (std::abs(ar - aspect) < 0.03) return s;
+  }
+  throw std::runtime_error("dem::natural_aggregate: no candidate with the requested aspect ratio");
 }
 
 }  // namespace gapstiff::dem
