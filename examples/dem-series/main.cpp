@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::uint64_t{100}, std::uint64_t{100000000}));
   app.add_option("--probe-strain", ps.probe_strain, "final axial strain of the probe")
       ->check(CLI::Range(1e-8, 1e-3));
+  app.add_option("--dt-safety", ps.time_step_safety,
+                 "time step as a fraction of the critical step (> 1 is refused before the run)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--density-scale", ps.density_scale, "density scaling factor (reported)")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -148,6 +151,13 @@ int main(int argc, char** argv) {
       }
       if (shard_n < 1 || shard_k < 1 || shard_k > shard_n)
         throw CLI::ValidationError("--shard", "need 1 <= k <= N, got " + shard_opt);
+    }
+    {  // refuse an unstable time step before any work, with the numbers
+      Simulation probe_sim;
+      add_sphere(probe_sim.bodies, probe_sim.spheres, Phase::fine, 0, 0, 0, 0.5 * ps.d_fine,
+                 ps.material.density * ps.density_scale);
+      probe_sim.material = ps.material;
+      set_stage_time_step(probe_sim, ps, 200e3);
     }
     std::ostringstream cmd;
     for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
@@ -212,6 +222,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     std::map<std::string, FinesSpecimen> cache;
+    std::size_t failed = 0;
     for (std::size_t ci = 0; ci < todo.size(); ++ci) {
       const CaseSpec& c = todo[ci];
       const MatrixSpec& ms = matrices.at(c.matrix);
@@ -255,6 +266,7 @@ int main(int argc, char** argv) {
         cache[c.matrix] = std::move(f);
       }
       const FinesSpecimen& m = cache.at(c.matrix);
+      try {
       std::ostringstream part;
       part << "# case " << c.name << " seed " << seed << "\n" << csv_header() << "\n";
       std::size_t idx = 0;
@@ -274,10 +286,19 @@ int main(int argc, char** argv) {
                      format_seconds(el).c_str(), format_seconds(eta).c_str());
       });
       gapstiff::io::write_file_atomically((parts / (c.name + ".csv")).string(), part.str());
+      } catch (const run_error& e) {
+        // a numerical failure loses this case only; the others still run
+        ++failed;
+        std::cerr << "gapstiff-dem-series: case " << c.name << " FAILED: " << e.what() << "\n";
+      }
     }
     std::cerr << "done in " << format_seconds(elapsed()) << "\n";
     if (shard_n == 1) merge();
     else std::cerr << "shard finished; run with --merge (same --out/--cases) once all shards are done\n";
+    if (failed) {
+      std::cerr << "gapstiff-dem-series: " << failed << " case(s) failed (see above)\n";
+      return 2;
+    }
     return 0;
   } catch (const CLI::Error& e) {
     return app.exit(e);

@@ -298,6 +298,7 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
   const Bodies& B0 = sim.bodies;
   const double rf = 0.5 * ps.d_fine;
   std::vector<char> keep(B0.size(), 1);
+  std::vector<int> touching(B0.size(), 0);  // aggregates a kept fine overlaps at full size
   std::vector<double> scale(centres.size(), 1.0);
   for (std::size_t a = 0; a < centres.size(); ++a) {
     const Geo& g = geo[a];
@@ -316,11 +317,36 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
       };
       if (overlaps(1.0, true)) { keep[i] = 0; continue; }
       if (!keep[i]) continue;
-      if (!overlaps(scale[a], false)) continue;
+      if (overlaps(1.0, false)) ++touching[i];
+    }
+  }
+  // a fine overlapping two aggregates at full size sits in a gap narrower than itself: it
+  // cannot be pushed aside by the growth and would be crushed, so it is deleted too (our
+  // deviation from the paper's centre-inside rule; it removes a few fines at high phi_a)
+  for (std::size_t i = 0; i < B0.size(); ++i)
+    if (touching[i] >= 2) keep[i] = 0;
+  // the start scale only has to clear the fines that stay
+  std::fill(scale.begin(), scale.end(), 1.0);
+  for (std::size_t a = 0; a < centres.size(); ++a) {
+    const Geo& g = geo[a];
+    for (std::size_t i = 0; i < B0.size(); ++i) {
+      if (!keep[i] || B0.phase[i] != Phase::fine) continue;
+      const double dx = mind(B0.x[i] - centres[a][0], 0), dy = mind(B0.y[i] - centres[a][1], 1),
+                   dz = mind(B0.z[i] - centres[a][2], 2);
+      if (dx * dx + dy * dy + dz * dz > (ps.d_coarse + ps.d_fine) * (ps.d_coarse + ps.d_fine)) continue;
+      auto overlaps = [&](double s) {
+        for (std::size_t k = 0; k < g.r.size(); ++k) {
+          const double ex = dx - s * g.ox[k], ey = dy - s * g.oy[k], ez = dz - s * g.oz[k];
+          const double lim = s * g.r[k] + rf;
+          if (ex * ex + ey * ey + ez * ez < lim * lim) return true;
+        }
+        return false;
+      };
+      if (!overlaps(scale[a])) continue;
       double lo = 0.0, hi = scale[a];
       for (int it = 0; it < 40; ++it) {
         const double m = 0.5 * (lo + hi);
-        (overlaps(m, false) ? hi : lo) = m;
+        (overlaps(m) ? hi : lo) = m;
       }
       scale[a] = lo;
     }
@@ -387,7 +413,7 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
   sim.material.friction = mu_prep;
   sim.servo.isotropic(ps.preparation_stress);
   sim.servo.gain = ps.servo_gain;
-  sim.servo.max_strain_per_step = 0.1 * ps.compaction_strain_per_step;
+  sim.servo.max_strain_per_step = ps.compaction_strain_per_step;
   // grow a little every step; rebuild the list every 20 steps (growth between rebuilds is far
   // below the skin: (1 - s0) Ra / growth_steps * 20)
   const std::uint64_t n = std::max<std::uint64_t>(1, ps.growth_steps);
