@@ -1,3 +1,3 @@
 gapstiff_add_catch_test(dem_tests
-  SOURCES test_contact.cpp test_neighbors.cpp test_clump.cpp test_packing.cpp
+  SOURCES test_contact.cpp test_neighbors.cpp test_clump.cpp test_packing.cpp test_series.cpp
   LIBS gapstiff::dem)
