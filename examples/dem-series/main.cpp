@@ -168,11 +168,22 @@ int main(int argc, char** argv) {
       char date[64];
       std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
       o << "# gapstiff-dem-series: the paper's Table 1 regenerated with the gapstiff DEM kernel\n"
-        << "# command: " << cmd.str() << "\n# seed: " << seed << "  initial fines: " << fines
+        << "# merged by: " << cmd.str() << "\n# seed: " << seed << "  initial fines: " << fines
         << "  merged: " << date << "\n"
         << "# material: M = " << ps.material.shear_modulus << " Pa, nu = " << ps.material.poisson
         << ", rho = " << ps.material.density << " kg/m3 x density_scale " << ps.density_scale
         << "; probe friction " << ps.material.friction << "\n";
+      // the commands that made the parts
+      std::set<std::string> made_by;
+      for (const auto& c : selected) {
+        const fs::path f = parts / (c.name + ".csv");
+        if (!fs::exists(f)) continue;
+        std::stringstream ss(read_file(f));
+        std::string line;
+        while (std::getline(ss, line))
+          if (line.rfind("# command: ", 0) == 0) made_by.insert(line.substr(11));
+      }
+      for (const auto& m : made_by) o << "# made by: " << m << "\n";
       o << csv_header() << "\n";
       std::size_t missing = 0, rows = 0;
       for (const auto& c : selected) {
@@ -268,7 +279,8 @@ int main(int argc, char** argv) {
       const FinesSpecimen& m = cache.at(c.matrix);
       try {
       std::ostringstream part;
-      part << "# case " << c.name << " seed " << seed << "\n" << csv_header() << "\n";
+      part << "# case " << c.name << " seed " << seed << "\n# command: " << cmd.str() << "\n"
+           << csv_header() << "\n";
       std::size_t idx = 0;
       run_case(c, m, ps, seed, [&](const StateResult& s) {
         part << csv_row(c, fines, seed, m.mu_prep, ps.density_scale, ps.probe_strain, s, idx) << "\n";
