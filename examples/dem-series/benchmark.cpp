@@ -2,6 +2,7 @@
 // (1 thread and all threads), particle-steps per second, bytes per particle and peak memory for a
 // quick packing and a paper-sized one (the quick packing tiled periodically: same state), and the
 // time per stage of one Series-1 case at quick scale.
+#include "gapstiff/dem/checkpoint.hpp"
 #include "gapstiff/dem/series.hpp"
 
 #include <CLI/CLI.hpp>
@@ -97,18 +98,29 @@ int main(int argc, char** argv) {
   int tiles = 2, max_threads = 2;
   std::uint64_t steps = 2000;
   bool no_case = false;
+  std::string packing;
   app.add_option("--fines", fines, "fines of the quick packing")->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
   app.add_option("--tile", tiles, "paper-size packing = quick packing tiled n x n x n")->check(CLI::Range(1, 8));
   app.add_option("--steps", steps, "timed steps per measurement")->check(CLI::Range(std::uint64_t{10}, std::uint64_t{10000000}));
   app.add_option("--threads", max_threads, "largest thread count measured")->check(CLI::Range(1, 256));
   app.add_flag("--no-case", no_case, "skip the per-stage timing of one case");
+  app.add_option("--packing", packing, "start from a matrix checkpoint (e.g. from gapstiff-dem-series' parts folder) instead of preparing one")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     ProtocolSettings ps;
     auto t = clk::now();
-    FinesSpecimen f = prepare_fines(fines, 0.035, ps, 1);
+    FinesSpecimen f;
+    if (packing.empty()) {
+      f = prepare_fines(fines, 0.035, ps, 1);
+    } else {
+      f.sim = load_checkpoint(packing);
+      f.void_ratio = phase_volumes(f.sim).void_ratio();
+      fines = f.sim.bodies.size();
+    }
     const double t_prep = secs(t);
-    std::printf("preparation of %zu fines to 10 kPa: %.1f s, %llu steps, e = %.4f\n\n", fines, t_prep,
+    std::printf("%s %zu fines at 10 kPa: %.1f s, %llu steps, e = %.4f\n\n",
+                packing.empty() ? "preparation of" : "loaded", fines, t_prep,
                 static_cast<unsigned long long>(f.equilibrium.steps), f.void_ratio);
     Simulation quick = f.sim;
     set_stage_time_step(quick, ps, 100e3);
