@@ -1,6 +1,7 @@
 // Two-sphere physics of the kernel against closed forms (Hertz, Mindlin, Coulomb) and the
 // periodic boundary, plus the robustness checks (critical step, NaN, blow-up).
 #include "helpers.hpp"
+#include "gapstiff/dem/measure.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -218,4 +219,20 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   try { s2.step(); FAIL("no error"); } catch (const run_error& e) {
     CHECK_THAT(e.what(), Catch::Contains("body 0") && Catch::Contains("blow-up"));
   }
+}
+
+TEST_CASE("Contact geometry for a static probe: branch, arms and stiffnesses of a periodic contact") {
+  const double r1 = 0.75e-3, r2 = 3e-3, delta = 1e-6, L = 0.02;
+  auto sim = two_spheres(r1, r2, delta, L - 0.4 * r1, L);
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  sim.compute_forces();
+  const auto g = contact_geometry(sim, sim.neighbors.pairs.at(0));
+  const HertzMindlin hm(sim.material);
+  const double Rs = r1 * r2 / (r1 + r2);
+  CHECK(g.branch[0] == Approx(r1 + r2 - delta).epsilon(1e-9));  // through the boundary
+  CHECK(std::abs(g.branch[1]) + std::abs(g.branch[2]) < 1e-15);
+  CHECK(g.arm_a[0] - g.arm_b[0] == Approx(g.branch[0]).epsilon(1e-12));
+  CHECK(g.kn == Approx(hm.normal_stiffness(Rs, delta)).epsilon(1e-6));
+  CHECK(g.kt == Approx(hm.tangential_stiffness(Rs, delta)).epsilon(1e-6));
+  CHECK(g.fn == Approx(hm.normal_force(Rs, delta)).epsilon(1e-6));
 }

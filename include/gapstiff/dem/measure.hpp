@@ -168,4 +168,43 @@ inline double mean_stress(const Simulation& sim) {
   return (sim.stress[0] + sim.stress[4] + sim.stress[8]) / 3.0;
 }
 
+/// Everything a static (network) stiffness probe needs about one touching contact: the two bodies,
+/// the branch vector between their centres (image included), the arms from each centre to the
+/// contact point, the normal, the overlap, the forces and the tangent stiffnesses of Eq. (6).
+struct ContactGeometry {
+  std::uint32_t body_a = 0, body_b = 0;
+  double branch[3] = {0, 0, 0};          ///< X_b (image) - X_a, m
+  double arm_a[3] = {0, 0, 0}, arm_b[3] = {0, 0, 0};  ///< contact point - body centre, m
+  double n[3] = {0, 0, 0};               ///< unit normal from a to b
+  double delta = 0, fn = 0, kn = 0, kt = 0;
+  double ft[3] = {0, 0, 0};              ///< tangential force on a, N
+};
+
+inline ContactGeometry contact_geometry(const Simulation& sim, const Contact& c) {
+  ContactGeometry g;
+  const auto& B = sim.bodies;
+  const auto& S = sim.spheres;
+  g.body_a = S.body[c.a];
+  g.body_b = S.body[c.b];
+  const double Xa[3] = {B.x[g.body_a], B.y[g.body_a], B.z[g.body_a]};
+  const double Xb[3] = {B.x[g.body_b], B.y[g.body_b], B.z[g.body_b]};
+  const double la = S.radius[c.a] - 0.5 * c.delta, lb = S.radius[c.b] - 0.5 * c.delta;
+  for (int k = 0; k < 3; ++k) {
+    g.branch[k] = Xb[k] + c.shift[k] * sim.cell.length[k] - Xa[k];
+    const double oa = B.clumps ? (k == 0 ? S.ox[c.a] : k == 1 ? S.oy[c.a] : S.oz[c.a]) : 0.0;
+    const double ob = B.clumps ? (k == 0 ? S.ox[c.b] : k == 1 ? S.oy[c.b] : S.oz[c.b]) : 0.0;
+    g.arm_a[k] = oa + la * c.n[k];
+    g.arm_b[k] = ob - lb * c.n[k];
+    g.n[k] = c.n[k];
+    g.ft[k] = c.ft[k];
+  }
+  const HertzMindlin hm(sim.material);
+  const double Rs = HertzMindlin::effective_radius(S.radius[c.a], S.radius[c.b]);
+  g.delta = c.delta;
+  g.fn = c.fn;
+  g.kn = c.delta > 0 ? hm.normal_stiffness(Rs, c.delta) : 0.0;
+  g.kt = c.delta > 0 ? hm.tangential_stiffness(Rs, c.delta) : 0.0;
+  return g;
+}
+
 }  // namespace gapstiff::dem
