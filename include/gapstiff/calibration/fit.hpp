@@ -106,6 +106,7 @@ struct Estimate {
   double se = std::numeric_limits<double>::quiet_NaN();     ///< standard error (A: delta method)
   double lower = std::numeric_limits<double>::quiet_NaN();  ///< confidence interval
   double upper = std::numeric_limits<double>::quiet_NaN();
+  double dof = std::numeric_limits<double>::quiet_NaN();  ///< degrees of freedom of the interval
   [[nodiscard]] bool has_interval() const { return std::isfinite(lower) && std::isfinite(upper); }
 };
 
@@ -398,6 +399,13 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
             : linear_least_squares(rows, w.theta, lin, o.sigma_r);
     w.theta = clamp(s.theta, bounds, f);
   };
+  int p_asked = 0;
+  for (bool b : free) p_asked += b ? 1 : 0;
+  if (rows.size() < static_cast<std::size_t>(p_asked)) {
+    throw CalibrationError("the " + name + " fit has fewer rows (" + std::to_string(rows.size()) +
+                           ") than free parameters (" + std::to_string(p_asked) +
+                           "); add data or fix parameters with --fix name=value");
+  }
   start(free);
   const Mask before = free;
   check_identifiability(w, free, rows, name, o);
@@ -562,7 +570,7 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     const double pt = w.theta[phi_tilde_index];
     for (const auto& m : mixture) {
       if (!(m.phi_a() < pt)) {
-        throw CalibrationError(data.source + ":" + std::to_string(m.line) + ": phi_a = " +
+        throw CalibrationError("line " + std::to_string(m.line) + ": phi_a = " +
                                fmt(m.phi_a()) + " >= phi_tilde = " + fmt(pt) +
                                ": aggregate-sustained, outside the model (matrix-sustained only)");
       }
@@ -579,6 +587,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
 
   Eigen::Matrix<double, 5, 5> V = Eigen::Matrix<double, 5, 5>::Zero();
   Mask has_interval{};
+  std::array<double, parameter_count> effective_dof;
+  effective_dof.fill(std::numeric_limits<double>::quiet_NaN());
   std::vector<std::string> used(data.rows.size());
   auto fail = [&](const StageReport& rep) {
     result.converged = false;
@@ -636,6 +646,16 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
         }
       }
       V = T * V1 * T.transpose() + V2;
+      // Degrees of freedom of the stage-2 intervals (Welch-Satterthwaite): the variance has a
+      // stage-1 part (dof1) and a stage-2 part (dof2).
+      const Eigen::Matrix<double, 5, 5> V1p = T * V1 * T.transpose();
+      for (int k : s2) {
+        const double c1 = V1p(k, k), c2 = V2(k, k);
+        const double d1 = r1.dof, d2 = r2.dof;
+        if (d1 > 0 && d2 > 0 && c1 + c2 > 0.0) {
+          effective_dof[static_cast<std::size_t>(k)] = (c1 + c2) * (c1 + c2) / (c1 * c1 / d1 + c2 * c2 / d2);
+        }
+      }
       for (std::size_t k = 0; k < 5; ++k) has_interval[k] = e1[k] || e2[k];
     }
     for (std::size_t i = 0; i < data.rows.size(); ++i) used[i] = data.rows[i].is_matrix() ? "matrix" : "structure";
@@ -643,6 +663,13 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
 
   // Estimates, intervals, correlation.
   result.converged = true;
+  auto dof_of = [&](std::size_t k) {
+    double d = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& s : result.stages) {
+      if (std::find(s.free.begin(), s.free.end(), static_cast<int>(k)) != s.free.end()) d = s.dof;
+    }
+    return d;
+  };
   for (std::size_t k = 0; k < parameter_count; ++k) {
     Estimate& e = w.est[k];
     if (e.status == Status::not_applicable) continue;
@@ -653,6 +680,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     for (const auto& s : result.stages) {
       if (std::find(s.free.begin(), s.free.end(), static_cast<int>(k)) != s.free.end()) t = s.t_quantile;
     }
+    if (std::isfinite(effective_dof[k])) t = student_t_quantile(0.5 + 0.5 * o.confidence, effective_dof[k]);
+    e.dof = std::isfinite(effective_dof[k]) ? effective_dof[k] : std::isfinite(t) ? dof_of(k) : e.dof;
     const double sd = std::sqrt(std::max(V(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)), 0.0));
     const double lo = w.theta[k] - t * sd;
     const double hi = w.theta[k] + t * sd;

@@ -1,0 +1,24 @@
+# gapstiff-calibrate (the lab engineer's calibration) and gapstiff-generate-data (synthetic data).
+if(NOT TARGET gapstiff::calibration)
+  message(STATUS "gapstiff: calibration component disabled; skipping gapstiff-calibrate")
+  return()
+endif()
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(gapstiff_calibrate main.cpp)
+set_target_properties(gapstiff_calibrate PROPERTIES OUTPUT_NAME gapstiff-calibrate)
+target_link_libraries(gapstiff_calibrate PRIVATE gapstiff::calibration CLI11::CLI11 nlohmann_json::nlohmann_json)
+gapstiff_set_warnings(gapstiff_calibrate)
+
+# The generator does not need Ceres (synthetic.hpp uses the core only).
+add_executable(gapstiff_generate_data generate_data.cpp)
+set_target_properties(gapstiff_generate_data PROPERTIES OUTPUT_NAME gapstiff-generate-data)
+target_link_libraries(gapstiff_generate_data PRIVATE gapstiff::core CLI11::CLI11)
+gapstiff_set_warnings(gapstiff_generate_data)
+
+if(GAPSTIFF_INSTALL)
+  install(TARGETS gapstiff_calibrate gapstiff_generate_data RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gapstiff/data
+          FILES_MATCHING PATTERN "*.csv")
+endif()

@@ -1,0 +1,226 @@
+// gapstiff-calibrate: fits A, alpha, n, eta (and phi_tilde when asked) to a CSV of small-strain
+// shear moduli and prints a report in the layout of the paper's Table 2.
+//
+// Exit status: 0 success; 2 bad input (file, options, data that cannot support the fit, or a fit
+// that did not converge); 1 an output could not be written. On any failure no output file is
+// written (every output is built first, then committed atomically).
+
+#include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/presets.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <unistd.h>
+
+namespace cal = gapstiff::calibration;
+
+namespace {
+
+constexpr int exit_bad_input = 2;
+constexpr int exit_output_failed = 1;
+
+int fail(const std::string& msg, int code) {
+  std::cerr << "gapstiff-calibrate: " << msg << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Calibrates the gap-graded soil stiffness model (A, alpha, n, eta; phi_tilde on request) on a "
+      "CSV of measured small-strain shear moduli, with 95 % confidence intervals.",
+      "gapstiff-calibrate"};
+  std::string input;
+  std::string plot, json_out, residuals_out, preset_key;
+  std::string stage = "two-stage";
+  std::string loss = "none";
+  double loss_scale = 0.1;
+  std::vector<std::string> fixes;
+  double rho_f = 0.0, rho_a = 0.0;
+  bool fit_phi_tilde = false;
+  int max_iterations = 200;
+  app.add_option("data", input, "CSV file (see examples/calibrate/README.md for the columns)")->required();
+  app.add_option("--plot", plot, "draw measured-vs-predicted and G-vs-phi_a into FILE.svg or FILE.png (gnuplot)");
+  app.add_option("--json", json_out, "write every result as JSON to FILE");
+  app.add_option("--residuals", residuals_out, "write the per-row residuals as CSV to FILE");
+  app.add_option("--stage", stage, "two-stage (matrix, then structure; the paper's §7) or joint")
+      ->check(CLI::IsMember({"two-stage", "joint"}));
+  app.add_option("--loss", loss, "none, huber or cauchy (robust to outliers)")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  app.add_option("--loss-scale", loss_scale, "residual in ln G where the robust loss starts (default 0.1)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--fix", fixes,
+                 "hold a constant: A=VALUE (SI, dimensionless), A_paper=VALUE (Table 2's MPa/kPa), "
+                 "alpha=, n=, eta=, phi_tilde= (repeatable)");
+  app.add_option("--rho-f", rho_f, "particle density of the fines, kg/m3 (when the CSV has no rho_f)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--rho-a", rho_a, "particle density of the aggregates, kg/m3 (when the CSV has no rho_a)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--preset", preset_key,
+                 "Table 2 row to compare with and to fall back on for constants the data cannot "
+                 "identify: dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al");
+  app.add_flag("--fit-phi-tilde", fit_phi_tilde, "estimate phi_tilde too (only if the data identify it)");
+  app.add_option("--max-iterations", max_iterations, "Ceres iteration limit per stage (default 200)")
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return exit_bad_input;
+  }
+
+  try {
+    cal::FitOptions options;
+    options.stage = stage == "joint" ? cal::Stage::joint : cal::Stage::two_stage;
+    options.loss = loss == "huber" ? cal::LossKind::huber
+                   : loss == "cauchy" ? cal::LossKind::cauchy
+                                      : cal::LossKind::none;
+    options.loss_scale = loss_scale;
+    options.fit_phi_tilde = fit_phi_tilde;
+    options.max_iterations = max_iterations;
+    const gapstiff::Preset* preset = nullptr;
+    if (!preset_key.empty()) {
+      preset = gapstiff::presets::find(preset_key);
+      if (!preset) {
+        return fail("--preset " + preset_key +
+                        ": unknown preset (dem-spherical, dem-natural, gonzalez-hurtado-newson, "
+                        "ruan-et-al)",
+                    exit_bad_input);
+      }
+      const auto& p = preset->parameters;
+      options.reference = {p.A, p.alpha, p.n, p.eta, p.phi_tilde};
+      options.reference_name = "preset " + std::string(preset->key);
+    }
+    for (const std::string& f : fixes) {
+      const auto eq = f.find('=');
+      if (eq == std::string::npos) return fail("--fix " + f + ": expected name=value", exit_bad_input);
+      std::string name = f.substr(0, eq);
+      const std::string value = f.substr(eq + 1);
+      double scale = 1.0;
+      if (name == "A_paper") {
+        name = "A";
+        scale = gapstiff::A_printed_to_SI;
+      }
+      const int k = cal::parameter_index(name);
+      if (k < 0) {
+        return fail("--fix " + f + ": unknown parameter '" + name +
+                        "' (A, A_paper, alpha, n, eta, phi_tilde)",
+                    exit_bad_input);
+      }
+      double v = 0.0;
+      try {
+        std::size_t used = 0;
+        v = std::stod(value, &used);
+        if (used != value.size()) throw std::invalid_argument("trailing");
+      } catch (const std::exception&) {
+        return fail("--fix " + f + ": not a number: \"" + value + "\"", exit_bad_input);
+      }
+      const gapstiff::Parameters<double> probe{k == 0 ? v * scale : 100.0, k == 1 ? v : 1.0,
+                                               k == 2 ? v : 0.5, k == 3 ? v : 1.0,
+                                               k == 4 ? v : 0.5};
+      const gapstiff::Diagnostic d = gapstiff::check_parameters(probe);
+      if (!std::isfinite(v) || !d.ok()) {
+        return fail("--fix " + f + ": value out of the physical range (A > 0, alpha >= 0, "
+                        "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)",
+                    exit_bad_input);
+      }
+      options.fixed[static_cast<std::size_t>(k)] = v * scale;
+    }
+    std::optional<cal::PlotFormat> plot_format;
+    if (!plot.empty()) plot_format = cal::plot_format(plot);
+
+    cal::ReadOptions read;
+    if (rho_f > 0.0) read.rho_f = rho_f;
+    else if (preset) read.rho_f = preset->rho_f;
+    if (rho_a > 0.0) read.rho_a = rho_a;
+    else if (preset) read.rho_a = preset->rho_a;
+    const cal::Dataset data = cal::read_csv(input, read);
+    const cal::FitResult result = cal::calibrate(data, options);
+    if (!result.converged) {
+      return fail(input + ": " + result.failure + "; no result is reported", exit_bad_input);
+    }
+
+    // Build every output before writing any.
+    const cal::ReportContext ctx{input, preset};
+    const std::string report = cal::text_report(data, result, ctx);
+    std::string json_text, residual_text, plot_script, plot_tmp;
+    if (!json_out.empty()) json_text = cal::json_report(data, result, ctx).dump(2) + "\n";
+    if (!residuals_out.empty()) residual_text = cal::residual_csv(data, result);
+    std::string plot_note;
+    if (!plot.empty()) {
+      std::string base = input.substr(input.find_last_of('/') == std::string::npos ? 0 : input.find_last_of('/') + 1);
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s - %s fit, N = %zu, RMSE ln G = %.3f, R² = %.4f", base.c_str(),
+                    cal::to_string(result.stage), result.goodness.N, result.goodness.rmse_ln,
+                    result.goodness.r2_G);
+      plot_script = cal::gnuplot_script(data, result, plot, buf);
+      if (cal::gnuplot_available()) {
+        try {
+          plot_tmp = cal::render_plot_to_temporary(data, result, plot, buf);
+          plot_note = "picture: " + plot + " (gnuplot script: " + plot + ".gp)";
+        } catch (const std::exception& e) {
+          return fail(e.what(), exit_output_failed);
+        }
+      } else {
+        plot_note = "gnuplot (" + cal::gnuplot_command() + ") not found: the picture was NOT drawn; "
+                    "run `gnuplot " + plot + ".gp` once gnuplot is installed";
+      }
+    }
+    // Commit: every output to a temporary next to it, then rename them all into place, so a
+    // failure leaves none of them (not one of several).
+    std::vector<std::pair<std::string, std::string>> staged;  // temporary, final
+    auto unstage = [&] {
+      for (const auto& t : staged) std::remove(t.first.c_str());
+      if (!plot_tmp.empty()) std::remove(plot_tmp.c_str());
+    };
+    try {
+      auto stage_file = [&](const std::string& path, const std::string& text) {
+        const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+        gapstiff::io::write_file_atomically(tmp, text);
+        staged.emplace_back(tmp, path);
+      };
+      if (!json_out.empty()) stage_file(json_out, json_text);
+      if (!residuals_out.empty()) stage_file(residuals_out, residual_text);
+      if (!plot.empty()) stage_file(plot + ".gp", plot_script);
+      if (!plot_tmp.empty()) staged.emplace_back(plot_tmp, plot);
+      for (const auto& t : staged) {
+        if (std::rename(t.first.c_str(), t.second.c_str()) != 0) {
+          throw gapstiff::io::write_error("gapstiff: cannot rename '" + t.first + "' to '" +
+                                          t.second + "': " + std::strerror(errno));
+        }
+      }
+    } catch (const std::exception& e) {
+      unstage();
+      return fail(e.what(), exit_output_failed);
+    }
+    std::cout << report;
+    if (!plot_note.empty() || !json_out.empty() || !residuals_out.empty()) std::cout << "\nOutputs\n";
+    if (!plot_note.empty()) std::cout << "  " << plot_note << "\n";
+    if (!json_out.empty()) std::cout << "  json: " << json_out << "\n";
+    if (!residuals_out.empty()) std::cout << "  residuals: " << residuals_out << "\n";
+    if (!plot.empty() && plot_tmp.empty()) {
+      std::cerr << "gapstiff-calibrate: warning: gnuplot not found; wrote " << plot
+                << ".gp (data + script) instead of the picture\n";
+    }
+    return 0;
+  } catch (const cal::InputError& e) {
+    return fail(e.what(), exit_bad_input);
+  } catch (const cal::CalibrationError& e) {
+    return fail(input + ": error: " + e.what(), exit_bad_input);
+  } catch (const gapstiff::invalid_state& e) {
+    return fail(input + ": error: " + e.what(), exit_bad_input);
+  } catch (const gapstiff::io::write_error& e) {
+    return fail(e.what(), exit_output_failed);
+  }
+}
