@@ -99,6 +99,12 @@ TEST_CASE("missing and empty files are refused with file, line, column", "[reade
   } catch (const InputError& e) {
     CHECK_THAT(std::string(e.what()), Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
   }
+  try {
+    (void)read_csv("/tmp");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.reason(), Contains("is a directory"));
+  }
   CHECK_THAT(failure_of("").reason, Contains("empty file"));
   CHECK_THAT(failure_of("\xEF\xBB\xBF").reason, Contains("empty file"));
   CHECK_THAT(failure_of("# only a comment\n\n").reason, Contains("no header row"));

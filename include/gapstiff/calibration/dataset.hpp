@@ -24,6 +24,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -468,6 +470,10 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
 
 /// Reads a CSV file (see parse_csv). Throws InputError for a missing or unreadable file too.
 inline Dataset read_csv(const std::string& path, const ReadOptions& options = {}) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 1, 1, "is a directory, not a CSV file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(path, 1, 1, std::string("cannot open file for reading (") +

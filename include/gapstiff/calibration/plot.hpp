@@ -170,7 +170,10 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   // 1-2-5 tick labels on the log axes.
   std::string ticks;
   for (double dec = std::pow(10.0, std::floor(std::log10(lo))); dec <= hi; dec *= 10.0) {
-    for (double f : {1.0, 2.0, 5.0}) {
+    const std::vector<double> steps = hi / lo < 4.0    ? std::vector<double>{1, 1.5, 2, 3, 4, 5, 6, 8}
+                                      : hi / lo < 20.0 ? std::vector<double>{1, 2, 3, 5}
+                                                       : std::vector<double>{1, 2, 5};
+    for (double f : steps) {
       const double t = f * dec;
       if (t >= lo && t <= hi) ticks += std::string(ticks.empty() ? "" : ", ") + g(t, 3);
     }
@@ -185,7 +188,14 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   }
   s += "\n";
   // Panel (b).
-  s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:*]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
+  // Keep the data readable: the curves rise to the pole at phi_tilde; clip them above the data.
+  double top = 0.0;
+  for (std::size_t i = 0; i < d.rows.size(); ++i) {
+    const Measurement& m = d.rows[i];
+    const double lv = levels[static_cast<std::size_t>(level_of[i])];
+    top = std::max(top, m.G * std::pow(m.e_m() / e_ref, p.alpha) * std::pow(lv / (m.mu_sigma * m.sigma3), p.n));
+  }
+  s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) + "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
   s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(e_ref, 3) + "'\n";
   s += "set xlabel 'coarse volume fraction φ_a'\n";
   s += "set ylabel 'G (e_m/" + g(e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
