@@ -4,10 +4,12 @@ find_package(nlohmann_json 3 REQUIRED)
 
 gapstiff_add_catch_test(calibration_reader_tests
   SOURCES test_reader.cpp
-  LIBS gapstiff::calibration)
+  LIBS gapstiff::calibration
+  PROPERTIES LABELS calibration)
 gapstiff_add_catch_test(calibration_fit_tests
   SOURCES test_fit.cpp
-  LIBS gapstiff::calibration nlohmann_json::nlohmann_json)
+  LIBS gapstiff::calibration nlohmann_json::nlohmann_json
+  PROPERTIES LABELS calibration)
 
 # The benchmark: built, not registered as a test (run ./bench_calibration by hand).
 add_executable(bench_calibration bench_calibration.cpp)

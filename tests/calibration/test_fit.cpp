@@ -12,7 +12,7 @@
 namespace cal = gapstiff::calibration;
 using cal::FitOptions;
 using cal::Stage;
-using cal::Status;
+using cal::EstimateStatus;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -44,7 +44,7 @@ TEST_CASE("noise-free data recover every Table 2 preset to 1e-8", "[fit][roundtr
         for (int k = 0; k < 5; ++k) {
           INFO(cal::parameter_names[static_cast<std::size_t>(k)]);
           const auto& e = r.parameters[static_cast<std::size_t>(k)];
-          if (k < 4 || fit_pt) CHECK(e.status == Status::estimated);
+          if (k < 4 || fit_pt) CHECK(e.status == EstimateStatus::estimated);
           CHECK_THAT(e.value, WithinRel(truth[static_cast<std::size_t>(k)], 1e-8));
         }
         CHECK(r.goodness.rmse_ln < 1e-9);
@@ -55,30 +55,39 @@ TEST_CASE("noise-free data recover every Table 2 preset to 1e-8", "[fit][roundtr
 }
 
 TEST_CASE("95 % intervals cover the truth in >= 90 % of 200 noisy repetitions", "[fit][coverage]") {
+  // phi_tilde given: every preset, both stages. phi_tilde fitted: the presets whose designs
+  // identify it (dem-natural has 4 mixture rows at one stress: phi_tilde is barely identifiable
+  // there, ends on a bound in ~12 % of repetitions, and eta's interval covers ~82 %: not claimed).
   for (const auto& preset : gapstiff::presets::table2) {
-    for (Stage stage : {Stage::two_stage, Stage::joint}) {
-      std::array<int, 5> covered{}, estimated{};
-      const int reps = 200;
-      for (int rep = 0; rep < reps; ++rep) {
-        FitOptions o;
-        o.stage = stage;
-        const cal::FitResult r = cal::calibrate(preset_data(preset, 0.03, 1000 + static_cast<std::uint64_t>(rep)), o);
-        REQUIRE(r.converged);
-        const auto truth = truth_of(preset);
-        for (std::size_t k = 0; k < 5; ++k) {
-          const auto& e = r.parameters[k];
-          if (e.status != Status::estimated) continue;
-          REQUIRE(e.has_interval());
-          ++estimated[k];
-          if (e.lower <= truth[k] && truth[k] <= e.upper) ++covered[k];
+    for (bool fit_pt : {false, true}) {
+      if (fit_pt && preset.key == "dem-natural") continue;
+      for (Stage stage : {Stage::two_stage, Stage::joint}) {
+        std::array<int, 5> covered{}, estimated{};
+        const int reps = 200;
+        for (int rep = 0; rep < reps; ++rep) {
+          FitOptions o;
+          o.stage = stage;
+          o.fit_phi_tilde = fit_pt;
+          const cal::FitResult r =
+              cal::calibrate(preset_data(preset, 0.03, 1000 + static_cast<std::uint64_t>(rep)), o);
+          REQUIRE(r.converged);
+          const auto truth = truth_of(preset);
+          for (std::size_t k = 0; k < 5; ++k) {
+            const auto& e = r.parameters[k];
+            if (e.status != EstimateStatus::estimated) continue;
+            REQUIRE(e.has_interval());
+            ++estimated[k];
+            if (e.lower <= truth[k] && truth[k] <= e.upper) ++covered[k];
+          }
         }
-      }
-      for (std::size_t k = 0; k < 4; ++k) {
-        INFO(preset.key << " " << cal::to_string(stage) << " " << cal::parameter_names[k] << ": "
-                        << covered[k] << " of " << estimated[k]);
-        REQUIRE(estimated[k] == reps);
-        CHECK(covered[k] >= 180);   // >= 90 %
-        CHECK(covered[k] <= 199);   // and not trivially wide
+        for (std::size_t k = 0; k < (fit_pt ? 5u : 4u); ++k) {
+          INFO(preset.key << " " << cal::to_string(stage) << " phi_tilde " << (fit_pt ? "fitted" : "given")
+                          << " " << cal::parameter_names[k] << ": " << covered[k] << " of " << estimated[k]);
+          if (k < 4) REQUIRE(estimated[k] == reps);
+          REQUIRE(estimated[k] >= 190);
+          CHECK(covered[k] >= 0.90 * estimated[k]);
+          CHECK(covered[k] < estimated[k]);  // not trivially wide
+        }
       }
     }
   }
@@ -158,7 +167,7 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit
   o.reference[1] = 3.5;  // a held value different from the truth, to see it is used
   const cal::FitResult r = cal::calibrate(d, o);
   REQUIRE(r.converged);
-  CHECK(r.parameters[1].status == Status::fixed_unidentifiable);
+  CHECK(r.parameters[1].status == EstimateStatus::fixed_unidentifiable);
   CHECK(r.parameters[1].value == 3.5);
   CHECK_FALSE(r.parameters[1].has_interval());
   CHECK_THAT(r.parameters[1].note, Contains("only one matrix void ratio"));
@@ -169,7 +178,7 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit
   CHECK_THAT(text, Contains("unidentifiable"));
   CHECK_THAT(text, Contains("WARNING: NOT IDENTIFIABLE: alpha"));
   // n is still estimated (four stresses), exactly.
-  CHECK(r.parameters[2].status == Status::estimated);
+  CHECK(r.parameters[2].status == EstimateStatus::estimated);
   CHECK_THAT(r.parameters[2].value, WithinRel(P.parameters.n, 1e-8));
   // Without a value to hold alpha at, the fit is refused.
   FitOptions bare;
@@ -188,7 +197,7 @@ TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "
   }
   const cal::FitResult r1 = cal::calibrate(cal::synthesize(P, one_stress, 0.0, 1), o);
   REQUIRE(r1.converged);
-  CHECK(r1.parameters[2].status == Status::fixed_unidentifiable);
+  CHECK(r1.parameters[2].status == EstimateStatus::fixed_unidentifiable);
   CHECK_THAT(r1.parameters[2].note, Contains("only one confining stress"));
   CHECK_THAT(r1.parameters[1].value, WithinRel(P.parameters.alpha, 1e-8));
 
@@ -197,10 +206,10 @@ TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "
   for (double s : {50e3, 100e3, 200e3, 400e3}) collinear.push_back({0.6 * std::pow(s / 1e5, -0.05), 0.0, s, ""});
   const cal::FitResult r2 = cal::calibrate(cal::synthesize(P, collinear, 0.03, 1), o);
   REQUIRE(r2.converged);
-  CHECK(r2.parameters[1].status == Status::fixed_unidentifiable);
+  CHECK(r2.parameters[1].status == EstimateStatus::fixed_unidentifiable);
   CHECK_THAT(r2.parameters[1].note, Contains("rank-deficient"));
-  CHECK(r2.parameters[0].status == Status::estimated);
-  CHECK(r2.parameters[2].status == Status::estimated);
+  CHECK(r2.parameters[0].status == EstimateStatus::estimated);
+  CHECK(r2.parameters[2].status == EstimateStatus::estimated);
 
   // phi_tilde asked for, but one coarse fraction only: held, not estimated.
   std::vector<cal::DesignPoint> one_fraction;
@@ -214,7 +223,7 @@ TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "
   o3.fit_phi_tilde = true;
   const cal::FitResult r3 = cal::calibrate(cal::synthesize(P, one_fraction, 0.0, 1), o3);
   REQUIRE(r3.converged);
-  CHECK(r3.parameters[4].status == Status::fixed_unidentifiable);
+  CHECK(r3.parameters[4].status == EstimateStatus::fixed_unidentifiable);
   CHECK_THAT(r3.parameters[3].value, WithinRel(P.parameters.eta, 1e-8));
 }
 
@@ -282,7 +291,7 @@ TEST_CASE("refusals: too few rows, unknown phi_tilde, phi_a past phi_tilde", "[f
   FitOptions f;
   f.fixed[2] = 0.4;
   const cal::FitResult r = cal::calibrate(d2, f);
-  CHECK(r.parameters[2].status == Status::fixed_by_user);
+  CHECK(r.parameters[2].status == EstimateStatus::fixed_by_user);
   CHECK(r.parameters[2].value == 0.4);
 }
 

@@ -78,7 +78,7 @@ struct FitOptions {
 };
 
 /// How a constant got its value.
-enum class Status {
+enum class EstimateStatus {
   estimated,             ///< fitted, with an interval
   at_bound,              ///< fitted but at a physical bound: no interval
   fixed_by_user,         ///< --fix
@@ -87,21 +87,21 @@ enum class Status {
   not_applicable         ///< not needed by these data (eta, phi_tilde without mixture rows)
 };
 
-inline const char* to_string(Status s) {
+inline const char* to_string(EstimateStatus s) {
   switch (s) {
-    case Status::estimated: return "estimated";
-    case Status::at_bound: return "at-bound";
-    case Status::fixed_by_user: return "fixed";
-    case Status::fixed_given: return "given";
-    case Status::fixed_unidentifiable: return "unidentifiable";
-    case Status::not_applicable: return "not-applicable";
+    case EstimateStatus::estimated: return "estimated";
+    case EstimateStatus::at_bound: return "at-bound";
+    case EstimateStatus::fixed_by_user: return "fixed";
+    case EstimateStatus::fixed_given: return "given";
+    case EstimateStatus::fixed_unidentifiable: return "unidentifiable";
+    case EstimateStatus::not_applicable: return "not-applicable";
   }
   return "?";
 }
 
 struct Estimate {
   double value = std::numeric_limits<double>::quiet_NaN();  ///< A in SI
-  Status status = Status::estimated;
+  EstimateStatus status = EstimateStatus::estimated;
   std::string note{};  ///< why it is fixed, where its value comes from
   double se = std::numeric_limits<double>::quiet_NaN();     ///< standard error (A: delta method)
   double lower = std::numeric_limits<double>::quiet_NaN();  ///< confidence interval
@@ -294,7 +294,7 @@ inline void fix_unidentifiable(Work& w, int k, const std::string& why) {
   const double v = *w.fallback[uk];
   w.theta[uk] = k == ln_A ? std::log(v) : v;
   w.est[uk].value = v;
-  w.est[uk].status = Status::fixed_unidentifiable;
+  w.est[uk].status = EstimateStatus::fixed_unidentifiable;
   w.est[uk].note = why + "; held at " + fmt(v) + " (" + w.fallback_name + ")";
   w.warnings.push_back("NOT IDENTIFIABLE: " + std::string(parameter_names[uk]) + " - " + why +
                        "; it is held at " + fmt(v) + " (" + w.fallback_name +
@@ -457,7 +457,7 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
     const double span = bounds.upper[uk] - bounds.lower[uk];
     if (theta[uk] <= bounds.lower[uk] + 1e-9 * span || theta[uk] >= bounds.upper[uk] - 1e-9 * span) {
       cov_free[uk] = false;
-      w.est[uk].status = Status::at_bound;
+      w.est[uk].status = EstimateStatus::at_bound;
       const bool low = theta[uk] <= bounds.lower[uk] + 1e-9 * span;
       w.est[uk].note = std::string("at its ") + (low ? "lower" : "upper") + " bound " +
                        fmt(k == ln_A ? std::exp(theta[uk]) : theta[uk]) + ": no interval";
@@ -465,7 +465,7 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
                            (low ? "lower" : "upper") + " physical bound in the " + name +
                            " fit; the data push it out of the physical range (no interval)");
     } else {
-      w.est[uk].status = Status::estimated;
+      w.est[uk].status = EstimateStatus::estimated;
     }
   }
   rep.dof = static_cast<int>(rows.size()) - p;
@@ -533,7 +533,7 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     if (o.fixed[k]) {
       v = *o.fixed[k];
       free[k] = false;
-      w.est[k].status = Status::fixed_by_user;
+      w.est[k].status = EstimateStatus::fixed_by_user;
       w.est[k].note = "fixed by --fix";
     }
     if (k == ln_A && !(v > 0.0)) throw CalibrationError("A must be > 0 (got " + fmt(v) + ")");
@@ -545,14 +545,14 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     for (std::size_t k : {std::size_t{eta_index}, std::size_t{phi_tilde_index}}) {
       if (free[k]) {
         free[k] = false;
-        w.est[k].status = Status::not_applicable;
+        w.est[k].status = EstimateStatus::not_applicable;
         w.est[k].value = std::numeric_limits<double>::quiet_NaN();
         w.est[k].note = "no mixture rows";
       }
     }
   } else if (free[phi_tilde_index] && !o.fit_phi_tilde) {
     free[phi_tilde_index] = false;
-    w.est[phi_tilde_index].status = Status::fixed_given;
+    w.est[phi_tilde_index].status = EstimateStatus::fixed_given;
     if (data.e_min_a) {
       const double v = 1.0 / (1.0 + *data.e_min_a);
       w.theta[phi_tilde_index] = v;
@@ -672,7 +672,7 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
   };
   for (std::size_t k = 0; k < parameter_count; ++k) {
     Estimate& e = w.est[k];
-    if (e.status == Status::not_applicable) continue;
+    if (e.status == EstimateStatus::not_applicable) continue;
     e.value = k == ln_A ? std::exp(w.theta[k]) : w.theta[k];
     if (!has_interval[k]) continue;
     // t quantile of the stage that estimated k.
