@@ -691,8 +691,17 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
       e.upper = std::exp(hi);
     } else {
       e.se = sd;
-      e.lower = lo;
-      e.upper = hi;
+      // The truth is physical: clip the interval to the physical range (and say so).
+      double max_phi = 0.0;
+      for (const auto& m : data.rows) max_phi = std::max(max_phi, m.phi_a());
+      const double pl[5] = {0.0, 0.0, 0.0, 0.0, max_phi};
+      const double pu[5] = {0.0, std::numeric_limits<double>::infinity(), 1.0,
+                            std::numeric_limits<double>::infinity(), 1.0};
+      e.lower = std::max(lo, pl[k]);
+      e.upper = std::min(hi, pu[k]);
+      if (e.lower != lo || e.upper != hi) {
+        e.note = "interval clipped to the physical range (Wald interval [" + fmt(lo) + ", " + fmt(hi) + "])";
+      }
     }
   }
   result.parameters = w.est;

@@ -1,7 +1,8 @@
 /// @file
 /// The two pictures a geotechnical reader expects of a calibration (the paper's Figs 12 and 15):
 /// (a) measured against predicted G with the 1:1 line and +-10 % bands (log-log), and
-/// (b) G against the coarse volume fraction phi_a with the fitted curve of each stress level.
+/// (b) G against the coarse volume fraction phi_a with the fitted curve of each stress level
+/// (for pure fines only: G against the matrix void ratio, the paper's Fig. 8).
 /// In (b) every measurement is normalised to a common matrix void ratio e_ref (the median e_m of
 /// the pure fines) and to its stress level: G* = G (e_m / e_ref)^alpha (sigma_level / sigma3_m)^n,
 /// so points and curves compare like with like; the curve is
@@ -124,6 +125,20 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   hi *= 1.12 / 1e6;
   const bool structure = std::isfinite(r.parameters[eta_index].value) && max_phi > 0.0;
   const double phi_end = structure ? std::min(1.12 * max_phi + 0.01, 0.97 * p.phi_tilde) : 0.0;
+  double e_lo = 1e300, e_hi = 0.0;
+  for (const auto& m : d.rows) {
+    e_lo = std::min(e_lo, m.e_m());
+    e_hi = std::max(e_hi, m.e_m());
+  }
+  e_lo = 0.97 * e_lo;
+  e_hi = 1.03 * e_hi;
+  // Panel (b)'s ordinate: G normalised to e_ref (mixtures) and to the row's stress level.
+  auto normalised = [&](std::size_t i) {
+    const Measurement& m = d.rows[i];
+    const double lv = levels[static_cast<std::size_t>(level_of[i])];
+    const double void_factor = structure ? std::pow(m.e_m() / e_ref, p.alpha) : 1.0;
+    return m.G * void_factor * std::pow(lv / (m.mu_sigma * m.sigma3), p.n);
+  };
   const char* colors[8] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                            "#E69F00", "#56B4E9", "#000000", "#999999"};
 
@@ -144,20 +159,24 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
     for (std::size_t i = 0; i < d.rows.size(); ++i) {
       if (level_of[i] != static_cast<int>(l)) continue;
       const Measurement& m = d.rows[i];
-      const double norm = m.G * std::pow(m.e_m() / e_ref, p.alpha) *
-                          std::pow(levels[l] / (m.mu_sigma * m.sigma3), p.n);
-      s += g(r.rows[i].G_model / 1e6, 8) + " " + g(m.G / 1e6, 8) + " " + g(m.phi_a(), 8) + " " +
-           g(norm / 1e6, 8) + "\n";
+      s += g(r.rows[i].G_model / 1e6, 8) + " " + g(m.G / 1e6, 8) + " " +
+           g(structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised(i) / 1e6, 8) + "\n";
     }
     s += "EOD\n";
     // The fitted curve of this level.
     s += "$C" + std::to_string(l) + " << EOD\n";
     const int steps = 200;
     for (int k = 0; k <= steps; ++k) {
-      const double phi = phi_end * k / steps;
-      const double gm = p.A * p.sigma_r * std::pow(e_ref, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
-      const double xi = structure ? std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta) : 1.0;
-      s += g(phi, 8) + " " + g(gm * xi / 1e6, 8) + "\n";
+      if (structure) {
+        const double phi = phi_end * k / steps;
+        const double gm = p.A * p.sigma_r * std::pow(e_ref, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+        const double xi = std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta);
+        s += g(phi, 8) + " " + g(gm * xi / 1e6, 8) + "\n";
+      } else {  // pure fines only: G against e_m (the paper's Fig. 8)
+        const double e = e_lo + (e_hi - e_lo) * k / steps;
+        const double gm = p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+        s += g(e, 8) + " " + g(gm / 1e6, 8) + "\n";
+      }
     }
     s += "EOD\n";
   }
@@ -190,16 +209,20 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   // Panel (b).
   // Keep the data readable: the curves rise to the pole at phi_tilde; clip them above the data.
   double top = 0.0;
-  for (std::size_t i = 0; i < d.rows.size(); ++i) {
-    const Measurement& m = d.rows[i];
-    const double lv = levels[static_cast<std::size_t>(level_of[i])];
-    top = std::max(top, m.G * std::pow(m.e_m() / e_ref, p.alpha) * std::pow(lv / (m.mu_sigma * m.sigma3), p.n));
-  }
+  for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised(i));
   s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) + "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
-  s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(e_ref, 3) + "'\n";
-  s += "set xlabel 'coarse volume fraction φ_a'\n";
-  s += "set ylabel 'G (e_m/" + g(e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
-  s += "set xrange [0:" + g(std::max(phi_end, 0.05), 3) + "]\n";
+  if (structure) {
+    s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(e_ref, 3) + "'\n";
+    s += "set xlabel 'coarse volume fraction φ_a'\n";
+    s += "set ylabel 'G (e_m/" + g(e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
+    s += "set xrange [0:" + g(std::max(phi_end, 0.05), 3) + "]\n";
+  } else {
+    s += "set title '(b) G against matrix void ratio (pure fines)'\n";
+    s += "set xlabel 'matrix void ratio e_m'\n";
+    s += "set ylabel 'G (σ_{level}/σ_3)^{n}  (MPa)'\n";
+    s += "set xrange [" + g(e_lo, 3) + ":" + g(e_hi, 3) + "]\n";
+    s += "set key bottom left\n";  // the curves fall with e_m: the lower left is free
+  }
   std::string model_title = "model";
   if (structure) {
     model_title += ", η = " + g(r.parameters[eta_index].value, 3) + ", φ̃_a = " + g(p.phi_tilde, 3);

@@ -90,7 +90,7 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
       ref = pad(num(v[row.k] * row.scale, 3), 9);
     }
     std::string status = to_string(e.status);
-    if (!e.note.empty() && e.status != EstimateStatus::estimated) status += ": " + e.note;
+    if (!e.note.empty()) status += ": " + e.note;
     out += "  " + pad(row.label, 22) + lpad(num(e.value * row.scale), 10) + "   " + pad(interval, 24) +
            lpad(num(e.se * row.scale, 3), 11) + "   " + ref + status + "\n";
   }
