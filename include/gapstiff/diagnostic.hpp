@@ -5,13 +5,13 @@
 /// every element of Eigen arrays.
 #pragma once
 
-#include "gapstiff/detail/scalar.hpp"
-
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "gapstiff/detail/scalar.hpp"
 
 namespace gapstiff {
 
@@ -27,11 +27,16 @@ enum class Status {
 /// A short name for a status, for messages and logs.
 inline const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::not_finite: return "not finite";
-    case Status::out_of_range: return "out of range";
-    case Status::aggregate_sustained: return "aggregate-sustained";
-    case Status::overflow: return "overflow";
+    case Status::ok:
+      return "ok";
+    case Status::not_finite:
+      return "not finite";
+    case Status::out_of_range:
+      return "out of range";
+    case Status::aggregate_sustained:
+      return "aggregate-sustained";
+    case Status::overflow:
+      return "overflow";
   }
   return "unknown";
 }
@@ -40,12 +45,12 @@ inline const char* to_string(Status s) noexcept {
 /// carry it through C interfaces; `message()` formats it (and may allocate).
 struct Diagnostic {
   Status status = Status::ok;
-  const char* quantity = "";   ///< the offending quantity, e.g. "phi_a"
-  double value = 0.0;          ///< its value
-  const char* allowed = "";    ///< the valid range, e.g. "> 0"
+  const char* quantity = "";         ///< the offending quantity, e.g. "phi_a"
+  double value = 0.0;                ///< its value
+  const char* allowed = "";          ///< the valid range, e.g. "> 0"
   const char* bound_name = nullptr;  ///< a named bound in `allowed`, e.g. "phi_tilde"
   double bound = 0.0;                ///< the value of that bound
-  long index = -1;             ///< element of an array argument, -1 for a scalar
+  long index = -1;                   ///< element of an array argument, -1 for a scalar
 
   [[nodiscard]] bool ok() const noexcept { return status == Status::ok; }
 
@@ -71,13 +76,17 @@ struct Diagnostic {
     return m;
   }
 
-  /// Shortest text that reads back to the same double ("0.1", "nan", "-inf").
+  /// Shortest text that reads back to the same double: plain digits for everyday magnitudes
+  /// ("0.1", "-100000"), exponent form for the others ("1e-300"), "nan", "-inf".
   static std::string format_number(double v) {
     if (std::isnan(v)) return "nan";
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
+    char buf[400];
+    const double a = std::fabs(v);
+    const bool plain = a == 0.0 || (a >= 1e-5 && a < 1e16);
+    const auto r = std::to_chars(buf, buf + sizeof buf, v,
+                                 plain ? std::chars_format::fixed : std::chars_format::scientific);
+    return {buf, r.ptr};
   }
 };
 
@@ -154,18 +163,31 @@ Diagnostic first_failure(const D&... ds) noexcept {
   return out;
 }
 
-/// Checks that every element of a result is finite (overflow of valid inputs).
+/// Checks that every element of a result is finite (overflow of valid inputs) and, for a
+/// modulus, positive (underflow to zero).
 template <class T>
-Diagnostic check_result(const char* quantity, const T& x) noexcept {
+Diagnostic check_result(const char* quantity, const T& x, bool positive = false) noexcept {
   Diagnostic d;
   all_elements(x, [&](long i, long double v) {
-    if (std::isfinite(v)) return true;
-    d = Diagnostic{Status::overflow, quantity, static_cast<double>(v),
-                   "a finite value (the inputs are valid but the result overflows)", nullptr,
-                   0.0, i};
+    if (std::isfinite(v) && (!positive || v > 0.0L)) return true;
+    d = Diagnostic{Status::overflow,
+                   quantity,
+                   static_cast<double>(v),
+                   positive ? "a finite, positive value (the inputs are valid but the result "
+                              "overflows or underflows)"
+                            : "a finite value (the inputs are valid but the result overflows)",
+                   nullptr,
+                   0.0,
+                   i};
     return false;
   });
   return d;
+}
+
+/// check_result for a modulus: finite and > 0.
+template <class T>
+Diagnostic check_modulus(const char* quantity, const T& x) noexcept {
+  return check_result(quantity, x, true);
 }
 
 }  // namespace detail
