@@ -5,11 +5,9 @@
 // that did not converge); 1 an output could not be written. On any failure no output file is
 // written (every output is built first, then committed atomically).
 
-#include "gapstiff/calibration/calibration.hpp"
-#include "gapstiff/presets.hpp"
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -18,7 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
+#include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/presets.hpp"
 
 namespace cal = gapstiff::calibration;
 
@@ -36,7 +35,8 @@ int fail(const std::string& msg, int code) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Calibrates the gap-graded soil stiffness model (A, alpha, n, eta; phi_tilde on request) on a "
+      "Calibrates the gap-graded soil stiffness model (A, alpha, n, eta; phi_tilde on request) on "
+      "a "
       "CSV of measured small-strain shear moduli, with 95 % confidence intervals.",
       "gapstiff-calibrate"};
   std::string input;
@@ -48,28 +48,35 @@ int main(int argc, char** argv) {
   double rho_f = 0.0, rho_a = 0.0;
   bool fit_phi_tilde = false;
   int max_iterations = 200;
-  app.add_option("data", input, "CSV file (see examples/calibrate/README.md for the columns)")->required();
-  app.add_option("--plot", plot, "draw measured-vs-predicted and G-vs-phi_a into FILE.svg or FILE.png (gnuplot)");
+  app.add_option("data", input, "CSV file (see examples/calibrate/README.md for the columns)")
+      ->required();
+  app.add_option("--plot", plot,
+                 "draw measured-vs-predicted and G-vs-phi_a into FILE.svg or FILE.png (gnuplot)");
   app.add_option("--json", json_out, "write every result as JSON to FILE");
   app.add_option("--residuals", residuals_out, "write the per-row residuals as CSV to FILE");
   app.add_option("--stage", stage, "two-stage (matrix, then structure; the paper's §7) or joint")
       ->check(CLI::IsMember({"two-stage", "joint"}));
   app.add_option("--loss", loss, "none, huber or cauchy (robust to outliers)")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
-  app.add_option("--loss-scale", loss_scale, "residual in ln G where the robust loss starts (default 0.1)")
+  app.add_option("--loss-scale", loss_scale,
+                 "residual in ln G where the robust loss starts (default 0.1)")
       ->check(CLI::PositiveNumber);
   app.add_option("--fix", fixes,
                  "hold a constant: A=VALUE (SI, dimensionless), A_paper=VALUE (Table 2's MPa/kPa), "
                  "alpha=, n=, eta=, phi_tilde= (repeatable)");
-  app.add_option("--rho-f", rho_f, "particle density of the fines, kg/m3 (when the CSV has no rho_f)")
+  app.add_option("--rho-f", rho_f,
+                 "particle density of the fines, kg/m3 (when the CSV has no rho_f)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--rho-a", rho_a, "particle density of the aggregates, kg/m3 (when the CSV has no rho_a)")
+  app.add_option("--rho-a", rho_a,
+                 "particle density of the aggregates, kg/m3 (when the CSV has no rho_a)")
       ->check(CLI::PositiveNumber);
   app.add_option("--preset", preset_key,
                  "Table 2 row to compare with and to fall back on for constants the data cannot "
                  "identify: dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al");
-  app.add_flag("--fit-phi-tilde", fit_phi_tilde, "estimate phi_tilde too (only if the data identify it)");
-  app.add_option("--max-iterations", max_iterations, "Ceres iteration limit per stage (default 200)")
+  app.add_flag("--fit-phi-tilde", fit_phi_tilde,
+               "estimate phi_tilde too (only if the data identify it)");
+  app.add_option("--max-iterations", max_iterations,
+                 "Ceres iteration limit per stage (default 200)")
       ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
@@ -83,7 +90,7 @@ int main(int argc, char** argv) {
   try {
     cal::FitOptions options;
     options.stage = stage == "joint" ? cal::Stage::joint : cal::Stage::two_stage;
-    options.loss = loss == "huber" ? cal::LossKind::huber
+    options.loss = loss == "huber"    ? cal::LossKind::huber
                    : loss == "cauchy" ? cal::LossKind::cauchy
                                       : cal::LossKind::none;
     options.loss_scale = loss_scale;
@@ -104,7 +111,8 @@ int main(int argc, char** argv) {
     }
     for (const std::string& f : fixes) {
       const auto eq = f.find('=');
-      if (eq == std::string::npos) return fail("--fix " + f + ": expected name=value", exit_bad_input);
+      if (eq == std::string::npos)
+        return fail("--fix " + f + ": expected name=value", exit_bad_input);
       std::string name = f.substr(0, eq);
       const std::string value = f.substr(eq + 1);
       double scale = 1.0;
@@ -131,7 +139,8 @@ int main(int argc, char** argv) {
                                                k == 4 ? v : 0.5};
       const gapstiff::Diagnostic d = gapstiff::check_parameters(probe);
       if (!std::isfinite(v) || !d.ok()) {
-        return fail("--fix " + f + ": value out of the physical range (A > 0, alpha >= 0, "
+        return fail("--fix " + f +
+                        ": value out of the physical range (A > 0, alpha >= 0, "
                         "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)",
                     exit_bad_input);
       }
@@ -141,10 +150,14 @@ int main(int argc, char** argv) {
     if (!plot.empty()) plot_format = cal::plot_format(plot);
 
     cal::ReadOptions read;
-    if (rho_f > 0.0) read.rho_f = rho_f;
-    else if (preset) read.rho_f = preset->rho_f;
-    if (rho_a > 0.0) read.rho_a = rho_a;
-    else if (preset) read.rho_a = preset->rho_a;
+    if (rho_f > 0.0)
+      read.rho_f = rho_f;
+    else if (preset)
+      read.rho_f = preset->rho_f;
+    if (rho_a > 0.0)
+      read.rho_a = rho_a;
+    else if (preset)
+      read.rho_a = preset->rho_a;
     const cal::Dataset data = cal::read_csv(input, read);
     const cal::FitResult result = cal::calibrate(data, options);
     if (!result.converged) {
@@ -159,11 +172,12 @@ int main(int argc, char** argv) {
     if (!residuals_out.empty()) residual_text = cal::residual_csv(data, result);
     std::string plot_note;
     if (!plot.empty()) {
-      std::string base = input.substr(input.find_last_of('/') == std::string::npos ? 0 : input.find_last_of('/') + 1);
+      std::string base = input.substr(
+          input.find_last_of('/') == std::string::npos ? 0 : input.find_last_of('/') + 1);
       char buf[200];
-      std::snprintf(buf, sizeof buf, "%s - %s fit, N = %zu, RMSE ln G = %.3f, R² = %.4f", base.c_str(),
-                    cal::to_string(result.stage), result.goodness.N, result.goodness.rmse_ln,
-                    result.goodness.r2_G);
+      std::snprintf(buf, sizeof buf, "%s - %s fit, N = %zu, RMSE ln G = %.3f, R² = %.4f",
+                    base.c_str(), cal::to_string(result.stage), result.goodness.N,
+                    result.goodness.rmse_ln, result.goodness.r2_G);
       plot_script = cal::gnuplot_script(data, result, plot, buf);
       if (cal::gnuplot_available()) {
         try {
@@ -173,8 +187,10 @@ int main(int argc, char** argv) {
           return fail(e.what(), exit_output_failed);
         }
       } else {
-        plot_note = "gnuplot (" + cal::gnuplot_command() + ") not found: the picture was NOT drawn; "
-                    "run `gnuplot " + plot + ".gp` once gnuplot is installed";
+        plot_note = "gnuplot (" + cal::gnuplot_command() +
+                    ") not found: the picture was NOT drawn; "
+                    "run `gnuplot " +
+                    plot + ".gp` once gnuplot is installed";
       }
     }
     // Commit: every output to a temporary next to it, then rename them all into place, so a
@@ -205,7 +221,8 @@ int main(int argc, char** argv) {
       return fail(e.what(), exit_output_failed);
     }
     std::cout << report;
-    if (!plot_note.empty() || !json_out.empty() || !residuals_out.empty()) std::cout << "\nOutputs\n";
+    if (!plot_note.empty() || !json_out.empty() || !residuals_out.empty())
+      std::cout << "\nOutputs\n";
     if (!plot_note.empty()) std::cout << "  " << plot_note << "\n";
     if (!json_out.empty()) std::cout << "  json: " << json_out << "\n";
     if (!residuals_out.empty()) std::cout << "  residuals: " << residuals_out << "\n";

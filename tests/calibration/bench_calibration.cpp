@@ -3,14 +3,14 @@
 // phi_tilde given and fitted, and the worst relative parameter error against the generating
 // truth (dem-spherical constants, 3 % log-normal noise).
 //   ./bench_calibration            (median of repeated runs; a few seconds in Release)
-#include "gapstiff/calibration/fit.hpp"
-#include "gapstiff/calibration/synthetic.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <random>
 #include <vector>
+
+#include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/calibration/synthetic.hpp"
 
 namespace cal = gapstiff::calibration;
 
@@ -39,7 +39,8 @@ int main() {
                            P.parameters.phi_tilde};
   std::printf("gapstiff calibration benchmark (dem-spherical truth, 3 %% noise, one thread)\n");
   std::printf("%8s  %-10s %-12s %6s %12s %12s %11s   %s\n", "rows", "stage", "phi_tilde", "reps",
-              "median ms", "Ceres ms", "iterations", "worst |rel. error| (A, alpha, n, eta[, phi_tilde])");
+              "median ms", "Ceres ms", "iterations",
+              "worst |rel. error| (A, alpha, n, eta[, phi_tilde])");
   for (std::size_t N : {std::size_t{30}, std::size_t{1000}, std::size_t{100000}}) {
     const cal::Dataset d = cal::synthesize(P, random_design(N, 42), 0.03, 7);
     const int reps = N <= 30 ? 400 : N <= 1000 ? 40 : 3;
@@ -53,7 +54,9 @@ int main() {
         for (int k = 0; k < reps; ++k) {
           const auto t0 = std::chrono::steady_clock::now();
           r = cal::calibrate(d, o);
-          wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          wall.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
           double c = 0.0;
           for (const auto& s : r.stages) c += 1e3 * s.seconds;
           ceres_ms.push_back(c);
@@ -64,11 +67,13 @@ int main() {
         for (const auto& s : r.stages) iters += s.iterations;
         double worst = 0.0;
         for (int k = 0; k < (fit_pt ? 5 : 4); ++k) {
-          worst = std::max(worst, std::abs(r.parameters[static_cast<std::size_t>(k)].value / truth[k] - 1.0));
+          worst = std::max(
+              worst, std::abs(r.parameters[static_cast<std::size_t>(k)].value / truth[k] - 1.0));
         }
         std::printf("%8zu  %-10s %-12s %6d %12.4f %12.4f %11d   %.2e%s\n", N, cal::to_string(stage),
                     fit_pt ? "fitted" : "given", reps, wall[wall.size() / 2],
-                    ceres_ms[ceres_ms.size() / 2], iters, worst, r.converged ? "" : "  (NOT CONVERGED)");
+                    ceres_ms[ceres_ms.size() / 2], iters, worst,
+                    r.converged ? "" : "  (NOT CONVERGED)");
       }
     }
   }

@@ -1,18 +1,16 @@
 // Fits against the truth that generated the data: noise-free round trips, a coverage test of the
 // 95 % intervals, closed-form start == Ceres optimum, identifiability, robust losses, refusals.
-#include "gapstiff/calibration/calibration.hpp"
-
 #include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "gapstiff/calibration/calibration.hpp"
+
 namespace cal = gapstiff::calibration;
+using cal::EstimateStatus;
 using cal::FitOptions;
 using cal::Stage;
-using cal::EstimateStatus;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -81,8 +79,9 @@ TEST_CASE("95 % intervals cover the truth in >= 90 % of 200 noisy repetitions", 
           }
         }
         for (std::size_t k = 0; k < (fit_pt ? 5u : 4u); ++k) {
-          INFO(preset.key << " " << cal::to_string(stage) << " phi_tilde " << (fit_pt ? "fitted" : "given")
-                          << " " << cal::parameter_names[k] << ": " << covered[k] << " of " << estimated[k]);
+          INFO(preset.key << " " << cal::to_string(stage) << " phi_tilde "
+                          << (fit_pt ? "fitted" : "given") << " " << cal::parameter_names[k] << ": "
+                          << covered[k] << " of " << estimated[k]);
           if (k < 4) REQUIRE(estimated[k] == reps);
           REQUIRE(estimated[k] >= 190);
           CHECK(covered[k] >= 0.90 * estimated[k]);
@@ -115,7 +114,8 @@ TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", 
   REQUIRE(summary.termination_type == ceres::CONVERGENCE);
   CHECK(summary.iterations.size() > 2);  // it had to work
   for (int k = 0; k < 4; ++k) {
-    CHECK_THAT(theta[static_cast<std::size_t>(k)], WithinAbs(lin.theta[static_cast<std::size_t>(k)], 1e-9));
+    CHECK_THAT(theta[static_cast<std::size_t>(k)],
+               WithinAbs(lin.theta[static_cast<std::size_t>(k)], 1e-9));
   }
   CHECK_THAT(2.0 * summary.final_cost, WithinRel(lin.rss, 1e-10));
   // And the stage-1 (matrix) problem too: three columns on the pure-fines rows.
@@ -123,7 +123,8 @@ TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", 
   for (const auto& m : d.rows) {
     if (m.is_matrix()) matrix.push_back(m);
   }
-  const cal::LinearSolution lin1 = cal::linear_least_squares(matrix, start, {true, true, true, false, false});
+  const cal::LinearSolution lin1 =
+      cal::linear_least_squares(matrix, start, {true, true, true, false, false});
   FitOptions o1;
   o1.stage = Stage::two_stage;
   const cal::FitResult r = cal::calibrate(d, o1);
@@ -152,7 +153,8 @@ TEST_CASE("the residual's Jet gradient matches central differences", "[fit][ad]"
   }
 }
 
-TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit][identifiability]") {
+TEST_CASE("one void ratio: alpha is held at the preset value and said so",
+          "[fit][identifiability]") {
   const auto& P = gapstiff::presets::dem_spherical;
   std::vector<cal::DesignPoint> design;
   for (double s : {50e3, 100e3, 200e3, 400e3}) {
@@ -162,7 +164,8 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit
   // Every matrix row at e = 0.62: the matrix stage cannot see alpha.
   const cal::Dataset d = cal::synthesize(P, design, 0.0, 1);
   FitOptions o;
-  o.reference = {P.parameters.A, P.parameters.alpha, P.parameters.n, P.parameters.eta, P.parameters.phi_tilde};
+  o.reference = {P.parameters.A, P.parameters.alpha, P.parameters.n, P.parameters.eta,
+                 P.parameters.phi_tilde};
   o.reference_name = "preset dem-spherical";
   o.reference[1] = 3.5;  // a held value different from the truth, to see it is used
   const cal::FitResult r = cal::calibrate(d, o);
@@ -172,7 +175,8 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit
   CHECK_FALSE(r.parameters[1].has_interval());
   CHECK_THAT(r.parameters[1].note, Contains("only one matrix void ratio"));
   bool loud = false;
-  for (const auto& w : r.warnings) loud = loud || w.find("NOT IDENTIFIABLE: alpha") != std::string::npos;
+  for (const auto& w : r.warnings)
+    loud = loud || w.find("NOT IDENTIFIABLE: alpha") != std::string::npos;
   CHECK(loud);
   const std::string text = cal::text_report(d, r, {"x.csv", nullptr});
   CHECK_THAT(text, Contains("unidentifiable"));
@@ -185,10 +189,12 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so", "[fit
   CHECK_THROWS_WITH(cal::calibrate(d, bare), Contains("alpha cannot be identified"));
 }
 
-TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "[fit][identifiability]") {
+TEST_CASE("one stress fixes n; a collinear design is caught by the rank test",
+          "[fit][identifiability]") {
   const auto& P = gapstiff::presets::ruan_et_al;
   FitOptions o;
-  o.reference = {P.parameters.A, P.parameters.alpha, P.parameters.n, P.parameters.eta, P.parameters.phi_tilde};
+  o.reference = {P.parameters.A, P.parameters.alpha, P.parameters.n, P.parameters.eta,
+                 P.parameters.phi_tilde};
   o.reference_name = "preset ruan-et-al";
   o.stage = Stage::joint;
   std::vector<cal::DesignPoint> one_stress;
@@ -203,7 +209,8 @@ TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "
 
   // e_m = 0.6 (sigma3 / sigma_r)^-0.05 exactly: -ln e_m is a combination of 1 and ln sigma3.
   std::vector<cal::DesignPoint> collinear;
-  for (double s : {50e3, 100e3, 200e3, 400e3}) collinear.push_back({0.6 * std::pow(s / 1e5, -0.05), 0.0, s, ""});
+  for (double s : {50e3, 100e3, 200e3, 400e3})
+    collinear.push_back({0.6 * std::pow(s / 1e5, -0.05), 0.0, s, ""});
   const cal::FitResult r2 = cal::calibrate(cal::synthesize(P, collinear, 0.03, 1), o);
   REQUIRE(r2.converged);
   CHECK(r2.parameters[1].status == EstimateStatus::fixed_unidentifiable);
@@ -227,7 +234,8 @@ TEST_CASE("one stress fixes n; a collinear design is caught by the rank test", "
   CHECK_THAT(r3.parameters[3].value, WithinRel(P.parameters.eta, 1e-8));
 }
 
-TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares does not", "[fit][robust]") {
+TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares does not",
+          "[fit][robust]") {
   const auto& P = gapstiff::presets::ruan_et_al;
   const auto truth = truth_of(P);
   auto fit = [&](const cal::Dataset& d, cal::LossKind loss) {
@@ -241,7 +249,8 @@ TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares d
   // Worst relative difference of (A, alpha, n, eta) between a fit and a reference.
   auto worst = [](const cal::FitResult& r, const std::array<double, 5>& ref) {
     double w = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) w = std::max(w, std::abs(r.parameters[k].value / ref[k] - 1.0));
+    for (std::size_t k = 0; k < 4; ++k)
+      w = std::max(w, std::abs(r.parameters[k].value / ref[k] - 1.0));
     return w;
   };
   auto spoil = [](cal::Dataset d) {
@@ -253,7 +262,8 @@ TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares d
     const double plain = worst(fit(d, cal::LossKind::none), truth);
     const double huber = worst(fit(d, cal::LossKind::huber), truth);
     const double cauchy = worst(fit(d, cal::LossKind::cauchy), truth);
-    INFO("worst relative error vs truth: none " << plain << ", huber " << huber << ", cauchy " << cauchy);
+    INFO("worst relative error vs truth: none " << plain << ", huber " << huber << ", cauchy "
+                                                << cauchy);
     CHECK(plain > 0.03);
     CHECK(huber < plain / 3.0);
     CHECK(cauchy < plain / 10.0);  // Cauchy still gives the outliers a weight of ~1/36
@@ -268,7 +278,7 @@ TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares d
     const double huber = worst(fit(d, cal::LossKind::huber), refv);
     const double cauchy = worst(fit(d, cal::LossKind::cauchy), refv);
     INFO("worst relative difference from the clean fit: none " << plain << ", huber " << huber
-                                                                << ", cauchy " << cauchy);
+                                                               << ", cauchy " << cauchy);
     CHECK(huber < plain / 2.0);
     CHECK(cauchy < plain / 2.0);
     // And the robust fit of the spoiled data is as close to the truth as the clean fit is.
@@ -279,10 +289,12 @@ TEST_CASE("outliers: Huber and Cauchy stay near the truth, plain least squares d
 TEST_CASE("refusals: too few rows, unknown phi_tilde, phi_a past phi_tilde", "[fit][bad]") {
   const auto& P = gapstiff::presets::dem_spherical;
   std::vector<cal::DesignPoint> two{{0.6, 0.0, 50e3, ""}, {0.7, 0.0, 100e3, ""}};
-  CHECK_THROWS_WITH(cal::calibrate(cal::synthesize(P, two, 0.0, 1)), Contains("fewer rows (2) than free parameters (3)"));
+  CHECK_THROWS_WITH(cal::calibrate(cal::synthesize(P, two, 0.0, 1)),
+                    Contains("fewer rows (2) than free parameters (3)"));
   cal::Dataset d = preset_data(P, 0.03, 1);
   d.e_min_a.reset();
-  CHECK_THROWS_WITH(cal::calibrate(d), Contains("phi_tilde (densest packing of the aggregates) is needed"));
+  CHECK_THROWS_WITH(cal::calibrate(d),
+                    Contains("phi_tilde (densest packing of the aggregates) is needed"));
   FitOptions o;
   o.fixed[4] = 0.3;  // below the data's phi_a = 0.36
   cal::Dataset d2 = preset_data(P, 0.03, 1);

@@ -1,21 +1,20 @@
 // CSV reader: accepted syntax, every refused input (file, line, column, reason), and a seeded
 // mutation fuzz (the reader either returns valid data or throws InputError, nothing else).
-#include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/calibration/student_t.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 #include <string>
 
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/student_t.hpp"
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+using Catch::Matchers::WithinRel;
 using gapstiff::calibration::Dataset;
 using gapstiff::calibration::InputError;
 using gapstiff::calibration::parse_csv;
 using gapstiff::calibration::read_csv;
-using Catch::Matchers::Contains;
-using Catch::Matchers::StartsWith;
-using Catch::Matchers::WithinRel;
 
 namespace {
 
@@ -69,7 +68,8 @@ TEST_CASE("reader scales every unit suffix to SI", "[reader]") {
   const double gs[3] = {1.0, 1e6, 1e9};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const Dataset d = parse_csv(std::string("e,psi_a,") + s[i] + "," + g[j] + "\n0.6,0,2,3\n", "t.csv");
+      const Dataset d =
+          parse_csv(std::string("e,psi_a,") + s[i] + "," + g[j] + "\n0.6,0,2,3\n", "t.csv");
       CHECK(d.rows[0].sigma3 == 2.0 * ss[i]);
       CHECK(d.rows[0].G == 3.0 * gs[j]);
     }
@@ -77,7 +77,8 @@ TEST_CASE("reader scales every unit suffix to SI", "[reader]") {
 }
 
 TEST_CASE("phi_a is converted to psi_a with the densities, and back exactly", "[reader]") {
-  const Dataset d = parse_csv("e,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a\n0.5,0.3,100,100,2660,2500\n", "t.csv");
+  const Dataset d =
+      parse_csv("e,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a\n0.5,0.3,100,100,2660,2500\n", "t.csv");
   REQUIRE(d.rows.size() == 1);
   CHECK_THAT(d.rows[0].phi_a(), WithinRel(0.3, 1e-14));
   CHECK(d.rows[0].psi_a > 0.3);  // lighter aggregates: mass fraction above... with rho_a < rho_f
@@ -97,7 +98,8 @@ TEST_CASE("missing and empty files are refused with file, line, column", "[reade
     (void)read_csv("/nonexistent/dir/data.csv");
     FAIL("no error");
   } catch (const InputError& e) {
-    CHECK_THAT(std::string(e.what()), Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
+    CHECK_THAT(std::string(e.what()),
+               Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
   }
   try {
     (void)read_csv("/tmp");
@@ -114,17 +116,23 @@ TEST_CASE("missing and empty files are refused with file, line, column", "[reade
   CHECK_THAT(h.what, StartsWith("t.csv:3:1: error: header only"));
 }
 
-TEST_CASE("header defects: missing, unknown, duplicate columns and unit suffixes", "[reader][bad]") {
-  CHECK_THAT(failure_of("psi_a,sigma3_kPa,G_MPa\n0,100,50\n").reason, Contains("missing required column 'e'"));
+TEST_CASE("header defects: missing, unknown, duplicate columns and unit suffixes",
+          "[reader][bad]") {
+  CHECK_THAT(failure_of("psi_a,sigma3_kPa,G_MPa\n0,100,50\n").reason,
+             Contains("missing required column 'e'"));
   CHECK_THAT(failure_of("e,sigma3_kPa,G_MPa\n0.6,100,50\n").reason, Contains("'psi_a' or 'phi_a'"));
-  CHECK_THAT(failure_of("e,psi_a,G_MPa\n0.6,0,50\n").reason, Contains("missing required column 'sigma3_<unit>'"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa\n0.6,0,50\n").reason, Contains("missing required column 'G_<unit>'"));
+  CHECK_THAT(failure_of("e,psi_a,G_MPa\n0.6,0,50\n").reason,
+             Contains("missing required column 'sigma3_<unit>'"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa\n0.6,0,50\n").reason,
+             Contains("missing required column 'G_<unit>'"));
   const Failure u = failure_of("e,psi_a,sigma3_psi,G_MPa\n0.6,0,100,50\n");
   CHECK(u.line == 1);
   CHECK(u.column == 9);
   CHECK_THAT(u.reason, Contains("unknown unit suffix 'psi'"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_kPa\n0.6,0,100,50\n").reason, Contains("unknown unit suffix 'kPa'"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kpa,G_MPa\n0.6,0,100,50\n").reason, Contains("unknown unit suffix 'kpa'"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_kPa\n0.6,0,100,50\n").reason,
+             Contains("unknown unit suffix 'kPa'"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kpa,G_MPa\n0.6,0,100,50\n").reason,
+             Contains("unknown unit suffix 'kpa'"));
   CHECK_THAT(failure_of("e,psi_a,sigma3,G_MPa\n0.6,0,100,50\n").reason, Contains("no unit suffix"));
   CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G\n0.6,0,100,50\n").reason, Contains("no unit suffix"));
   const Failure dup = failure_of("e,psi_a,sigma3_kPa,G_MPa,G_MPa\n0.6,0,100,50,50\n");
@@ -134,9 +142,11 @@ TEST_CASE("header defects: missing, unknown, duplicate columns and unit suffixes
              Contains("duplicate column 'sigma3_MPa' (already given as 'sigma3_kPa'"));
   CHECK_THAT(failure_of("e,psi_a,phi_a,sigma3_kPa,G_MPa\n0.6,0,0,100,50\n").reason,
              Contains("both psi_a and phi_a"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,notes\n0.6,0,100,50,x\n").reason, Contains("unknown column 'notes'"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,notes\n0.6,0,100,50,x\n").reason,
+             Contains("unknown column 'notes'"));
   CHECK_THAT(failure_of("e;psi_a;sigma3_kPa;G_MPa\n0.6;0;100;50\n").reason, Contains("found ';'"));
-  CHECK_THAT(failure_of("e,,sigma3_kPa,G_MPa\n0.6,0,100,50\n").reason, Contains("empty column name"));
+  CHECK_THAT(failure_of("e,,sigma3_kPa,G_MPa\n0.6,0,100,50\n").reason,
+             Contains("empty column name"));
 }
 
 TEST_CASE("cell defects: non-numeric, NaN, inf, empty, out of range", "[reader][bad]") {
@@ -149,23 +159,37 @@ TEST_CASE("cell defects: non-numeric, NaN, inf, empty, out of range", "[reader][
   CHECK_THAT(failure_of(good_header + "0.6,0,100\n").reason, Contains("found 3"));
   CHECK_THAT(failure_of(good_header + "nan,0,100,50\n").reason, Contains("not a finite number"));
   CHECK_THAT(failure_of(good_header + "0.6,0,inf,50\n").reason, Contains("not a finite number"));
-  CHECK_THAT(failure_of(good_header + "0.6,0,100,-infinity\n").reason, Contains("not a finite number"));
+  CHECK_THAT(failure_of(good_header + "0.6,0,100,-infinity\n").reason,
+             Contains("not a finite number"));
   CHECK_THAT(failure_of(good_header + "0.6,0,100,1e999\n").reason, Contains("out of range"));
-  CHECK_THAT(failure_of(good_header + "0.6,,100,50\n").reason, Contains("column 'psi_a': empty cell"));
+  CHECK_THAT(failure_of(good_header + "0.6,,100,50\n").reason,
+             Contains("column 'psi_a': empty cell"));
   const Failure e0 = failure_of(good_header + "0,0,100,50\n");
   CHECK(e0.column == 1);
   CHECK_THAT(e0.reason, Contains("column 'e': value 0 out of range (e > 0)"));
   CHECK_THAT(failure_of(good_header + "-0.5,0,100,50\n").reason, Contains("e > 0"));
   CHECK_THAT(failure_of(good_header + "0.6,1,100,50\n").reason, Contains("0 <= psi_a < 1"));
   CHECK_THAT(failure_of(good_header + "0.6,-0.1,100,50\n").reason, Contains("0 <= psi_a < 1"));
-  CHECK_THAT(failure_of("e,phi_a,sigma3_kPa,G_MPa\n0.6,1.0,100,50\n").reason, Contains("0 <= phi_a < 1"));
-  CHECK_THAT(failure_of("e,phi_a,sigma3_kPa,G_MPa\n0.6,0.7,100,50\n").reason, Contains("phi_a (1 + e) < 1"));
+  CHECK_THAT(failure_of("e,phi_a,sigma3_kPa,G_MPa\n0.6,1.0,100,50\n").reason,
+             Contains("0 <= phi_a < 1"));
+  CHECK_THAT(failure_of("e,phi_a,sigma3_kPa,G_MPa\n0.6,0.7,100,50\n").reason,
+             Contains("phi_a (1 + e) < 1"));
   CHECK_THAT(failure_of(good_header + "0.6,0,-100,50\n").reason, Contains("sigma3 > 0"));
   CHECK_THAT(failure_of(good_header + "0.6,0,100,0\n").reason, Contains("G > 0"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,rho_f\n0.6,0,100,50,0\n").reason, Contains("rho_f > 0"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,mu_sigma\n0.6,0,100,50,-1\n").reason, Contains("mu_sigma > 0"));
-  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,e_min_a\n0.6,0,100,50,0.35\n0.6,0,100,50,0.4\n").reason,
-             Contains("differs from 0.35 on line 2"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,rho_f\n0.6,0,100,50,0\n").reason,
+             Contains("rho_f > 0"));
+  CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,mu_sigma\n0.6,0,100,50,-1\n").reason,
+             Contains("mu_sigma > 0"));
+  CHECK_THAT(
+      failure_of("e,psi_a,sigma3_kPa,G_MPa,e_min_a\n0.6,0,100,50,0.35\n0.6,0,100,50,0.4\n").reason,
+      Contains("differs from 0.35 on line 2"));
+}
+
+TEST_CASE("messages stay on one line whatever the file holds", "[reader][bad]") {
+  // Found by the libFuzzer target: a quoted header name with a line break and a NUL.
+  const Failure f = failure_of(std::string("e,\"a 2\ngroup\0x\"\n0.6,1\n", 21));
+  CHECK(f.what.find('\n') == std::string::npos);
+  CHECK_THAT(f.what, Contains("unknown column 'a 2\\ngroup\\x00x'"));
 }
 
 TEST_CASE("quoting defects", "[reader][bad]") {
@@ -173,8 +197,10 @@ TEST_CASE("quoting defects", "[reader][bad]") {
   CHECK(q.line == 2);
   CHECK(q.column == 11);
   CHECK_THAT(q.reason, Contains("unterminated quoted field"));
-  CHECK_THAT(failure_of(good_header + "0.6,0,100,\"50\"x\n").reason, Contains("after the closing quote"));
-  CHECK_THAT(failure_of(good_header + "0.6,0,1\"00,50\n").reason, Contains("quote inside an unquoted field"));
+  CHECK_THAT(failure_of(good_header + "0.6,0,100,\"50\"x\n").reason,
+             Contains("after the closing quote"));
+  CHECK_THAT(failure_of(good_header + "0.6,0,1\"00,50\n").reason,
+             Contains("quote inside an unquoted field"));
   // A quoted number is still a number.
   const Dataset d = parse_csv(good_header + "0.6,0,\"100\",50\n", "t.csv");
   CHECK(d.rows[0].sigma3 == 100e3);
@@ -195,10 +221,18 @@ TEST_CASE("fuzz: mutated files give valid data or one InputError", "[reader][fuz
       const std::size_t pos = t.empty() ? 0 : rng() % t.size();
       const char c = alphabet[rng() % alphabet.size()];
       switch (rng() % 4) {
-        case 0: if (!t.empty()) t[pos] = c; break;
-        case 1: t.insert(t.begin() + static_cast<long>(pos), c); break;
-        case 2: if (!t.empty()) t.erase(pos, 1 + rng() % 3); break;
-        default: t = t.substr(0, pos); break;
+        case 0:
+          if (!t.empty()) t[pos] = c;
+          break;
+        case 1:
+          t.insert(t.begin() + static_cast<long>(pos), c);
+          break;
+        case 2:
+          if (!t.empty()) t.erase(pos, 1 + rng() % 3);
+          break;
+        default:
+          t = t.substr(0, pos);
+          break;
       }
     }
     try {
@@ -238,7 +272,8 @@ TEST_CASE("Student t quantiles match tables", "[stats]") {
   CHECK_THAT(student_t_quantile(0.975, 1e6), WithinRel(1.95996635, 1e-6));
   CHECK_THAT(student_t_quantile(0.025, 10), WithinRel(-2.22813885198627, 1e-10));
   // Non-integer dof (Welch-Satterthwaite): the quantile inverts the CDF.
-  CHECK_THAT(gapstiff::calibration::student_t_cdf(student_t_quantile(0.995, 5.5), 5.5), WithinRel(0.995, 1e-12));
+  CHECK_THAT(gapstiff::calibration::student_t_cdf(student_t_quantile(0.995, 5.5), 5.5),
+             WithinRel(0.995, 1e-12));
   CHECK(student_t_quantile(0.995, 5.5) < student_t_quantile(0.995, 5.0));
   CHECK(student_t_quantile(0.995, 5.5) > student_t_quantile(0.995, 6.0));
 }

@@ -16,16 +16,12 @@
 /// line, the column and the reason: `data.csv:7:3: error: column 'G_MPa': not a number: "abc"`.
 #pragma once
 
-#include "gapstiff/phase.hpp"
-#include "gapstiff/units.hpp"
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <system_error>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -33,17 +29,47 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
+#include "gapstiff/phase.hpp"
+#include "gapstiff/units.hpp"
+
 namespace gapstiff::calibration {
+
+/// The text with control characters escaped (\n, \r, \t, \xHH), so a message stays on one line.
+inline std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
 
 /// A defect in an input file. `what()` is one line: "FILE:LINE:COLUMN: error: REASON".
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::size_t line, std::size_t column, const std::string& reason)
-      : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                           ": error: " + reason),
-        file_(std::move(file)), line_(line), column_(column), reason_(reason) {}
+      : std::runtime_error(one_line(file) + ":" + std::to_string(line) + ":" +
+                           std::to_string(column) + ": error: " + one_line(reason)),
+        file_(std::move(file)),
+        line_(line),
+        column_(column),
+        reason_(one_line(reason)) {}
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
   [[nodiscard]] std::size_t line() const noexcept { return line_; }
   [[nodiscard]] std::size_t column() const noexcept { return column_; }
@@ -84,8 +110,8 @@ struct Dataset {
   std::vector<std::string> warnings;
 
   [[nodiscard]] std::size_t matrix_rows() const {
-    return static_cast<std::size_t>(
-        std::count_if(rows.begin(), rows.end(), [](const Measurement& m) { return m.is_matrix(); }));
+    return static_cast<std::size_t>(std::count_if(
+        rows.begin(), rows.end(), [](const Measurement& m) { return m.is_matrix(); }));
   }
 };
 
@@ -207,9 +233,7 @@ inline std::vector<Record> split_records(const std::string& file, std::string_vi
 }
 
 /// What a header name means.
-enum class Column {
-  e, psi_a, phi_a, sigma3, G, rho_f, rho_a, mu_sigma, e_max_a, e_min_a, group
-};
+enum class Column { e, psi_a, phi_a, sigma3, G, rho_f, rho_a, mu_sigma, e_max_a, e_min_a, group };
 
 inline const char* known_columns() {
   return "e, psi_a or phi_a, sigma3_Pa|sigma3_kPa|sigma3_MPa, G_Pa|G_MPa|G_GPa, and optionally "
@@ -245,8 +269,8 @@ inline double parse_number(const std::string& file, const Cell& c, const std::st
 /// Parses CSV text (see the file comment for the format). `file` names the source in messages.
 inline Dataset parse_csv(std::string_view text, const std::string& file,
                          const ReadOptions& options = {}) {
-  using detail::Column;
   using detail::Cell;
+  using detail::Column;
   if (text.empty() || (text.size() == 3 && static_cast<unsigned char>(text[0]) == 0xEF)) {
     throw InputError(file, 1, 1, "empty file (expected a header row)");
   }
@@ -277,9 +301,12 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       b.what = Column::phi_a;
     } else if (name.rfind("sigma3", 0) == 0) {
       b.what = Column::sigma3;
-      if (name == "sigma3_Pa") b.scale = units::Pa;
-      else if (name == "sigma3_kPa") b.scale = units::kPa;
-      else if (name == "sigma3_MPa") b.scale = units::MPa;
+      if (name == "sigma3_Pa")
+        b.scale = units::Pa;
+      else if (name == "sigma3_kPa")
+        b.scale = units::kPa;
+      else if (name == "sigma3_MPa")
+        b.scale = units::MPa;
       else if (name == "sigma3")
         throw InputError(file, cell.line, cell.column,
                          "column 'sigma3' has no unit suffix (use sigma3_Pa, sigma3_kPa or "
@@ -291,9 +318,12 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
                              "' (use sigma3_Pa, sigma3_kPa or sigma3_MPa)");
     } else if (name == "G" || name.rfind("G_", 0) == 0) {
       b.what = Column::G;
-      if (name == "G_Pa") b.scale = units::Pa;
-      else if (name == "G_MPa") b.scale = units::MPa;
-      else if (name == "G_GPa") b.scale = units::GPa;
+      if (name == "G_Pa")
+        b.scale = units::Pa;
+      else if (name == "G_MPa")
+        b.scale = units::MPa;
+      else if (name == "G_GPa")
+        b.scale = units::GPa;
       else if (name == "G")
         throw InputError(file, cell.line, cell.column,
                          "column 'G' has no unit suffix (use G_Pa, G_MPa or G_GPa)");
@@ -323,8 +353,8 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     auto& slot = index[static_cast<int>(b.what)];
     if (slot) {
       throw InputError(file, cell.line, cell.column,
-                       "duplicate column '" + name + "' (already given as '" +
-                           columns[*slot].name + "' in column " + std::to_string(*slot + 1) + ")");
+                       "duplicate column '" + name + "' (already given as '" + columns[*slot].name +
+                           "' in column " + std::to_string(*slot + 1) + ")");
     }
     slot = c;
     columns.push_back(b);
@@ -339,8 +369,8 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
   auto require = [&](Column c, const char* what) {
     if (!has(c)) {
       throw InputError(file, header.front().line, end_col,
-                       std::string("missing required column ") + what + " (known: " +
-                           detail::known_columns() + ")");
+                       std::string("missing required column ") + what +
+                           " (known: " + detail::known_columns() + ")");
     }
   };
   require(Column::e, "'e'");
@@ -370,10 +400,11 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     const detail::Record& rec = records[r];
     if (rec.size() != header.size()) {
       const Cell& last = rec.back();
-      throw InputError(file, rec.front().line,
-                       rec.size() < header.size() ? last.column + last.text.size() : rec[header.size()].column,
-                       "expected " + std::to_string(header.size()) + " fields (as in the header), found " +
-                           std::to_string(rec.size()));
+      throw InputError(
+          file, rec.front().line,
+          rec.size() < header.size() ? last.column + last.text.size() : rec[header.size()].column,
+          "expected " + std::to_string(header.size()) + " fields (as in the header), found " +
+              std::to_string(rec.size()));
     }
     Measurement m;
     m.line = rec.front().line;
@@ -393,8 +424,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       auto refuse = [&](const std::string& range) {
         std::ostringstream os;
         os.precision(6);
-        os << "column '" << b.name << "': value " << cell.text << " out of range (" << range
-           << ")";
+        os << "column '" << b.name << "': value " << cell.text << " out of range (" << range << ")";
         throw InputError(file, cell.line, cell.column, os.str());
       };
       switch (b.what) {
@@ -457,8 +487,8 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       const double s = *phi * (1.0 + m.e);
       if (!(s < 1.0)) {
         std::ostringstream os;
-        os << "column 'phi_a': value " << phi_cell->text << " impossible with e = "
-           << e_cell->text << " (need phi_a (1 + e) < 1)";
+        os << "column 'phi_a': value " << phi_cell->text << " impossible with e = " << e_cell->text
+           << " (need phi_a (1 + e) < 1)";
         throw InputError(file, phi_cell->line, phi_cell->column, os.str());
       }
       m.psi_a = coarse_mass_fraction(*phi, m.e, m.rho_f, m.rho_a);
@@ -476,8 +506,8 @@ inline Dataset read_csv(const std::string& path, const ReadOptions& options = {}
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(path, 1, 1, std::string("cannot open file for reading (") +
-                                     std::strerror(errno) + ")");
+    throw InputError(path, 1, 1,
+                     std::string("cannot open file for reading (") + std::strerror(errno) + ")");
   }
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path, 1, 1, "read error");

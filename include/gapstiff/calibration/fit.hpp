@@ -12,16 +12,9 @@
 /// (two-step estimator: V = T V1 T' + V2, T = I + d theta2 / d theta1).
 #pragma once
 
-#include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/calibration/linear_start.hpp"
-#include "gapstiff/calibration/student_t.hpp"
-#include "gapstiff/homogenized.hpp"
-#include "gapstiff/parameters.hpp"
-
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -33,6 +26,12 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/linear_start.hpp"
+#include "gapstiff/calibration/student_t.hpp"
+#include "gapstiff/homogenized.hpp"
+#include "gapstiff/parameters.hpp"
 
 namespace gapstiff::calibration {
 
@@ -67,11 +66,11 @@ using Values = std::array<std::optional<double>, parameter_count>;
 struct FitOptions {
   Stage stage = Stage::two_stage;
   LossKind loss = LossKind::none;
-  double loss_scale = 0.1;   ///< residual (ln G) where the robust loss starts down-weighting
-  Values fixed{};            ///< held at these values (--fix name=value)
-  Values reference{};        ///< fallback for unidentifiable constants (a preset), else none
-  std::string reference_name{};   ///< e.g. "preset dem-spherical"
-  bool fit_phi_tilde = false;     ///< estimate phi_tilde (only if identifiable)
+  double loss_scale = 0.1;       ///< residual (ln G) where the robust loss starts down-weighting
+  Values fixed{};                ///< held at these values (--fix name=value)
+  Values reference{};            ///< fallback for unidentifiable constants (a preset), else none
+  std::string reference_name{};  ///< e.g. "preset dem-spherical"
+  bool fit_phi_tilde = false;    ///< estimate phi_tilde (only if identifiable)
   int max_iterations = 200;
   double confidence = 0.95;
   double sigma_r = units::reference_stress;
@@ -89,12 +88,18 @@ enum class EstimateStatus {
 
 inline const char* to_string(EstimateStatus s) {
   switch (s) {
-    case EstimateStatus::estimated: return "estimated";
-    case EstimateStatus::at_bound: return "at-bound";
-    case EstimateStatus::fixed_by_user: return "fixed";
-    case EstimateStatus::fixed_given: return "given";
-    case EstimateStatus::fixed_unidentifiable: return "unidentifiable";
-    case EstimateStatus::not_applicable: return "not-applicable";
+    case EstimateStatus::estimated:
+      return "estimated";
+    case EstimateStatus::at_bound:
+      return "at-bound";
+    case EstimateStatus::fixed_by_user:
+      return "fixed";
+    case EstimateStatus::fixed_given:
+      return "given";
+    case EstimateStatus::fixed_unidentifiable:
+      return "unidentifiable";
+    case EstimateStatus::not_applicable:
+      return "not-applicable";
   }
   return "?";
 }
@@ -118,23 +123,23 @@ struct StageReport {
   std::string termination;  ///< Ceres's termination type and message
   int iterations = 0;
   double seconds = 0.0;
-  double cost = 0.0;  ///< 1/2 sum rho(r^2) at the solution
-  int dof = 0;        ///< rows - free
+  double cost = 0.0;                                     ///< 1/2 sum rho(r^2) at the solution
+  int dof = 0;                                           ///< rows - free
   double s2 = std::numeric_limits<double>::quiet_NaN();  ///< residual variance 2 cost / dof
   double t_quantile = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RowResult {
-  double G_model = 0.0;       ///< Pa
-  double residual_ln = 0.0;   ///< ln G_measured - ln G_model
+  double G_model = 0.0;         ///< Pa
+  double residual_ln = 0.0;     ///< ln G_measured - ln G_model
   double relative_error = 0.0;  ///< G_model / G_measured - 1
-  std::string used_in;        ///< "matrix", "structure", "joint"
+  std::string used_in;          ///< "matrix", "structure", "joint"
 };
 
 struct Goodness {
   std::size_t N = 0;
-  double rmse_ln = 0.0;   ///< RMS of ln G_measured - ln G_model
-  double r2_G = 0.0;      ///< coefficient of determination of G (not ln G)
+  double rmse_ln = 0.0;             ///< RMS of ln G_measured - ln G_model
+  double r2_G = 0.0;                ///< coefficient of determination of G (not ln G)
   double max_relative_error = 0.0;  ///< max |G_model / G_measured - 1|
   std::size_t max_relative_row = 0;
 };
@@ -173,8 +178,13 @@ struct FitResult {
 /// Returns false (Ceres rejects the step) where the model is undefined: phi_a >= phi_tilde.
 struct LogResidual {
   explicit LogResidual(const Measurement& m, double sigma_r = units::reference_stress)
-      : e_(m.e), sigma3_(m.sigma3), mu_(m.mu_sigma), phi_a_(m.phi_a()), log_G_(std::log(m.G)),
-        sigma_r_(sigma_r), mixture_{m.psi_a, m.rho_f, m.rho_a, {}} {}
+      : e_(m.e),
+        sigma3_(m.sigma3),
+        mu_(m.mu_sigma),
+        phi_a_(m.phi_a()),
+        log_G_(std::log(m.G)),
+        sigma_r_(sigma_r),
+        mixture_{m.psi_a, m.rho_f, m.rho_a, {}} {}
 
   template <class T>
   bool operator()(const T* const theta, T* residual) const {
@@ -192,8 +202,8 @@ struct LogResidual {
     J th[5];
     for (int k = 0; k < 5; ++k) th[k] = J(theta[static_cast<std::size_t>(k)], k);
     J r;
-    Eigen::Matrix<double, 1, 5> g = Eigen::Matrix<double, 1, 5>::Constant(
-        std::numeric_limits<double>::quiet_NaN());
+    Eigen::Matrix<double, 1, 5> g =
+        Eigen::Matrix<double, 1, 5>::Constant(std::numeric_limits<double>::quiet_NaN());
     if (!(*this)(th, &r)) return g;
     if (value) *value = r.a;
     for (int k = 0; k < 5; ++k) g(0, k) = r.v[k];
@@ -287,8 +297,9 @@ struct Work {
 inline void fix_unidentifiable(Work& w, int k, const std::string& why) {
   const auto uk = static_cast<std::size_t>(k);
   if (!w.fallback[uk]) {
-    throw CalibrationError(std::string(parameter_names[uk]) + " cannot be identified from these data (" +
-                           why + "); give --fix " + parameter_names[uk] +
+    throw CalibrationError(std::string(parameter_names[uk]) +
+                           " cannot be identified from these data (" + why + "); give --fix " +
+                           parameter_names[uk] +
                            "=VALUE or --preset KEY to hold it at a known value");
   }
   const double v = *w.fallback[uk];
@@ -312,7 +323,8 @@ inline void check_identifiability(Work& w, Mask& free, const std::vector<Measure
     st.push_back(m.mu_sigma * m.sigma3);
     if (m.phi_a() > 0.0) ph.push_back(m.phi_a());
   }
-  const std::string where = " among the " + std::to_string(rows.size()) + " rows of the " + stage + " fit";
+  const std::string where =
+      " among the " + std::to_string(rows.size()) + " rows of the " + stage + " fit";
   if (free[alpha_index] && distinct_count(em) < 2) {
     free[alpha_index] = false;
     fix_unidentifiable(w, alpha_index,
@@ -320,7 +332,8 @@ inline void check_identifiability(Work& w, Mask& free, const std::vector<Measure
   }
   if (free[n_index] && distinct_count(st) < 2) {
     free[n_index] = false;
-    fix_unidentifiable(w, n_index, "only one confining stress " + fmt(st.front() / 1e3) + " kPa" + where);
+    fix_unidentifiable(w, n_index,
+                       "only one confining stress " + fmt(st.front() / 1e3) + " kPa" + where);
   }
   if (free[phi_tilde_index] && distinct_count(ph) < 2) {
     free[phi_tilde_index] = false;
@@ -353,7 +366,9 @@ inline void check_identifiability(Work& w, Mask& free, const std::vector<Measure
     if (dependent) {
       free[static_cast<std::size_t>(k)] = false;
       std::string with;
-      for (int j : kept) with += std::string(with.empty() ? "" : ", ") + parameter_names[static_cast<std::size_t>(j)];
+      for (int j : kept)
+        with +=
+            std::string(with.empty() ? "" : ", ") + parameter_names[static_cast<std::size_t>(j)];
       fix_unidentifiable(w, k,
                          "its effect on ln G cannot be separated from that of " +
                              (with.empty() ? std::string("nothing (zero sensitivity)") : with) +
@@ -394,9 +409,9 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
     Mask lin = f;
     lin[phi_tilde_index] = false;
     const LinearSolution s =
-        f[phi_tilde_index]
-            ? profile_phi_tilde(rows, w.theta, lin, bounds.lower[phi_tilde_index], 0.999, 60, o.sigma_r)
-            : linear_least_squares(rows, w.theta, lin, o.sigma_r);
+        f[phi_tilde_index] ? profile_phi_tilde(rows, w.theta, lin, bounds.lower[phi_tilde_index],
+                                               0.999, 60, o.sigma_r)
+                           : linear_least_squares(rows, w.theta, lin, o.sigma_r);
     w.theta = clamp(s.theta, bounds, f);
   };
   int p_asked = 0;
@@ -455,7 +470,8 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
   for (int k : rep.free) {
     const auto uk = static_cast<std::size_t>(k);
     const double span = bounds.upper[uk] - bounds.lower[uk];
-    if (theta[uk] <= bounds.lower[uk] + 1e-9 * span || theta[uk] >= bounds.upper[uk] - 1e-9 * span) {
+    if (theta[uk] <= bounds.lower[uk] + 1e-9 * span ||
+        theta[uk] >= bounds.upper[uk] - 1e-9 * span) {
       cov_free[uk] = false;
       w.est[uk].status = EstimateStatus::at_bound;
       const bool low = theta[uk] <= bounds.lower[uk] + 1e-9 * span;
@@ -473,8 +489,9 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
     rep.s2 = 2.0 * summary.final_cost / rep.dof;
     rep.t_quantile = student_t_quantile(0.5 + 0.5 * o.confidence, rep.dof);
   } else {
-    w.warnings.push_back("NO INTERVALS: the " + name + " fit has as many rows as free parameters (" +
-                         std::to_string(p) + "): the fit is exact and its uncertainty unknown");
+    w.warnings.push_back("NO INTERVALS: the " + name +
+                         " fit has as many rows as free parameters (" + std::to_string(p) +
+                         "): the fit is exact and its uncertainty unknown");
   }
   int pc = 0;
   for (bool b : cov_free) pc += b ? 1 : 0;
@@ -557,7 +574,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
       const double v = 1.0 / (1.0 + *data.e_min_a);
       w.theta[phi_tilde_index] = v;
       w.est[phi_tilde_index].value = v;
-      w.est[phi_tilde_index].note = "1/(1 + e_min_a), e_min_a = " + fmt(*data.e_min_a) + " from the data";
+      w.est[phi_tilde_index].note =
+          "1/(1 + e_min_a), e_min_a = " + fmt(*data.e_min_a) + " from the data";
     } else if (o.reference[phi_tilde_index]) {
       w.est[phi_tilde_index].note = "from " + w.fallback_name;
     } else {
@@ -570,8 +588,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     const double pt = w.theta[phi_tilde_index];
     for (const auto& m : mixture) {
       if (!(m.phi_a() < pt)) {
-        throw CalibrationError("line " + std::to_string(m.line) + ": phi_a = " +
-                               fmt(m.phi_a()) + " >= phi_tilde = " + fmt(pt) +
+        throw CalibrationError("line " + std::to_string(m.line) + ": phi_a = " + fmt(m.phi_a()) +
+                               " >= phi_tilde = " + fmt(pt) +
                                ": aggregate-sustained, outside the model (matrix-sustained only)");
       }
     }
@@ -580,8 +598,9 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
   Stage stage = o.stage;
   if (stage == Stage::two_stage && matrix.empty()) {
     stage = Stage::joint;
-    w.warnings.push_back("no rows without coarse fraction (psi_a = 0): the matrix stage is "
-                         "impossible, so every constant is fitted jointly on the mixture rows");
+    w.warnings.push_back(
+        "no rows without coarse fraction (psi_a = 0): the matrix stage is "
+        "impossible, so every constant is fitted jointly on the mixture rows");
   }
   result.stage = stage;
 
@@ -634,15 +653,19 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
       if (!s1.empty() && !s2.empty()) {
         Eigen::MatrixXd J(static_cast<Eigen::Index>(mixture.size()), 5);
         for (std::size_t i = 0; i < mixture.size(); ++i) {
-          J.row(static_cast<Eigen::Index>(i)) = LogResidual(mixture[i], o.sigma_r).gradient(w.theta, nullptr);
+          J.row(static_cast<Eigen::Index>(i)) =
+              LogResidual(mixture[i], o.sigma_r).gradient(w.theta, nullptr);
         }
         Eigen::MatrixXd J2(J.rows(), static_cast<Eigen::Index>(s2.size()));
         Eigen::MatrixXd J1(J.rows(), static_cast<Eigen::Index>(s1.size()));
-        for (std::size_t j = 0; j < s2.size(); ++j) J2.col(static_cast<Eigen::Index>(j)) = J.col(s2[j]);
-        for (std::size_t j = 0; j < s1.size(); ++j) J1.col(static_cast<Eigen::Index>(j)) = J.col(s1[j]);
+        for (std::size_t j = 0; j < s2.size(); ++j)
+          J2.col(static_cast<Eigen::Index>(j)) = J.col(s2[j]);
+        for (std::size_t j = 0; j < s1.size(); ++j)
+          J1.col(static_cast<Eigen::Index>(j)) = J.col(s1[j]);
         const Eigen::MatrixXd D = -(J2.transpose() * J2).ldlt().solve(J2.transpose() * J1);
         for (std::size_t a = 0; a < s2.size(); ++a) {
-          for (std::size_t b = 0; b < s1.size(); ++b) T(s2[a], s1[b]) = D(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+          for (std::size_t b = 0; b < s1.size(); ++b)
+            T(s2[a], s1[b]) = D(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
         }
       }
       V = T * V1 * T.transpose() + V2;
@@ -653,12 +676,14 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
         const double c1 = V1p(k, k), c2 = V2(k, k);
         const double d1 = r1.dof, d2 = r2.dof;
         if (d1 > 0 && d2 > 0 && c1 + c2 > 0.0) {
-          effective_dof[static_cast<std::size_t>(k)] = (c1 + c2) * (c1 + c2) / (c1 * c1 / d1 + c2 * c2 / d2);
+          effective_dof[static_cast<std::size_t>(k)] =
+              (c1 + c2) * (c1 + c2) / (c1 * c1 / d1 + c2 * c2 / d2);
         }
       }
       for (std::size_t k = 0; k < 5; ++k) has_interval[k] = e1[k] || e2[k];
     }
-    for (std::size_t i = 0; i < data.rows.size(); ++i) used[i] = data.rows[i].is_matrix() ? "matrix" : "structure";
+    for (std::size_t i = 0; i < data.rows.size(); ++i)
+      used[i] = data.rows[i].is_matrix() ? "matrix" : "structure";
   }
 
   // Estimates, intervals, correlation.
@@ -678,11 +703,16 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     // t quantile of the stage that estimated k.
     double t = std::numeric_limits<double>::quiet_NaN();
     for (const auto& s : result.stages) {
-      if (std::find(s.free.begin(), s.free.end(), static_cast<int>(k)) != s.free.end()) t = s.t_quantile;
+      if (std::find(s.free.begin(), s.free.end(), static_cast<int>(k)) != s.free.end())
+        t = s.t_quantile;
     }
-    if (std::isfinite(effective_dof[k])) t = student_t_quantile(0.5 + 0.5 * o.confidence, effective_dof[k]);
-    e.dof = std::isfinite(effective_dof[k]) ? effective_dof[k] : std::isfinite(t) ? dof_of(k) : e.dof;
-    const double sd = std::sqrt(std::max(V(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)), 0.0));
+    if (std::isfinite(effective_dof[k]))
+      t = student_t_quantile(0.5 + 0.5 * o.confidence, effective_dof[k]);
+    e.dof = std::isfinite(effective_dof[k]) ? effective_dof[k]
+            : std::isfinite(t)              ? dof_of(k)
+                                            : e.dof;
+    const double sd =
+        std::sqrt(std::max(V(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)), 0.0));
     const double lo = w.theta[k] - t * sd;
     const double hi = w.theta[k] + t * sd;
     if (k == ln_A) {
@@ -700,7 +730,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
       e.lower = std::max(lo, pl[k]);
       e.upper = std::min(hi, pu[k]);
       if (e.lower != lo || e.upper != hi) {
-        e.note = "interval clipped to the physical range (Wald interval [" + fmt(lo) + ", " + fmt(hi) + "])";
+        e.note = "interval clipped to the physical range (Wald interval [" + fmt(lo) + ", " +
+                 fmt(hi) + "])";
       }
     }
   }
@@ -740,7 +771,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
   }
   result.goodness.N = data.rows.size();
   result.goodness.rmse_ln = std::sqrt(ss_ln / static_cast<double>(data.rows.size()));
-  result.goodness.r2_G = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : std::numeric_limits<double>::quiet_NaN();
+  result.goodness.r2_G =
+      ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : std::numeric_limits<double>::quiet_NaN();
   // Regime flags (phi_hat from e_max_a).
   std::size_t transitional = 0;
   for (const auto& m : data.rows) {

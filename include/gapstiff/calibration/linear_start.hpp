@@ -8,20 +8,25 @@
 /// No user guesses are needed; Ceres then refines (bounds, robust loss, free phi_tilde).
 #pragma once
 
-#include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/units.hpp"
-
 #include <Eigen/Dense>
-
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/units.hpp"
+
 namespace gapstiff::calibration {
 
 /// Index of each constant in the parameter vector theta = (ln A, alpha, n, eta, phi_tilde).
-enum ParameterIndex : int { ln_A = 0, alpha_index = 1, n_index = 2, eta_index = 3, phi_tilde_index = 4 };
+enum ParameterIndex : int {
+  ln_A = 0,
+  alpha_index = 1,
+  n_index = 2,
+  eta_index = 3,
+  phi_tilde_index = 4
+};
 inline constexpr int parameter_count = 5;
 using Theta = std::array<double, parameter_count>;
 using Mask = std::array<bool, parameter_count>;
@@ -45,9 +50,9 @@ inline LinearRow linear_row(const Measurement& m, double phi_tilde,
 }
 
 struct LinearSolution {
-  Theta theta{};        ///< the free linear coefficients solved, the others as given
-  double rss = 0.0;     ///< residual sum of squares in ln G
-  int rank = 0;         ///< numerical rank of the design for the free columns
+  Theta theta{};     ///< the free linear coefficients solved, the others as given
+  double rss = 0.0;  ///< residual sum of squares in ln G
+  int rank = 0;      ///< numerical rank of the design for the free columns
 };
 
 /// Least squares over the free ones among (ln A, alpha, n, eta) (mask entries 0..3) for the
@@ -89,8 +94,8 @@ inline LinearSolution linear_least_squares(const std::vector<Measurement>& rows,
 /// Profiles a free phi_tilde: solves the linear problem on a grid of phi_tilde in
 /// (max phi_a, upper) (denser near the pole) and returns the best grid point's solution.
 inline LinearSolution profile_phi_tilde(const std::vector<Measurement>& rows, const Theta& theta,
-                                        const Mask& free, double lower, double upper,
-                                        int grid = 60, double sigma_r = units::reference_stress) {
+                                        const Mask& free, double lower, double upper, int grid = 60,
+                                        double sigma_r = units::reference_stress) {
   LinearSolution best;
   best.rss = std::numeric_limits<double>::infinity();
   for (int g = 0; g < grid; ++g) {

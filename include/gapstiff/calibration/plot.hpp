@@ -6,14 +6,13 @@
 /// In (b) every measurement is normalised to a common matrix void ratio e_ref (the median e_m of
 /// the pure fines) and to its stress level: G* = G (e_m / e_ref)^alpha (sigma_level / sigma3_m)^n,
 /// so points and curves compare like with like; the curve is
-/// G(phi_a) = A sigma_r e_ref^-alpha (sigma_level / sigma_r)^n (phi_tilde / (phi_tilde - phi_a))^eta.
-/// Output is a self-contained gnuplot script (data in datablocks) rendered by gnuplot to SVG or
-/// PNG (pngcairo). Where gnuplot is absent the script is still written so the user can run it.
+/// G(phi_a) = A sigma_r e_ref^-alpha (sigma_level / sigma_r)^n (phi_tilde / (phi_tilde -
+/// phi_a))^eta. Output is a self-contained gnuplot script (data in datablocks) rendered by gnuplot
+/// to SVG or PNG (pngcairo). Where gnuplot is absent the script is still written so the user can
+/// run it.
 #pragma once
 
-#include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/calibration/fit.hpp"
-#include "gapstiff/io/atomic_file.hpp"
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -23,7 +22,9 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/io/atomic_file.hpp"
 
 namespace gapstiff::calibration {
 
@@ -35,12 +36,14 @@ inline PlotFormat plot_format(const std::string& path) {
     const std::string e(ext);
     if (path.size() < e.size()) return false;
     std::string tail = path.substr(path.size() - e.size());
-    std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(tail.begin(), tail.end(), tail.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return tail == e;
   };
   if (ends(".svg")) return PlotFormat::svg;
   if (ends(".png")) return PlotFormat::png;
-  throw CalibrationError("--plot " + path + ": unknown picture format (use a .svg or .png file name)");
+  throw CalibrationError("--plot " + path +
+                         ": unknown picture format (use a .svg or .png file name)");
 }
 
 namespace detail {
@@ -61,7 +64,8 @@ inline std::vector<double> stress_levels(const Dataset& d, std::vector<int>& lev
   for (const auto& c : clusters) levels.push_back(c[c.size() / 2]);
   if (levels.size() > 8) {
     std::vector<double> q;
-    for (int i = 0; i < 6; ++i) q.push_back(sorted[static_cast<std::size_t>(i * (sorted.size() - 1) / 5)]);
+    for (int i = 0; i < 6; ++i)
+      q.push_back(sorted[static_cast<std::size_t>(i * (sorted.size() - 1) / 5)]);
     levels = q;
     levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
   }
@@ -82,9 +86,12 @@ inline std::vector<double> stress_levels(const Dataset& d, std::vector<int>& lev
 inline std::string gp_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "''";
-    else if (c == '\n' || c == '\r') q += ' ';
-    else q += c;
+    if (c == '\'')
+      q += "''";
+    else if (c == '\n' || c == '\r')
+      q += ' ';
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -146,12 +153,15 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   s += "# gapstiff-calibrate: " + title + "\n";
   s += "# Run: gnuplot THIS_FILE  (needs gnuplot >= 5 for datablocks)\n";
   if (fmt == PlotFormat::svg) {
-    s += "set terminal svg size 1280,560 dynamic enhanced font 'Helvetica,15' background rgb 'white'\n";
+    s += "set terminal svg size 1280,560 dynamic enhanced font 'Helvetica,15' background rgb "
+         "'white'\n";
   } else {
-    s += "set terminal pngcairo size 1920,840 enhanced font 'Helvetica,21' background rgb 'white'\n";
+    s +=
+        "set terminal pngcairo size 1920,840 enhanced font 'Helvetica,21' background rgb 'white'\n";
   }
   s += "set output " + detail::gp_quote(output) + "\n";
-  s += "set encoding utf8\nset border lw 1.2\nset tics out nomirror\nset grid lc rgb '#dddddd' lw 1\n";
+  s += "set encoding utf8\nset border lw 1.2\nset tics out nomirror\nset grid lc rgb '#dddddd' lw "
+       "1\n";
   s += "set key top left reverse Left samplen 2 spacing 1.15 box lc rgb '#bbbbbb' opaque\n";
   // Data: one block per stress level: G_model G_measured phi_a G_normalised (MPa).
   for (std::size_t l = 0; l < levels.size(); ++l) {
@@ -169,12 +179,14 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
     for (int k = 0; k <= steps; ++k) {
       if (structure) {
         const double phi = phi_end * k / steps;
-        const double gm = p.A * p.sigma_r * std::pow(e_ref, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+        const double gm =
+            p.A * p.sigma_r * std::pow(e_ref, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
         const double xi = std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta);
         s += g(phi, 8) + " " + g(gm * xi / 1e6, 8) + "\n";
       } else {  // pure fines only: G against e_m (the paper's Fig. 8)
         const double e = e_lo + (e_hi - e_lo) * k / steps;
-        const double gm = p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+        const double gm =
+            p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
         s += g(e, 8) + " " + g(gm / 1e6, 8) + "\n";
       }
     }
@@ -184,12 +196,13 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   // Panel (a).
   s += "set title '(a) Measured against predicted'\n";
   s += "set logscale xy\nset size square\n";
-  s += "set xrange [" + g(lo, 4) + ":" + g(hi, 4) + "]\nset yrange [" + g(lo, 4) + ":" + g(hi, 4) + "]\n";
+  s += "set xrange [" + g(lo, 4) + ":" + g(hi, 4) + "]\nset yrange [" + g(lo, 4) + ":" + g(hi, 4) +
+       "]\n";
   s += "set xlabel 'G predicted (MPa)'\nset ylabel 'G measured (MPa)'\n";
   // 1-2-5 tick labels on the log axes.
   std::string ticks;
   for (double dec = std::pow(10.0, std::floor(std::log10(lo))); dec <= hi; dec *= 10.0) {
-    const std::vector<double> steps = hi / lo < 4.0    ? std::vector<double>{1, 1.5, 2, 3, 4, 5, 6, 8}
+    const std::vector<double> steps = hi / lo < 4.0 ? std::vector<double>{1, 1.5, 2, 3, 4, 5, 6, 8}
                                       : hi / lo < 20.0 ? std::vector<double>{1, 2, 3, 5}
                                                        : std::vector<double>{1, 2, 5};
     for (double f : steps) {
@@ -199,7 +212,8 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   }
   s += "set xtics (" + ticks + ")\nset ytics (" + ticks + ")\nset mxtics 10\nset mytics 10\n";
   s += "plot x w l lc rgb '#333333' lw 1.5 title '1:1', \\\n";
-  s += "     1.1*x w l lc rgb '#888888' dt 2 lw 1.2 title '±10 %', 0.9*x w l lc rgb '#888888' dt 2 lw 1.2 notitle";
+  s += "     1.1*x w l lc rgb '#888888' dt 2 lw 1.2 title '±10 %', 0.9*x w l lc rgb '#888888' dt 2 "
+       "lw 1.2 notitle";
   for (std::size_t l = 0; l < levels.size(); ++l) {
     const std::string c = colors[l % 8];
     s += ", \\\n     $L" + std::to_string(l) + " u 1:2 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" +
@@ -210,7 +224,8 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
   // Keep the data readable: the curves rise to the pole at phi_tilde; clip them above the data.
   double top = 0.0;
   for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised(i));
-  s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) + "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
+  s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) +
+       "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
   if (structure) {
     s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(e_ref, 3) + "'\n";
     s += "set xlabel 'coarse volume fraction φ_a'\n";
@@ -232,8 +247,8 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
     const std::string c = colors[l % 8];
     const std::string li = std::to_string(l);
     s += ", \\\n     $C" + li + " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
-    s += ", \\\n     $L" + li + " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" + g(levels[l] / 1e3, 4) +
-         " kPa'";
+    s += ", \\\n     $L" + li + " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" +
+         g(levels[l] / 1e3, 4) + " kPa'";
   }
   s += "\nunset multiplot\nunset output\n";
   return s;
@@ -259,8 +274,8 @@ inline bool gnuplot_available() {
 
 /// Renders the picture to a temporary file next to `output` and returns its name (the caller
 /// renames it into place once every other output is ready). Throws io::write_error on failure.
-inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r, const std::string& output,
-                                            const std::string& title) {
+inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r,
+                                            const std::string& output, const std::string& title) {
   const std::string ext = plot_format(output) == PlotFormat::svg ? ".svg" : ".png";
   const std::string tmp_out = output + ".tmp-" + std::to_string(::getpid()) + ext;
   const std::string tmp_script = output + ".tmp-" + std::to_string(::getpid()) + ".gp";

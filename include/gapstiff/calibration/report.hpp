@@ -4,16 +4,15 @@
 /// and a per-row residual CSV.
 #pragma once
 
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit.hpp"
 #include "gapstiff/presets.hpp"
-
-#include <nlohmann/json.hpp>
-
-#include <cmath>
-#include <cstdio>
-#include <string>
-#include <vector>
 
 namespace gapstiff::calibration {
 
@@ -36,12 +35,11 @@ inline std::string lpad(std::string s, std::size_t w) {
   return s;
 }
 
-
 }  // namespace detail
 
 /// What to say about the input in the report.
 struct ReportContext {
-  std::string input;         ///< file name
+  std::string input;               ///< file name
   const Preset* preset = nullptr;  ///< Table 2 row to compare with, if any
 };
 
@@ -58,15 +56,17 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
          " fit; loss " + to_string(r.loss) + "\n";
   for (const auto& s : r.stages) {
     std::string f;
-    for (int k : s.free) f += std::string(f.empty() ? "" : ", ") + parameter_names[static_cast<std::size_t>(k)];
-    out += "  " + pad(s.name + " stage:", 18) + std::to_string(s.rows) + " rows, free: " +
-           (f.empty() ? "none" : f) + "\n";
+    for (int k : s.free)
+      f += std::string(f.empty() ? "" : ", ") + parameter_names[static_cast<std::size_t>(k)];
+    out += "  " + pad(s.name + " stage:", 18) + std::to_string(s.rows) +
+           " rows, free: " + (f.empty() ? "none" : f) + "\n";
   }
   const int pct = static_cast<int>(std::lround(100.0 * r.confidence));
   out += "\nParameters (Table 2 layout; " + std::to_string(pct) +
          " % confidence intervals from Student's t)\n";
-  out += "  " + pad("parameter", 22) + lpad("estimate", 10) + "   " + pad(std::to_string(pct) + " % interval", 24) +
-         lpad("std. error", 11) + "   " + (ctx.preset ? pad("Table 2", 9) : std::string()) + "status\n";
+  out += "  " + pad("parameter", 22) + lpad("estimate", 10) + "   " +
+         pad(std::to_string(pct) + " % interval", 24) + lpad("std. error", 11) + "   " +
+         (ctx.preset ? pad("Table 2", 9) : std::string()) + "status\n";
   struct Row {
     const char* label;
     int k;
@@ -80,9 +80,9 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
                       {"phi_tilde", phi_tilde_index, 1.0}};
   for (const Row& row : rows) {
     const Estimate& e = r.parameters[static_cast<std::size_t>(row.k)];
-    std::string interval = e.has_interval()
-                               ? "[" + num(e.lower * row.scale) + ", " + num(e.upper * row.scale) + "]"
-                               : std::string("-");
+    std::string interval =
+        e.has_interval() ? "[" + num(e.lower * row.scale) + ", " + num(e.upper * row.scale) + "]"
+                         : std::string("-");
     std::string ref;
     if (ctx.preset) {
       const Parameters<double>& p = ctx.preset->parameters;
@@ -91,18 +91,23 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
     }
     std::string status = to_string(e.status);
     if (!e.note.empty()) status += ": " + e.note;
-    out += "  " + pad(row.label, 22) + lpad(num(e.value * row.scale), 10) + "   " + pad(interval, 24) +
-           lpad(num(e.se * row.scale, 3), 11) + "   " + ref + status + "\n";
+    out += "  " + pad(row.label, 22) + lpad(num(e.value * row.scale), 10) + "   " +
+           pad(interval, 24) + lpad(num(e.se * row.scale, 3), 11) + "   " + ref + status + "\n";
   }
 
   // Table 2 row itself.
-  out += "\n  " + pad("Sources", 40) + pad("eta", 8) + pad("A", 8) + pad("alpha", 8) + pad("n", 8) + "phi_tilde\n";
+  out += "\n  " + pad("Sources", 40) + pad("eta", 8) + pad("A", 8) + pad("alpha", 8) + pad("n", 8) +
+         "phi_tilde\n";
   auto t2 = [&](const std::string& name, double eta, double A, double alpha, double n, double pt) {
     out += "  " + pad(name, 40) + pad(num(eta, 3), 8) + pad(num(A, 2), 8) + pad(num(alpha, 2), 8) +
            pad(num(n, 2), 8) + num(pt, 2) + "\n";
   };
   const auto& P = r.parameters;
-  t2("this fit (" + ctx.input.substr(ctx.input.find_last_of('/') == std::string::npos ? 0 : ctx.input.find_last_of('/') + 1) + ")",
+  t2("this fit (" +
+         ctx.input.substr(ctx.input.find_last_of('/') == std::string::npos
+                              ? 0
+                              : ctx.input.find_last_of('/') + 1) +
+         ")",
      P[3].value, P[0].value / A_printed_to_SI, P[1].value, P[2].value, P[4].value);
   if (ctx.preset) {
     const auto& p = ctx.preset->parameters;
@@ -116,15 +121,18 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
   }
   if (ci.size() >= 2) {
     out += "\nCorrelation matrix (of ln A, alpha, n, eta, phi_tilde)\n  " + pad("", 11);
-    for (int k : ci) out += lpad(k == ln_A ? "ln A" : parameter_names[static_cast<std::size_t>(k)], 10);
+    for (int k : ci)
+      out += lpad(k == ln_A ? "ln A" : parameter_names[static_cast<std::size_t>(k)], 10);
     out += "\n";
     for (int i : ci) {
       out += "  " + pad(i == ln_A ? "ln A" : parameter_names[static_cast<std::size_t>(i)], 11);
       for (int j : ci) {
         char buf[32];
         const double c = r.correlation(i, j);
-        if (std::isfinite(c)) std::snprintf(buf, sizeof buf, "%+.3f", c);
-        else std::snprintf(buf, sizeof buf, "-");
+        if (std::isfinite(c))
+          std::snprintf(buf, sizeof buf, "%+.3f", c);
+        else
+          std::snprintf(buf, sizeof buf, "-");
         out += lpad(buf, 10);
       }
       out += "\n";
@@ -134,14 +142,15 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
   const Goodness& g = r.goodness;
   out += "\nGoodness of fit (all rows, final constants)\n";
   out += "  N = " + std::to_string(g.N) + ", RMSE of ln G = " + num(g.rmse_ln, 3) +
-         ", R^2 of G = " + num(g.r2_G, 5) + ", max |relative error| = " +
-         num(100.0 * g.max_relative_error, 3) + " % (line " +
+         ", R^2 of G = " + num(g.r2_G, 5) +
+         ", max |relative error| = " + num(100.0 * g.max_relative_error, 3) + " % (line " +
          std::to_string(data.rows[g.max_relative_row].line) + ")\n";
   out += "\nSolver (Ceres, DENSE_QR, closed-form start)\n";
   for (const auto& s : r.stages) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  %-10s %3d iterations, %.3f ms, dof %d, s = %s: ", s.name.c_str(),
-                  s.iterations, 1e3 * s.seconds, s.dof, num(std::sqrt(s.s2), 3).c_str());
+    std::snprintf(buf, sizeof buf,
+                  "  %-10s %3d iterations, %.3f ms, dof %d, s = %s: ", s.name.c_str(), s.iterations,
+                  1e3 * s.seconds, s.dof, num(std::sqrt(s.s2), 3).c_str());
     out += buf + s.termination + "\n";
   }
   if (!data.warnings.empty() || !r.warnings.empty()) {
@@ -153,7 +162,8 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
 }
 
 /// Everything as JSON.
-inline nlohmann::json json_report(const Dataset& data, const FitResult& r, const ReportContext& ctx) {
+inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
+                                  const ReportContext& ctx) {
   using nlohmann::json;
   auto fin = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json j;
@@ -206,10 +216,17 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r, const
   for (const auto& s : r.stages) {
     json f = json::array();
     for (int k : s.free) f.push_back(parameter_names[static_cast<std::size_t>(k)]);
-    stages.push_back({{"name", s.name}, {"rows", s.rows}, {"free", f}, {"converged", s.converged},
-                      {"termination", s.termination}, {"iterations", s.iterations},
-                      {"seconds", s.seconds}, {"cost", s.cost}, {"dof", s.dof},
-                      {"residual_variance", fin(s.s2)}, {"t_quantile", fin(s.t_quantile)}});
+    stages.push_back({{"name", s.name},
+                      {"rows", s.rows},
+                      {"free", f},
+                      {"converged", s.converged},
+                      {"termination", s.termination},
+                      {"iterations", s.iterations},
+                      {"seconds", s.seconds},
+                      {"cost", s.cost},
+                      {"dof", s.dof},
+                      {"residual_variance", fin(s.s2)},
+                      {"t_quantile", fin(s.t_quantile)}});
   }
   j["stages"] = stages;
   json warn = json::array();
@@ -220,10 +237,18 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r, const
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const Measurement& m = data.rows[i];
     const RowResult& rr = r.rows[i];
-    rows.push_back({{"line", m.line}, {"group", m.group}, {"e", m.e}, {"e_m", m.e_m()},
-                    {"psi_a", m.psi_a}, {"phi_a", m.phi_a()}, {"sigma3_Pa", m.sigma3},
-                    {"G_Pa", m.G}, {"G_model_Pa", rr.G_model}, {"residual_ln", rr.residual_ln},
-                    {"relative_error", rr.relative_error}, {"used_in", rr.used_in}});
+    rows.push_back({{"line", m.line},
+                    {"group", m.group},
+                    {"e", m.e},
+                    {"e_m", m.e_m()},
+                    {"psi_a", m.psi_a},
+                    {"phi_a", m.phi_a()},
+                    {"sigma3_Pa", m.sigma3},
+                    {"G_Pa", m.G},
+                    {"G_model_Pa", rr.G_model},
+                    {"residual_ln", rr.residual_ln},
+                    {"relative_error", rr.relative_error},
+                    {"used_in", rr.used_in}});
   }
   j["residuals"] = rows;
   return j;
@@ -232,7 +257,8 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r, const
 /// Per-row residuals as CSV.
 inline std::string residual_csv(const Dataset& data, const FitResult& r) {
   std::string out =
-      "line,group,e,e_m,psi_a,phi_a,sigma3_kPa,G_MPa,G_model_MPa,residual_ln,relative_error,used_in\n";
+      "line,group,e,e_m,psi_a,phi_a,sigma3_kPa,G_MPa,G_model_MPa,residual_ln,relative_error,used_"
+      "in\n";
   char buf[512];
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const Measurement& m = data.rows[i];
@@ -243,8 +269,8 @@ inline std::string residual_csv(const Dataset& data, const FitResult& r) {
       for (char c : g) q += c == '"' ? std::string("\"\"") : std::string(1, c);
       g = q + "\"";
     }
-    std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6e,%.6e,",
-                  m.e, m.e_m(), m.psi_a, m.phi_a(), m.sigma3 / 1e3, m.G / 1e6, rr.G_model / 1e6,
+    std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6e,%.6e,", m.e,
+                  m.e_m(), m.psi_a, m.phi_a(), m.sigma3 / 1e3, m.G / 1e6, rr.G_model / 1e6,
                   rr.residual_ln, rr.relative_error);
     out += std::to_string(m.line) + "," + g + buf + rr.used_in + "\n";
   }

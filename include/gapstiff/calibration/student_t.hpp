@@ -89,7 +89,10 @@ inline double student_t_quantile(double p, double nu) {
   double t = 0.5 * (lo + hi);
   for (int it = 0; it < 200; ++it) {
     const double f = student_t_cdf(t, nu) - p;
-    if (f > 0.0) hi = t; else lo = t;
+    if (f > 0.0)
+      hi = t;
+    else
+      lo = t;
     const double step = f / student_t_pdf(t, nu);
     double next = t - step;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);

@@ -10,17 +10,14 @@
 ///   (natural aggregates, psi_a 8.1/15.4/28.8/41.2 %) at 100 kPa, as printed: 10 rows.
 /// - gonzalez-hurtado-newson: psi_a 0/0.236/0.455/0.637 at 60/120/240 kPa (§7.2), two
 ///   pluviation densities (matrix void ratio 0.60 and 0.70 at 60 kPa, +0.05 psi_a for the looser
-///   matrix of the mixtures, -0.006 per doubling of stress; the paper does not print them): 24 rows.
+///   matrix of the mixtures, -0.006 per doubling of stress; the paper does not print them): 24
+///   rows.
 /// - ruan-et-al: psi_a 0/0.3/0.5/0.7 (phi_a up to 0.45 < phi_tilde = 0.60) at
 ///   100/200/250/300/400 kPa and relative densities 35/50/60 % (e = e_max - Dr (e_max - e_min),
 ///   e_max = 1.00 - 0.35 psi_a, e_min = 0.60 - 0.25 psi_a; assumed): 60 rows.
 /// Noise: G = G_model exp(noise z), z standard normal from mt19937_64 + Box-Muller (both fully
 /// specified, so a seed gives the same data on every platform).
 #pragma once
-
-#include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/homogenized.hpp"
-#include "gapstiff/presets.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -30,6 +27,10 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/homogenized.hpp"
+#include "gapstiff/presets.hpp"
 
 namespace gapstiff::calibration {
 
@@ -105,8 +106,9 @@ inline std::vector<DesignPoint> paper_design(std::string_view key) {
       }
     }
   } else {
-    throw std::invalid_argument("unknown preset '" + std::string(key) +
-                                "' (dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al)");
+    throw std::invalid_argument(
+        "unknown preset '" + std::string(key) +
+        "' (dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al)");
   }
   return d;
 }
@@ -161,7 +163,8 @@ inline Dataset synthesize(const Preset& preset, const std::vector<DesignPoint>& 
 
 /// CSV text of a dataset: `group,e,psi_a,sigma3_kPa,G_MPa,rho_f,rho_a[,e_min_a]`, preceded by
 /// `# ` comment lines. `digits` significant digits.
-inline std::string to_csv(const Dataset& d, const std::vector<std::string>& comments, int digits = 10) {
+inline std::string to_csv(const Dataset& d, const std::vector<std::string>& comments,
+                          int digits = 10) {
   std::string out;
   for (const auto& c : comments) out += "# " + c + "\n";
   out += "group,e,psi_a,sigma3_kPa,G_MPa,rho_f,rho_a";
