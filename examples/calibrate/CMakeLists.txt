@@ -17,8 +17,20 @@ set_target_properties(gapstiff_generate_data PROPERTIES OUTPUT_NAME gapstiff-gen
 target_link_libraries(gapstiff_generate_data PRIVATE gapstiff::core CLI11::CLI11)
 gapstiff_set_warnings(gapstiff_generate_data)
 
+# Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
+# own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
+# plain free() -> "attempting free on address which was not malloc()-ed". ASan's malloc *is*
+# 16-byte aligned on x86-64 glibc, so restore Eigen's default there to match libceres.
+if(GAPSTIFF_SANITIZED OR CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
+  foreach(_t gapstiff_calibrate)
+    target_compile_definitions(${_t} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endforeach()
+endif()
+
 if(GAPSTIFF_INSTALL)
   install(TARGETS gapstiff_calibrate gapstiff_generate_data RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gapstiff/data
-          FILES_MATCHING PATTERN "*.csv")
+  set(_calibration_data dem-spherical dem-natural gonzalez-hurtado-newson ruan-et-al)
+  list(TRANSFORM _calibration_data PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/../data/")
+  list(TRANSFORM _calibration_data APPEND ".csv")
+  install(FILES ${_calibration_data} DESTINATION ${CMAKE_INSTALL_DATADIR}/gapstiff/data)
 endif()

@@ -92,6 +92,31 @@ TEST_CASE("95 % intervals cover the truth in >= 90 % of 200 noisy repetitions", 
   }
 }
 
+TEST_CASE("fit_matrix then fit_structure is the two-stage fit; fit_joint is the joint one",
+          "[fit][stages]") {
+  const cal::Dataset d = preset_data(gapstiff::presets::gonzalez_hurtado_newson, 0.03, 21);
+  const cal::FitResult two = cal::calibrate(d);
+  const cal::FitResult m = cal::fit_matrix(d);
+  REQUIRE(m.converged);
+  CHECK(m.parameters[3].status == EstimateStatus::not_applicable);
+  CHECK(m.goodness.N == d.matrix_rows());
+  const cal::FitResult s = cal::fit_structure(d, m);
+  REQUIRE(s.converged);
+  CHECK(s.goodness.N == d.rows.size() - d.matrix_rows());
+  for (std::size_t k = 0; k < 4; ++k) {
+    INFO(cal::parameter_names[k]);
+    CHECK_THAT(s.parameters[k].value, WithinRel(two.parameters[k].value, 1e-12));
+    CHECK_THAT(s.parameters[k].lower, WithinRel(two.parameters[k].lower, 1e-9));
+    CHECK_THAT(s.parameters[k].upper, WithinRel(two.parameters[k].upper, 1e-9));
+  }
+  FitOptions o;
+  o.stage = Stage::joint;
+  const cal::FitResult j1 = cal::calibrate(d, o);
+  const cal::FitResult j2 = cal::fit_joint(d);
+  CHECK(j1.parameters[3].value == j2.parameters[3].value);
+  CHECK_THROWS_AS(cal::fit_structure(d, cal::FitResult{}), cal::CalibrationError);
+}
+
 TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", "[fit][linear]") {
   const cal::Dataset d = preset_data(gapstiff::presets::ruan_et_al, 0.03, 7);
   cal::Theta start{std::log(100.0), 1.0, 0.5, 1.0, 0.60};
@@ -305,6 +330,52 @@ TEST_CASE("refusals: too few rows, unknown phi_tilde, phi_a past phi_tilde", "[f
   const cal::FitResult r = cal::calibrate(d2, f);
   CHECK(r.parameters[2].status == EstimateStatus::fixed_by_user);
   CHECK(r.parameters[2].value == 0.4);
+}
+
+TEST_CASE("a constant pushed out of the physical range ends on its bound, without interval",
+          "[fit][bounds]") {
+  // Mixtures softer than their matrix: eta would be negative, the bound holds it at 0.
+  const auto& P = gapstiff::presets::dem_spherical;
+  cal::Dataset d = preset_data(P, 0.0, 1);
+  for (auto& m : d.rows) {
+    if (!m.is_matrix()) {
+      const gapstiff::Parameters<double> q = P.parameters;
+      const gapstiff::Mixture mix{m.psi_a, m.rho_f, m.rho_a, {}};
+      const gapstiff::State<double> st{m.e, m.sigma3};
+      m.G = gapstiff::shear_modulus(q, mix, st) /
+            std::pow(gapstiff::structure_variable(m.phi_a(), q.eta, q.phi_tilde), 1.5);
+    }
+  }
+  const cal::FitResult r = cal::calibrate(d);
+  REQUIRE(r.converged);
+  CHECK(r.parameters[3].status == EstimateStatus::at_bound);
+  CHECK(r.parameters[3].value == 0.0);
+  CHECK_FALSE(r.parameters[3].has_interval());
+  bool loud = false;
+  for (const auto& w : r.warnings) loud = loud || w.find("AT BOUND: eta") != std::string::npos;
+  CHECK(loud);
+  // The matrix constants are untouched by it (exact data).
+  CHECK_THAT(r.parameters[1].value, WithinRel(P.parameters.alpha, 1e-8));
+}
+
+TEST_CASE("intervals are clipped to the physical range and the clipping is said", "[fit][bounds]") {
+  // Four pure-fines rows, three constants: one degree of freedom, t = 12.7, wide intervals.
+  const auto& P = gapstiff::presets::ruan_et_al;
+  std::vector<cal::DesignPoint> design{{0.70, 0.0, 50e3, ""},
+                                       {0.75, 0.0, 100e3, ""},
+                                       {0.70, 0.0, 200e3, ""},
+                                       {0.80, 0.0, 400e3, ""}};
+  const cal::FitResult r = cal::calibrate(cal::synthesize(P, design, 0.05, 3));
+  REQUIRE(r.converged);
+  const auto& n = r.parameters[2];
+  REQUIRE(n.has_interval());
+  CHECK(n.lower >= 0.0);
+  CHECK(n.upper <= 1.0);
+  const auto& alpha = r.parameters[1];
+  CHECK(alpha.lower >= 0.0);
+  bool said = false;
+  for (const auto& e : r.parameters) said = said || e.note.find("clipped") != std::string::npos;
+  CHECK(said);
 }
 
 TEST_CASE("a fit that does not converge is reported as such, with Ceres's reason", "[fit][bad]") {

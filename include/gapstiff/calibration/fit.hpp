@@ -520,12 +520,10 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
 
 }  // namespace detail
 
-/// Calibrates the model on `data` (see the file comment). Throws CalibrationError when the data
-/// cannot support the fit (fewer rows than free parameters, an unidentifiable constant with no
-/// value to hold it at, phi_tilde unknown, phi_a >= phi_tilde). A Ceres run that does not
-/// converge returns converged = false with the reason in `failure`; no estimates are filled.
-inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
-  using namespace detail;
+namespace detail {
+
+/// calibrate() with, optionally, the matrix stage taken from an earlier fit (fit_structure).
+inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const FitResult* prior) {
   FitResult result;
   result.stage = o.stage;
   result.loss = o.loss;
@@ -595,8 +593,8 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
     }
   }
 
-  Stage stage = o.stage;
-  if (stage == Stage::two_stage && matrix.empty()) {
+  Stage stage = prior ? Stage::two_stage : o.stage;
+  if (stage == Stage::two_stage && matrix.empty() && !prior) {
     stage = Stage::joint;
     w.warnings.push_back(
         "no rows without coarse fraction (psi_a = 0): the matrix stage is "
@@ -627,9 +625,32 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
   } else {
     Mask f1 = free;
     f1[eta_index] = f1[phi_tilde_index] = false;
-    Eigen::Matrix<double, 5, 5> V1;
-    Mask e1;
-    StageReport r1 = run_stage(w, f1, matrix, "matrix", o, V1, e1);
+    Eigen::Matrix<double, 5, 5> V1 = Eigen::Matrix<double, 5, 5>::Zero();
+    Mask e1{};
+    StageReport r1;
+    if (prior) {
+      // The matrix constants, their covariance and degrees of freedom from the earlier fit.
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Estimate& pe = prior->parameters[k];
+        w.theta[k] = k == ln_A ? std::log(pe.value) : pe.value;
+        w.est[k] = pe;
+        e1[k] = pe.has_interval();
+      }
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) V1(i, j) = prior->covariance(i, j);
+      }
+      for (const auto& st : prior->stages) {
+        if (std::find(st.free.begin(), st.free.end(), static_cast<int>(ln_A)) != st.free.end() ||
+            std::find(st.free.begin(), st.free.end(), static_cast<int>(alpha_index)) !=
+                st.free.end()) {
+          r1 = st;
+        }
+      }
+      r1.name = "matrix (given)";
+      r1.seconds = 0.0;
+    } else {
+      r1 = run_stage(w, f1, matrix, "matrix", o, V1, e1);
+    }
     result.stages.push_back(r1);
     if (!r1.converged) return fail(r1);
     V = V1;
@@ -785,6 +806,57 @@ inline FitResult calibrate(const Dataset& data, const FitOptions& o = {}) {
   }
   result.warnings = w.warnings;
   return result;
+}
+
+}  // namespace detail
+
+/// Calibrates the model on `data` (see the file comment): two-stage (matrix, then structure) or
+/// joint, as options.stage says. Throws CalibrationError when the data cannot support the fit
+/// (fewer rows than free parameters, an unidentifiable constant with no value to hold it at,
+/// phi_tilde unknown, phi_a >= phi_tilde). A Ceres run that does not converge returns
+/// converged = false with the reason in `failure`; no estimates are filled.
+inline FitResult calibrate(const Dataset& data, const FitOptions& options = {}) {
+  return detail::calibrate_impl(data, options, nullptr);
+}
+
+/// Stage 1 alone: A, alpha, n from the rows with no coarse fraction (the other rows are ignored).
+inline FitResult fit_matrix(const Dataset& data, FitOptions options = {}) {
+  Dataset m = data;
+  m.rows.clear();
+  for (const auto& r : data.rows) {
+    if (r.is_matrix()) m.rows.push_back(r);
+  }
+  if (m.rows.empty()) {
+    throw CalibrationError(data.source +
+                           ": no rows without coarse fraction (psi_a = 0) for the "
+                           "matrix fit");
+  }
+  options.stage = Stage::two_stage;
+  return calibrate(m, options);
+}
+
+/// Stage 2 alone: eta (and phi_tilde when asked) from the mixture rows of `data`, with A, alpha
+/// and n held at the values of an earlier converged fit (`matrix`, e.g. fit_matrix on another
+/// file); that fit's covariance is propagated into the intervals as in the two-stage fit.
+inline FitResult fit_structure(const Dataset& data, const FitResult& matrix,
+                               FitOptions options = {}) {
+  if (!matrix.converged) throw CalibrationError("fit_structure: the matrix fit did not converge");
+  Dataset mix = data;
+  mix.rows.clear();
+  for (const auto& r : data.rows) {
+    if (!r.is_matrix()) mix.rows.push_back(r);
+  }
+  if (mix.rows.empty()) {
+    throw CalibrationError(data.source + ": no mixture rows (psi_a > 0) for the structure fit");
+  }
+  for (std::size_t k = 0; k < 3; ++k) options.fixed[k].reset();
+  return detail::calibrate_impl(mix, options, &matrix);
+}
+
+/// Every free constant on every row at once.
+inline FitResult fit_joint(const Dataset& data, FitOptions options = {}) {
+  options.stage = Stage::joint;
+  return calibrate(data, options);
 }
 
 }  // namespace gapstiff::calibration
