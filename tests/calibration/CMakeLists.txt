@@ -48,6 +48,21 @@ if(TARGET gapstiff_calibrate)
     set_tests_properties(calibrate_cli:${name} PROPERTIES LABELS "calibration;cli")
   endfunction()
 
+  # The bundled data are what the committed generator makes from the recorded seed.
+  if(TARGET gapstiff_generate_data)
+    foreach(key dem-spherical dem-natural gonzalez-hurtado-newson ruan-et-al)
+      add_test(NAME calibrate_data:generate:${key}
+               COMMAND gapstiff_generate_data --preset ${key} --seed 20261213 --noise 0.03
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/regenerated-${key}.csv)
+      add_test(NAME calibrate_data:reproducible:${key}
+               COMMAND ${CMAKE_COMMAND} -E compare_files
+                       ${CMAKE_CURRENT_BINARY_DIR}/regenerated-${key}.csv ${_bundled}/${key}.csv)
+      set_tests_properties(calibrate_data:generate:${key} PROPERTIES
+                           FIXTURES_SETUP regenerated_${key} LABELS "calibration")
+      set_tests_properties(calibrate_data:reproducible:${key} PROPERTIES
+                           FIXTURES_REQUIRED regenerated_${key} LABELS "calibration")
+    endforeach()
+  endif()
   # Success: report, JSON, residuals, picture and its script.
   gapstiff_cli_case(bundled-dem-spherical RC 0 ARGS "${_bundled}/dem-spherical.csv|${_outs}"
                     PRESENT "${_all_outs}")
