@@ -1,0 +1,36 @@
+# gapstiff-calibrate (the lab engineer's calibration) and gapstiff-generate-data (synthetic data).
+if(NOT TARGET gapstiff::calibration)
+  message(STATUS "gapstiff: calibration component disabled; skipping gapstiff-calibrate")
+  return()
+endif()
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(gapstiff_calibrate main.cpp)
+set_target_properties(gapstiff_calibrate PROPERTIES OUTPUT_NAME gapstiff-calibrate)
+target_link_libraries(gapstiff_calibrate PRIVATE gapstiff::calibration CLI11::CLI11 nlohmann_json::nlohmann_json)
+gapstiff_set_warnings(gapstiff_calibrate)
+
+# The generator does not need Ceres (synthetic.hpp uses the core only).
+add_executable(gapstiff_generate_data generate_data.cpp)
+set_target_properties(gapstiff_generate_data PROPERTIES OUTPUT_NAME gapstiff-generate-data)
+target_link_libraries(gapstiff_generate_data PRIVATE gapstiff::core CLI11::CLI11)
+gapstiff_set_warnings(gapstiff_generate_data)
+
+# Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
+# own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
+# plain free() -> "attempting free on address which was not malloc()-ed". ASan's malloc *is*
+# 16-byte aligned on x86-64 glibc, so restore Eigen's default there to match libceres.
+if(GAPSTIFF_SANITIZED OR CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
+  foreach(_t gapstiff_calibrate)
+    target_compile_definitions(${_t} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endforeach()
+endif()
+
+if(GAPSTIFF_INSTALL)
+  install(TARGETS gapstiff_calibrate gapstiff_generate_data RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(_calibration_data dem-spherical dem-natural gonzalez-hurtado-newson ruan-et-al)
+  list(TRANSFORM _calibration_data PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/../data/")
+  list(TRANSFORM _calibration_data APPEND ".csv")
+  install(FILES ${_calibration_data} DESTINATION ${CMAKE_INSTALL_DATADIR}/gapstiff/data)
+endif()
