@@ -56,6 +56,15 @@ if(GAPSTIFF_BUILD_CALIBRATION)
   add_library(gapstiff::calibration ALIAS gapstiff_calibration)
   set_target_properties(gapstiff_calibration PROPERTIES EXPORT_NAME calibration)
   target_link_libraries(gapstiff_calibration INTERFACE gapstiff_core Ceres::ceres)
+  # Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
+  # own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
+  # plain free() ("attempting free on address which was not malloc()-ed"). ASan's malloc is
+  # 16-byte aligned on x86-64 glibc, so restore Eigen's default to match libceres (build tree only).
+  option(GAPSTIFF_SANITIZED "The build uses AddressSanitizer (set by the sanitize preset)" OFF)
+  if(GAPSTIFF_SANITIZED OR CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
+    target_compile_definitions(gapstiff_calibration INTERFACE
+      $<BUILD_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
+  endif()
 endif()
 
 if(GAPSTIFF_BUILD_EXAMPLES)

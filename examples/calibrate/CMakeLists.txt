@@ -17,15 +17,6 @@ set_target_properties(gapstiff_generate_data PROPERTIES OUTPUT_NAME gapstiff-gen
 target_link_libraries(gapstiff_generate_data PRIVATE gapstiff::core CLI11::CLI11)
 gapstiff_set_warnings(gapstiff_generate_data)
 
-# Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
-# own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
-# plain free() -> "attempting free on address which was not malloc()-ed". ASan's malloc *is*
-# 16-byte aligned on x86-64 glibc, so restore Eigen's default there to match libceres.
-if(GAPSTIFF_SANITIZED OR CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
-  foreach(_t gapstiff_calibrate)
-    target_compile_definitions(${_t} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  endforeach()
-endif()
 
 if(GAPSTIFF_INSTALL)
   install(TARGETS gapstiff_calibrate gapstiff_generate_data RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,15 +16,6 @@ add_executable(bench_calibration bench_calibration.cpp)
 target_link_libraries(bench_calibration PRIVATE gapstiff::calibration)
 gapstiff_set_warnings(bench_calibration)
 
-# Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
-# own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
-# plain free() -> "attempting free on address which was not malloc()-ed". ASan's malloc *is*
-# 16-byte aligned on x86-64 glibc, so restore Eigen's default there to match libceres.
-if(GAPSTIFF_SANITIZED OR CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*address")
-  foreach(_t calibration_reader_tests calibration_fit_tests bench_calibration)
-    target_compile_definitions(${_t} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  endforeach()
-endif()
 
 if(TARGET gapstiff_calibrate)
   set(_data "${CMAKE_CURRENT_SOURCE_DIR}/data")
