@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
   app.add_option("--rho-a", rho_a,
                  "particle density of the aggregates, kg/m3 (when the CSV has no rho_a)")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> only_columns;
+  app.add_option("--columns", only_columns,
+                 "read only these columns and ignore the others (comma-separated), e.g. "
+                 "e,psi_a,sigma3_kPa,G_MPa,mu_sigma for a gapstiff-dem-series CSV")
+      ->delimiter(',');
   app.add_option("--preset", preset_key,
                  "Table 2 row to compare with and to fall back on for constants the data cannot "
                  "identify: dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al");
@@ -150,6 +155,7 @@ int main(int argc, char** argv) {
     if (!plot.empty()) plot_format = cal::plot_format(plot);
 
     cal::ReadOptions read;
+    read.only_columns = only_columns;
     if (rho_f > 0.0)
       read.rho_f = rho_f;
     else if (preset)

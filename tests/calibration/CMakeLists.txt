@@ -59,6 +59,14 @@ if(TARGET gapstiff_calibrate)
                     PRESENT "${_all_outs}")
   gapstiff_cli_case(bundled-png RC 0 ARGS "${_bundled}/gonzalez-hurtado-newson.csv|--plot|fit.png|--stage|joint|--loss|huber"
                     PRESENT "fit.png|fit.png.gp")
+  # A gapstiff-dem-series CSV: only the selected columns are read (the DEM kernel's own data).
+  gapstiff_cli_case(dem-series-columns RC 0
+                    ARGS "${_bundled}/dem-quick.csv|--columns|e,psi_a,sigma3_kPa,G_MPa,mu_sigma|--preset|dem-spherical|--json|out.json"
+                    PRESENT "out.json")
+  gapstiff_cli_case(dem-series-unknown-column RC 2 ONE_LINE
+                    ARGS "${_bundled}/dem-quick.csv|--columns|e,psi_a,sigma3_kPa,G_kPa"
+                    REGEX "column 'G_kPa' \\(asked for by the column selection\\) is not in the header"
+                    ABSENT "out.json")
   # No gnuplot: the script (with the data) is written, the picture is not, and the user is told.
   gapstiff_cli_case(no-gnuplot RC 0 ARGS "${_bundled}/ruan-et-al.csv|--plot|fit.svg"
                     GNUPLOT /nonexistent/gnuplot REGEX "gnuplot not found"

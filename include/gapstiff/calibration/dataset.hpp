@@ -119,6 +119,9 @@ struct Dataset {
 struct ReadOptions {
   std::optional<double> rho_f{};  ///< used when the file has no rho_f column
   std::optional<double> rho_a{};  ///< used when the file has no rho_a column
+  /// When not empty: read only these columns (by header name) and ignore the others, e.g. the
+  /// extra columns of a gapstiff-dem-series CSV. Each listed column must exist.
+  std::vector<std::string> only_columns{};
 };
 
 namespace detail {
@@ -233,7 +236,20 @@ inline std::vector<Record> split_records(const std::string& file, std::string_vi
 }
 
 /// What a header name means.
-enum class Column { e, psi_a, phi_a, sigma3, G, rho_f, rho_a, mu_sigma, e_max_a, e_min_a, group };
+enum class Column {
+  e,
+  psi_a,
+  phi_a,
+  sigma3,
+  G,
+  rho_f,
+  rho_a,
+  mu_sigma,
+  e_max_a,
+  e_min_a,
+  group,
+  ignored
+};
 
 inline const char* known_columns() {
   return "e, psi_a or phi_a, sigma3_Pa|sigma3_kPa|sigma3_MPa, G_Pa|G_MPa|G_GPa, and optionally "
@@ -293,6 +309,11 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     Binding b{Column::group, 1.0, name};
     if (name.empty()) {
       throw InputError(file, cell.line, cell.column, "empty column name in the header");
+    } else if (!options.only_columns.empty() &&
+               std::find(options.only_columns.begin(), options.only_columns.end(), name) ==
+                   options.only_columns.end()) {
+      columns.push_back(Binding{Column::ignored, 1.0, name});
+      continue;
     } else if (name == "e") {
       b.what = Column::e;
     } else if (name == "psi_a") {
@@ -361,6 +382,18 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
   }
   auto has = [&](Column c) { return index[static_cast<int>(c)].has_value(); };
   const std::size_t end_col = header.back().column + header.back().text.size();
+  std::size_t ignored = 0;
+  for (const std::string& wanted : options.only_columns) {
+    const bool found = std::any_of(columns.begin(), columns.end(), [&](const auto& b) {
+      return b.name == wanted && b.what != Column::ignored;
+    });
+    if (!found) {
+      throw InputError(
+          file, header.front().line, end_col,
+          "column '" + wanted + "' (asked for by the column selection) is not in the header");
+    }
+  }
+  for (const auto& b : columns) ignored += b.what == Column::ignored ? 1 : 0;
   if (has(Column::psi_a) && has(Column::phi_a)) {
     const Cell& cell = header[*index[static_cast<int>(Column::phi_a)]];
     throw InputError(file, cell.line, cell.column,
@@ -395,6 +428,9 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
         std::to_string(static_cast<int>(units::quartz_density)) +
         " kg/m3 for the missing ones; only their ratio matters, through psi_a <-> phi_a and e_m");
   }
+  if (ignored > 0) {
+    d.warnings.push_back(std::to_string(ignored) + " column(s) not selected and ignored");
+  }
   std::optional<Cell> e_min_cell;
   for (std::size_t r = 1; r < records.size(); ++r) {
     const detail::Record& rec = records[r];
@@ -416,6 +452,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     for (std::size_t c = 0; c < rec.size(); ++c) {
       const Cell& cell = rec[c];
       const Binding& b = columns[c];
+      if (b.what == Column::ignored) continue;
       if (b.what == Column::group) {
         m.group = cell.text;
         continue;
@@ -479,6 +516,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
           e_min_cell = cell;
           break;
         case Column::group:
+        case Column::ignored:
           break;
       }
     }
