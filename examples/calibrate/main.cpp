@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/calibration/compare.hpp"
 #include "gapstiff/presets.hpp"
 
 namespace cal = gapstiff::calibration;
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> fixes;
   double rho_f = 0.0, rho_a = 0.0;
   bool fit_phi_tilde = false;
+  bool compare = false;
+  double nu_m = 0.25;
   int max_iterations = 200;
   app.add_option("data", input, "CSV file (see examples/calibrate/README.md for the columns)")
       ->required();
@@ -78,6 +81,13 @@ int main(int argc, char** argv) {
   app.add_option("--preset", preset_key,
                  "Table 2 row to compare with and to fall back on for constants the data cannot "
                  "identify: dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al");
+  app.add_flag("--compare", compare,
+               "fit every model combination (4 void-ratio functions x 6 mixture laws) on the same "
+               "data and rank them by AIC");
+  app.add_option("--nu-m", nu_m,
+                 "matrix Poisson's ratio for Mori-Tanaka / self-consistent (--compare)")
+      ->check(CLI::Range(0.0, 0.4999))
+      ->capture_default_str();
   app.add_flag("--fit-phi-tilde", fit_phi_tilde,
                "estimate phi_tilde too (only if the data identify it)");
   app.add_option("--max-iterations", max_iterations,
@@ -165,6 +175,31 @@ int main(int argc, char** argv) {
     else if (preset)
       read.rho_a = preset->rho_a;
     const cal::Dataset data = cal::read_csv(input, read);
+    if (compare) {
+      cal::CompareOptions co;
+      co.nu_m = nu_m;
+      if (options.fixed[4])
+        co.phi_tilde = *options.fixed[4];
+      else if (data.e_min_a)
+        co.phi_tilde = 1.0 / (1.0 + *data.e_min_a);
+      else if (preset)
+        co.phi_tilde = preset->parameters.phi_tilde;
+      const auto scores = cal::compare_models(data, co);
+      std::printf(
+          "gapstiff-calibrate --compare: %s\n%zu rows; residual ln G; nu_m = %g; phi_tilde = "
+          "%.4g\n\n%s",
+          input.c_str(), data.rows.size(), nu_m, co.phi_tilde.value_or(std::nan("")),
+          cal::comparison_table(scores).c_str());
+      std::printf(
+          "\nAIC = N ln(RSS/N) + 2(k + 1), BIC = N ln(RSS/N) + (k + 1) ln N; dAIC > 2: "
+          "clearly worse than the best.\n");
+      if (!plot.empty()) {
+        std::fprintf(stderr,
+                     "gapstiff-calibrate: --plot with --compare is not drawn yet; the table "
+                     "is the result\n");
+      }
+      return 0;
+    }
     const cal::FitResult result = cal::calibrate(data, options);
     if (!result.converged) {
       return fail(input + ": " + result.failure + "; no result is reported", exit_bad_input);

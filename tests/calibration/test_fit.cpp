@@ -1,11 +1,13 @@
 // Fits against the truth that generated the data: noise-free round trips, a coverage test of the
 // 95 % intervals, closed-form start == Ceres optimum, identifiability, robust losses, refusals.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "gapstiff/calibration/calibration.hpp"
+
+// After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
+#include <catch2/catch.hpp>
 
 namespace cal = gapstiff::calibration;
 using cal::EstimateStatus;

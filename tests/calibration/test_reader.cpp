@@ -1,12 +1,14 @@
 // CSV reader: accepted syntax, every refused input (file, line, column, reason), and a seeded
 // mutation fuzz (the reader either returns valid data or throws InputError, nothing else).
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <string>
 
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/student_t.hpp"
+
+// After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
+#include <catch2/catch.hpp>
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
