@@ -194,9 +194,31 @@ int main(int argc, char** argv) {
           "\nAIC = N ln(RSS/N) + 2(k + 1), BIC = N ln(RSS/N) + (k + 1) ln N; dAIC > 2: "
           "clearly worse than the best.\n");
       if (!plot.empty()) {
-        std::fprintf(stderr,
-                     "gapstiff-calibrate: --plot with --compare is not drawn yet; the table "
-                     "is the result\n");
+        const std::string title = input.substr(input.find_last_of('/') == std::string::npos
+                                                   ? 0
+                                                   : input.find_last_of('/') + 1) +
+                                  ": the best three models by AIC";
+        const std::string script = cal::comparison_gnuplot_script(data, scores, plot, title);
+        if (cal::gnuplot_available()) {
+          try {
+            const std::string tmp =
+                cal::render_script_to_temporary(plot, [&](const std::string& out) {
+                  return cal::comparison_gnuplot_script(data, scores, out, title);
+                });
+            gapstiff::io::write_file_atomically(plot + ".gp", script);
+            if (std::rename(tmp.c_str(), plot.c_str()) != 0) {
+              std::remove(tmp.c_str());
+              return fail("cannot rename the picture onto " + plot, exit_output_failed);
+            }
+            std::printf("\npicture: %s (gnuplot script: %s.gp)\n", plot.c_str(), plot.c_str());
+          } catch (const std::exception& e) {
+            return fail(e.what(), exit_output_failed);
+          }
+        } else {
+          gapstiff::io::write_file_atomically(plot + ".gp", script);
+          std::printf("\ngnuplot not found: the picture was NOT drawn; run `gnuplot %s.gp`\n",
+                      plot.c_str());
+        }
       }
       return 0;
     }

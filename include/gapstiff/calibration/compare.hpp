@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/plot.hpp"
 #include "gapstiff/mixture_laws.hpp"
 #include "gapstiff/structure.hpp"
 #include "gapstiff/void_ratio_functions.hpp"
@@ -323,6 +324,88 @@ inline std::string comparison_table(const std::vector<ModelScore>& scores) {
     t += buf;
   }
   return t;
+}
+
+/// A gnuplot script overlaying the best `count` models on the data: (a) measured against
+/// predicted G with the 1:1 line, one symbol per model; (b) G against phi_a per stress level,
+/// the data as points and each model's predictions at the data's own states joined per level.
+inline std::string comparison_gnuplot_script(const Dataset& d,
+                                             const std::vector<ModelScore>& scores,
+                                             const std::string& output, const std::string& title,
+                                             std::size_t count = 3) {
+  using detail::g;
+  std::vector<int> level_of;
+  const std::vector<double> levels = detail::stress_levels(d, level_of);
+  std::vector<const ModelScore*> best;
+  for (const ModelScore& m : scores) {
+    if (m.fitted && m.predicted.size() == d.rows.size() && best.size() < count) best.push_back(&m);
+  }
+  const char* colors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00"};
+  std::string s = "# gapstiff-calibrate --compare: " + title + "\n";
+  s += plot_format(output) == PlotFormat::svg ? "set terminal svg size 1280,560 dynamic enhanced "
+                                                "font 'Helvetica,15' background rgb 'white'\n"
+                                              : "set terminal pngcairo size 1920,840 enhanced font "
+                                                "'Helvetica,21' background rgb 'white'\n";
+  s += "set output " + detail::gp_quote(output) + "\nset encoding utf8\nset tics out nomirror\n";
+  s += "set grid lc rgb '#dddddd'\nset key bottom right reverse Left box lc rgb '#bbbbbb' opaque "
+       "font ',11'\n";
+  // Data blocks: per row phi_a, G measured, level, then each model's prediction (MPa).
+  s += "$rows << EOD\n";
+  std::vector<std::size_t> order(d.rows.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  // One line per stress level and group (e.g. a relative density), along phi_a; a blank line
+  // breaks a line within a level's block, two blank lines start the next level's block.
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (level_of[a] != level_of[b]) return level_of[a] < level_of[b];
+    if (d.rows[a].group != d.rows[b].group) return d.rows[a].group < d.rows[b].group;
+    return d.rows[a].phi_a() < d.rows[b].phi_a();
+  });
+  int previous_level = -1;
+  const std::string* previous_group = nullptr;
+  for (std::size_t i : order) {
+    if (level_of[i] != previous_level && previous_level >= 0) {
+      s += "\n\n";  // next gnuplot index
+    } else if (previous_group != nullptr && *previous_group != d.rows[i].group) {
+      s += "\n";  // same level, next group: break the line
+    }
+    previous_level = level_of[i];
+    previous_group = &d.rows[i].group;
+    s += g(d.rows[i].phi_a()) + " " + g(d.rows[i].G / 1e6);
+    for (const ModelScore* m : best) s += " " + g(m->predicted[i] / 1e6);
+    s += "\n";
+  }
+  s += "EOD\n";
+  s += "set multiplot layout 1,2 title " + detail::gp_quote(title) + "\n";
+  s += "set title '(a) Measured against predicted'\nset logscale xy\nset xlabel 'G predicted "
+       "(MPa)'\n"
+       "set ylabel 'G measured (MPa)'\nset size ratio -1\n";
+  s += "plot x w l lc rgb '#444444' title '1:1'";
+  for (std::size_t k = 0; k < best.size(); ++k) {
+    const std::string label = std::to_string(k + 1) + ". " + to_string(best[k]->spec.f) + " + " +
+                              to_string(best[k]->spec.mixture);
+    s += ", $rows u " + std::to_string(3 + k) + ":2 w p pt " +
+         std::to_string(7 + 2 * static_cast<int>(k)) + " ps 0.8 lc rgb '" + colors[k] + "' title " +
+         detail::gp_quote(label);
+  }
+  s += "\nunset logscale\nset size noratio\n";
+  s += "set key top left reverse Left box lc rgb '#bbbbbb' opaque font ',11'\n";
+  s += "set title '(b) G against {/Symbol f}_a per stress level: data, and models at the data "
+       "states'\n";
+  s += "set xlabel 'coarse volume fraction {/Symbol f}_a'\nset ylabel 'G (MPa)'\n";
+  s += "plot ";
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const std::string idx = " index " + std::to_string(l);
+    if (l > 0) s += ", ";
+    s += "$rows" + idx + " u 1:2 w p pt 7 ps 0.9 lc rgb '#000000' title " +
+         detail::gp_quote(g(levels[l] / 1e3, 3) + " kPa data");
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      s += ", $rows" + idx + " u 1:" + std::to_string(3 + k) + " w l lw 2 dt " +
+           std::to_string(1 + k) + " lc rgb '" + colors[k] + "' " +
+           (l == 0 ? "title " + detail::gp_quote(std::to_string(k + 1) + ".") : "notitle");
+    }
+  }
+  s += "\nunset multiplot\nunset output\n";
+  return s;
 }
 
 }  // namespace gapstiff::calibration

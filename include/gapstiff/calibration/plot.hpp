@@ -272,14 +272,15 @@ inline bool gnuplot_available() {
   return std::system(cmd.c_str()) == 0;
 }
 
-/// Renders the picture to a temporary file next to `output` and returns its name (the caller
-/// renames it into place once every other output is ready). Throws io::write_error on failure.
-inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r,
-                                            const std::string& output, const std::string& title) {
+/// Renders the script that make_script(output_name) returns to a temporary file next to
+/// `output` and returns its name (the caller renames it into place once every other output is
+/// ready). Throws io::write_error on failure.
+template <class MakeScript>
+std::string render_script_to_temporary(const std::string& output, MakeScript&& make_script) {
   const std::string ext = plot_format(output) == PlotFormat::svg ? ".svg" : ".png";
   const std::string tmp_out = output + ".tmp-" + std::to_string(::getpid()) + ext;
   const std::string tmp_script = output + ".tmp-" + std::to_string(::getpid()) + ".gp";
-  io::write_file_atomically(tmp_script, gnuplot_script(d, r, tmp_out, title));
+  io::write_file_atomically(tmp_script, make_script(tmp_out));
   const std::string cmd = shell_quote(gnuplot_command()) + " " + shell_quote(tmp_script) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::remove(tmp_script.c_str());
@@ -289,6 +290,13 @@ inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r
                           std::to_string(rc) + ")");
   }
   return tmp_out;
+}
+
+/// The calibration picture rendered to a temporary file (see render_script_to_temporary).
+inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r,
+                                            const std::string& output, const std::string& title) {
+  return render_script_to_temporary(
+      output, [&](const std::string& out) { return gnuplot_script(d, r, out, title); });
 }
 
 }  // namespace gapstiff::calibration
