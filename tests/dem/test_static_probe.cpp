@@ -1,0 +1,200 @@
+// The static (contact-network) probe of issue 5: closed-form lattice moduli, symmetry and positive
+// definiteness, isotropy of a fines packing, agreement with the dynamic probe, rattlers and a
+// floating cluster.
+#include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/static_probe.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace gapstiff::dem;
+
+namespace {
+
+constexpr double r0 = 0.75e-3;     // fines radius
+constexpr double delta0 = 1.0e-6;  // lattice overlap
+
+/// A simple cubic lattice of n^3 equal spheres (radius r0, overlap delta0, spacing d = 2 r0 -
+/// delta0) filling a periodic cube of edge n d; forces evaluated once (isotropic pressure).
+Simulation simple_cubic(int n) {
+  Simulation sim;
+  const double d = 2.0 * r0 - delta0;
+  sim.cell.length = {n * d, n * d, n * d};
+  sim.neighbors.skin = 0.1 * r0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        add_sphere(sim.bodies, sim.spheres, Phase::fine, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d,
+                   r0, sim.material.density);
+  return sim;
+}
+
+void update_contacts(Simulation& sim) {
+  sim.dt = 1e-9;
+  sim.invalidate();
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  sim.compute_forces();
+}
+
+const Simulation& fines_packing() {
+  // 300 fines at 100 kPa with the probe friction, equilibrated tightly (unbalanced < 1e-4)
+  static const Simulation s = [] {
+    ProtocolSettings ps;
+    ps.max_equilibration_steps = 200000;
+    FinesSpecimen f = prepare_fines(300, 0.05, ps, 7);
+    Simulation spec = f.sim;
+    set_stage_time_step(spec, ps, 100e3);
+    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+    equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
+    return spec;
+  }();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Static probe: simple cubic lattice gives the closed-form moduli kn/d and kt/(2d)") {
+  // Simple cubic, spacing d, nearest-neighbour contacts only (next neighbours are d sqrt 2 apart):
+  // per cubic cell of volume d^3 there are three contacts, one along each axis.
+  //  - eps_11: only the x contacts change length, by eps d: W/V = 1/2 kn (eps d)^2 / d^3, so
+  //    C11 = kn / d and C12 = 0 (the y, z contacts see no displacement).
+  //  - gamma_23 (engineering shear): a y contact gets (E D)_z = gamma d / 2, a z contact gets
+  //    (E D)_y = gamma d / 2, both tangential. A uniform spin theta_x of every sphere adds -2 l
+  //    theta_x to the first and +2 l theta_x to the second, so the energy
+  //    1/2 kt [(gamma d/2 - 2 l theta)^2 + (gamma d/2 + 2 l theta)^2] is least at theta = 0;
+  //    translations do not relax either (every sphere is a centre of symmetry). W/V = kt gamma^2
+  //    / (4 d), so C44 = kt / (2 d) (Voigt, engineering shear; the Mandel 2 C44 = kt / d).
+  //  - With the geometric term the tangential spring becomes kt - fn/l with l = d: C44 = (kt -
+  //    fn/d) / (2 d), C11 unchanged.
+  Simulation sim = simple_cubic(4);
+  update_contacts(sim);
+  const HertzMindlin hm(sim.material);
+  const double Rs = 0.5 * r0, d = 2.0 * r0 - delta0;
+  const double kn = hm.normal_stiffness(Rs, delta0), kt = hm.tangential_stiffness(Rs, delta0);
+  const double fn = hm.normal_force(Rs, delta0);
+  const auto r = static_probe(sim);
+  INFO("C =\n" << r.C);
+  REQUIRE(r.contacts_active == 3 * 64);
+  CHECK(r.rattlers_removed == 0);
+  CHECK(r.clusters_removed == 0);
+  const double tol = 1e-7 * kn / d;
+  for (int i = 0; i < 3; ++i) {
+    CHECK(std::abs(r.C(i, i) - kn / d) < tol);
+    CHECK(std::abs(r.C(3 + i, 3 + i) - kt / (2.0 * d)) < tol);
+  }
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (i != j) CHECK(std::abs(r.C(i, j)) < tol);
+  // the affine tensor equals the relaxed one here (no relaxation in SC)
+  CHECK((r.C - r.C_affine).cwiseAbs().maxCoeff() < tol);
+  // the isotropic projection of a cubic tensor: K = (C11 + 2 C12)/3, G = (C11 - C12 + 3 C44)/5
+  CHECK(r.K_iso == Approx(kn / d / 3.0).epsilon(1e-7));
+  CHECK(r.G_iso == Approx((kn / d + 1.5 * kt / d) / 5.0).epsilon(1e-7));
+  {
+    // anisotropy in the Mandel norm for this cubic tensor (C12 = 0): C = diag(a, a, a, 2c, 2c, 2c)
+    // with a = kn/d, c = kt/(2d); its isotropic projection has lambda = K - 2G/3 off the normal
+    // diagonal, lambda + 2G on it and 2G on the shear diagonal.
+    const double a = kn / d, c = kt / (2.0 * d), K = a / 3.0, G = (a + 3.0 * c) / 5.0;
+    const double lam = K - 2.0 * G / 3.0;
+    const double diff2 = 3.0 * std::pow(a - lam - 2.0 * G, 2) + 6.0 * lam * lam +
+                         3.0 * std::pow(2.0 * c - 2.0 * G, 2);
+    const double norm2 = 3.0 * a * a + 3.0 * 4.0 * c * c;
+    CHECK(r.anisotropy == Approx(std::sqrt(diff2 / norm2)).epsilon(1e-6));
+    CHECK(r.anisotropy > 0.0);  // kt/kn = 2(1-nu)/(2-nu) != 1: simple cubic is not isotropic
+  }
+  StaticProbeSettings geo;
+  geo.geometric = true;
+  const auto rg = static_probe(sim, geo);
+  CHECK(std::abs(rg.C(0, 0) - kn / d) < tol);
+  CHECK(std::abs(rg.C(3, 3) - (kt - fn / d) / (2.0 * d)) < tol);
+}
+
+TEST_CASE("Static probe: rattlers and a floating cluster are removed and reported, C unchanged") {
+  Simulation sim = simple_cubic(4);
+  const double d = 2.0 * r0 - delta0;
+  const double rho = sim.material.density;
+  const double rs = 0.08 * d;  // fits in the body-centre hole (radius 0.866 d - r0 ~ 0.37 d)
+  auto hole = [&](int i, int j, int k) {
+    return std::array<double, 3>{(i + 1.0) * d, (j + 1.0) * d, (k + 1.0) * d};
+  };
+  // a lone sphere (0 contacts)
+  auto h0 = hole(0, 0, 0);
+  add_sphere(sim.bodies, sim.spheres, Phase::fine, h0[0], h0[1], h0[2], rs, rho);
+  // a touching pair (1 contact each: both rattlers, the second found on the first pass too)
+  auto h1 = hole(1, 2, 0);
+  add_sphere(sim.bodies, sim.spheres, Phase::fine, h1[0] - rs + 1e-7, h1[1], h1[2], rs, rho);
+  add_sphere(sim.bodies, sim.spheres, Phase::fine, h1[0] + rs - 1e-7, h1[1], h1[2], rs, rho);
+  // a triangle of three touching spheres (2 contacts each: not rattlers, but a cluster that does
+  // not reach through the periodic boundary)
+  auto h2 = hole(2, 0, 2);
+  const double cr = (2.0 * rs - 2e-7) / std::sqrt(3.0);
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * pi * k / 3.0;
+    add_sphere(sim.bodies, sim.spheres, Phase::fine, h2[0] + cr * std::cos(a), h2[1] + cr * std::sin(a),
+               h2[2], rs, rho);
+  }
+  update_contacts(sim);
+  Simulation clean = simple_cubic(4);
+  update_contacts(clean);
+  const auto ref = static_probe(clean);
+  StaticProbeResult r;
+  REQUIRE_NOTHROW(r = static_probe(sim));
+  CHECK(r.bodies == 64 + 6);
+  CHECK(r.rattlers_removed == 3);
+  CHECK(r.clusters_removed == 1);
+  CHECK(r.cluster_bodies_removed == 3);
+  CHECK(r.bodies_active == 64);
+  CHECK(r.contacts == 3 * 64 + 1 + 3);
+  CHECK(r.C.allFinite());
+  CHECK((r.C - ref.C).cwiseAbs().maxCoeff() < 1e-9 * ref.C.cwiseAbs().maxCoeff());
+  // everything removed (a scene of rattlers only): no crash, a zero tensor
+  Simulation gas;
+  gas.cell.length = {0.01, 0.01, 0.01};
+  gas.neighbors.skin = 0.1 * r0;
+  add_sphere(gas.bodies, gas.spheres, Phase::fine, 0.002, 0.002, 0.002, r0, rho);
+  add_sphere(gas.bodies, gas.spheres, Phase::fine, 0.007, 0.007, 0.007, r0, rho);
+  update_contacts(gas);
+  StaticProbeResult e;
+  REQUIRE_NOTHROW(e = static_probe(gas));
+  CHECK(e.rattlers_removed == 2);
+  CHECK(e.bodies_active == 0);
+  CHECK(e.C.cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, nearly isotropic") {
+  const Simulation& sim = fines_packing();
+  StaticProbeSettings st;
+  st.measure_geometric = true;
+  const auto r = static_probe(sim, st);
+  INFO("C [MPa] =\n" << r.C / 1e6 << "\nG_tri = " << r.G_triaxial << " G_iso = " << r.G_iso
+       << " K_iso = " << r.K_iso << " anisotropy = " << r.anisotropy << " affine G = "
+       << r.G_affine_triaxial << " geometric effect = " << r.geometric_effect
+       << " regularisation effect = " << r.regularisation_effect << " rattlers = "
+       << r.rattlers_removed << " symmetry error = " << r.symmetry_error);
+  CHECK(r.symmetry_error < 1e-8);
+  CHECK(r.min_eigenvalue > 0.0);
+  CHECK(r.regularisation_effect < 1e-6);
+  const double c = (r.C(0, 0) + r.C(1, 1) + r.C(2, 2)) / 3.0;
+  for (int i = 0; i < 3; ++i) CHECK(std::abs(r.C(i, i) - c) < 0.1 * c);
+  CHECK(std::abs(r.G_triaxial - r.G_iso) / r.G_iso < r.anisotropy);
+  CHECK(r.anisotropy < 0.15);
+  // the non-affine relaxation is large for shear: the affine number is not G
+  CHECK(r.G_affine_triaxial > 1.2 * r.G_triaxial);
+  // the geometric term is tiny at 100 kPa (order delta/d)
+  CHECK(std::abs(r.geometric_effect) < 2e-3);
+  CHECK(r.geometric_effect < 0.0);
+}
+
+TEST_CASE("Static probe agrees with a slow dynamic probe within 1 %") {
+  const Simulation& spec = fines_packing();
+  const auto st = static_probe(spec);
+  ProtocolSettings ps;
+  // slow: 16,000 steps to eps_a = 1e-5 (4x the default probe)
+  Simulation s = spec;
+  const auto dyn = dynamic_probe(s, 100e3, 1e-5, 16000, 20, ps);
+  const double rel = dyn.G / st.G_triaxial - 1.0;
+  INFO("static G = " << st.G_triaxial << " dynamic G = " << dyn.G << " relative " << rel
+       << " sliding % " << dyn.end.sliding_percent);
+  CHECK(std::abs(rel) < 0.01);
+}
