@@ -3,6 +3,7 @@
 // <out>.parts/<case>.csv (a rerun skips finished cases), merged into <out> at the end or by --merge.
 #include "gapstiff/dem/checkpoint.hpp"
 #include "gapstiff/dem/series.hpp"
+#include "gapstiff/dem/static_probe.hpp"
 #include "gapstiff/io/atomic_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -57,6 +58,13 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+/// The series CSV header plus the probe columns of issue 5 (appended: older readers keep working).
+std::string full_header() {
+  return csv_header() +
+         ",probe,G_static_MPa,G_static_iso_MPa,K_static_iso_MPa,static_anisotropy,G_dynamic_MPa,"
+         "static_s,static_rattlers";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,6 +75,7 @@ int main(int argc, char** argv) {
   bool merge_only = false, list = false, target_e = false, force = false;
   int threads = 0;
   ProtocolSettings ps;
+  std::string probe = "static";
   app.add_option("--scale", scale, "quick (2,000 fines) or paper (20,000 fines)")
       ->check(CLI::IsMember({"quick", "paper"}));
   app.add_option("--fines", fines, "number of initial fines (overrides --scale)")
@@ -94,6 +103,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--density-scale", ps.density_scale, "density scaling factor (reported)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--probe", probe,
+                 "stiffness probe: static (contact network, default), dynamic (Eq. 7 strain "
+                 "probe) or both; G_MPa is the static G unless --probe dynamic")
+      ->check(CLI::IsMember({"static", "dynamic", "both"}));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -184,7 +197,7 @@ int main(int argc, char** argv) {
           if (line.rfind("# command: ", 0) == 0) made_by.insert(line.substr(11));
       }
       for (const auto& m : made_by) o << "# made by: " << m << "\n";
-      o << csv_header() << "\n";
+      o << full_header() << "\n";
       std::size_t missing = 0, rows = 0;
       for (const auto& c : selected) {
         const fs::path f = parts / (c.name + ".csv");
@@ -280,10 +293,31 @@ int main(int argc, char** argv) {
       try {
       std::ostringstream part;
       part << "# case " << c.name << " seed " << seed << "\n# command: " << cmd.str() << "\n"
-           << csv_header() << "\n";
+           << full_header() << "\n";
       std::size_t idx = 0;
-      run_case(c, m, ps, seed, [&](const StateResult& s) {
-        part << csv_row(c, fines, seed, m.mu_prep, ps.density_scale, ps.probe_strain, s, idx) << "\n";
+      // the static probe of each state, taken by the protocol's hook before the dynamic probe
+      std::vector<StaticProbeResult> statics;
+      ps.run_dynamic_probe = probe != "static";
+      ps.on_probe_state = [&](const Simulation& sim) {
+        if (probe != "dynamic") {
+          StaticProbeSettings st;
+          st.check_regularisation = false;
+          statics.push_back(static_probe(sim, st));
+        }
+      };
+      run_case(c, m, ps, seed, [&](const StateResult& s0) {
+        StateResult s = s0;
+        const double g_dyn = s.probe.G;
+        StaticProbeResult st;
+        if (probe != "dynamic" && idx < statics.size()) st = statics[idx];
+        if (probe == "static") s.probe.G = st.G_triaxial;
+        std::ostringstream extra;
+        extra << std::setprecision(8) << ',' << probe << ',' << st.G_triaxial / 1e6 << ','
+              << st.G_iso / 1e6 << ',' << st.K_iso / 1e6 << ',' << st.anisotropy << ','
+              << (probe == "static" ? std::string() : std::to_string(g_dyn / 1e6)) << ','
+              << st.seconds_total << ',' << st.rattlers_removed + st.cluster_bodies_removed;
+        part << csv_row(c, fines, seed, m.mu_prep, ps.density_scale, ps.probe_strain, s, idx)
+             << extra.str() << "\n";
         ++idx;
         ++states_done;
         const double el = elapsed();

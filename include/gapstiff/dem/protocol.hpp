@@ -54,6 +54,10 @@ struct ProtocolSettings {
   double aggregate_gap = 0.5;        ///< two-step placement: oversize = d_coarse + gap * d_fine
   std::uint64_t growth_steps = 4000; ///< aggregate growth from the free radius to full size
   std::function<void(const std::string&)> log;  ///< optional progress sink
+  /// Optional: called with each probed state (equilibrated, before the dynamic probe), e.g. for
+  /// the static probe of static_probe.hpp.
+  std::function<void(const Simulation&)> on_probe_state;
+  bool run_dynamic_probe = true;     ///< false: skip the dynamic probe (state measured only)
 };
 
 /// The time step from the contact stiffness at the largest expected contact force
@@ -530,7 +534,9 @@ inline StateResult consolidate_and_probe(Simulation& spec, double sigma3, double
                                          ps.unbalanced_tolerance, ps.max_equilibration_steps);
   out = measure_state(sim, sigma3);
   out.steps = eq.steps + eq2.steps;
-  out.probe = dynamic_probe(sim, sigma3, probe_strain, probe_steps, ps.probe_samples, ps);
+  if (ps.on_probe_state) ps.on_probe_state(sim);
+  if (ps.run_dynamic_probe)
+    out.probe = dynamic_probe(sim, sigma3, probe_strain, probe_steps, ps.probe_samples, ps);
   return out;
 }
 
