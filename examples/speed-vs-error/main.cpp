@@ -11,6 +11,7 @@
 #include <iostream>
 #include <thread>
 
+#include "dem_rows.hpp"
 #include "model_rows.hpp"
 #include "report.hpp"
 
@@ -25,6 +26,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--csv", csv, "also write the rows as CSV (atomically)");
+  app.add_option("--sections", sections, "comma-separated sections to run: model, dem")
+      ->capture_default_str();
+  speed_vs_error::DemRowSettings dem;
+  app.add_option("--dem-fines", dem.fines, "fines of the DEM probe-row packing")
+      ->capture_default_str();
+  app.add_option("--dem-steps", dem.probe_steps, "dynamic probe step counts (eps_a = 1e-5)");
+  app.add_option("--dem-rev", dem.rev_fines, "REV sizes (fines), e.g. 500 1000 2000 5000 20000");
+  app.add_option("--dem-seeds", dem.rev_seeds, "seeds per REV size")->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
   try {
     std::vector<speed_vs_error::Row> rows;
@@ -32,8 +41,18 @@ int main(int argc, char** argv) {
         "# gapstiff speed against error\n\nmachine: %u hardware threads; model rows: %d states, "
         "median of %d runs\n",
         std::thread::hardware_concurrency(), states, repeats);
-    speed_vs_error::model_rows(rows, states, repeats);
-    speed_vs_error::print_markdown(rows, "model", "Model evaluation (ns per state)");
+    auto want = [&](const std::string& name) {
+      return ("," + sections + ",").find("," + name + ",") != std::string::npos;
+    };
+    if (want("model")) {
+      speed_vs_error::model_rows(rows, states, repeats);
+      speed_vs_error::print_markdown(rows, "model", "Model evaluation (ns per state)");
+    }
+    if (want("dem")) {
+      speed_vs_error::dem_rows(rows, dem, repeats);
+      speed_vs_error::print_markdown(rows, "dem", "DEM probes (fines at 100 kPa, one core)");
+      speed_vs_error::print_markdown(rows, "dem-rev", "DEM REV size (static probe, fines at 100 kPa)");
+    }
     if (!csv.empty()) speed_vs_error::write_csv(rows, csv);
     return 0;
   } catch (const std::exception& ex) {
