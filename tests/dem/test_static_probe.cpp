@@ -181,6 +181,15 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   CHECK(r.anisotropy < 0.15);
   // the non-affine relaxation is large for shear: the affine number is not G
   CHECK(r.G_affine_triaxial > 1.2 * r.G_triaxial);
+  // every solver gives the same tensor
+  for (auto sv : {StaticSolver::ldlt, StaticSolver::cholmod, StaticSolver::cg}) {
+    StaticProbeSettings s2;
+    s2.solver = sv;
+    s2.check_regularisation = false;
+    const auto r2 = static_probe(sim, s2);
+    INFO("solver " << r2.solver);
+    CHECK((r2.C - r.C).cwiseAbs().maxCoeff() < 1e-6 * r.C.cwiseAbs().maxCoeff());
+  }
   // the geometric term is tiny at 100 kPa (order delta/d)
   CHECK(std::abs(r.geometric_effect) < 2e-3);
   CHECK(r.geometric_effect < 0.0);

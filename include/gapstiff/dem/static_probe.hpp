@@ -33,13 +33,16 @@
 /// (StaticProbeResult::geometric_effect when settings.measure_geometric is on).
 ///
 /// Solvers: Eigen's SimplicialLDLT always; CHOLMOD (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is
-/// defined and <Eigen/CholmodSupport> is available, with the LDLT fallback if it fails.
+/// defined and <Eigen/CholmodSupport> is available, with the LDLT fallback if it fails; on request
+/// conjugate gradients with an incomplete-Cholesky preconditioner (falls back to LDLT if it does
+/// not converge).
 #pragma once
 
 #include "gapstiff/dem/integrator.hpp"
 #include "gapstiff/dem/measure.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -61,7 +64,9 @@ namespace gapstiff::dem {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
-enum class StaticSolver { automatic, ldlt, cholmod };
+/// automatic: CHOLMOD when built in, else LDLT. cg: conjugate gradients with an incomplete
+/// Cholesky preconditioner (memory O(nnz): for packings whose factor does not fit).
+enum class StaticSolver { automatic, ldlt, cholmod, cg };
 
 struct StaticProbeSettings {
   bool geometric = false;          ///< add the -fn/l (I - nn) term to every contact
@@ -70,6 +75,7 @@ struct StaticProbeSettings {
   bool check_regularisation = true;  ///< second solve at 100 eps; report the change of C
   StaticSolver solver = StaticSolver::automatic;
   int triaxial_axis = 2;           ///< the axial (strain-given) axis, z as in the dynamic probe
+  double cg_tolerance = 1e-8;      ///< relative residual of each CG solve (solver cg)
 };
 
 struct StaticProbeResult {
@@ -263,7 +269,7 @@ inline Assembly assemble(const Simulation& sim, const std::vector<char>& active,
 /// C = (K_ee - K_eb (K_bb + eps)^-1 K_be) / V for each eps scale in `regs`.
 inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
                                      const std::vector<double>& regs, StaticSolver solver,
-                                     std::string* solver_used) {
+                                     std::string* solver_used, double cg_tol = 1e-8) {
   const auto n = static_cast<Eigen::Index>(6 * m);
   std::vector<Matrix6> out;
   if (m == 0) {
@@ -281,8 +287,23 @@ inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
     for (Eigen::Index i = 0; i < n; ++i) Kr.coeffRef(i, i) += reg * ((i % 6) < 3 ? dt : dr);
     Eigen::MatrixXd X;
     bool done = false;
+    if (solver == StaticSolver::cg) {
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                               Eigen::IncompleteCholesky<double>>
+          cg;
+      cg.setTolerance(cg_tol);
+      cg.setMaxIterations(static_cast<Eigen::Index>(std::max<std::size_t>(1000, 6 * m)));
+      cg.compute(Kr);
+      X.resize(n, 6);
+      bool ok = cg.info() == Eigen::Success;
+      for (int k = 0; k < 6 && ok; ++k) {
+        X.col(k) = cg.solve(A.kbe.col(k));
+        ok = cg.info() == Eigen::Success && X.col(k).allFinite();
+      }
+      if (ok) { done = true; if (solver_used) *solver_used = "cg+ichol"; }
+    }
 #ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
-    if (solver != StaticSolver::ldlt) {
+    if (!done && solver != StaticSolver::ldlt && solver != StaticSolver::cg) {
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ch(Kr);
       if (ch.info() == Eigen::Success) {
         X = ch.solve(A.kbe);
@@ -299,7 +320,7 @@ inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
       X = ld.solve(A.kbe);
       if (!X.allFinite())
         throw std::runtime_error("dem::static_probe: non-finite solution of the body stiffness");
-      if (solver_used && solver_used->empty()) *solver_used = "ldlt";
+      if (solver_used && (solver_used->empty() || solver == StaticSolver::cg)) *solver_used = "ldlt";
     }
     const Matrix6 C = (A.kee - A.kbe.transpose() * X) / V;
     out.push_back(C);  // raw: the caller measures its asymmetry, then symmetrises
@@ -327,7 +348,7 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   const auto t1 = clock::now();
   std::vector<double> regs{st.regularisation};
   if (st.check_regularisation) regs.push_back(100.0 * st.regularisation);
-  const auto Cs = static_detail::condense(A, m, V, regs, st.solver, &r.solver);
+  const auto Cs = static_detail::condense(A, m, V, regs, st.solver, &r.solver, st.cg_tolerance);
   {
     const double cm = Cs[0].cwiseAbs().maxCoeff();
     r.symmetry_error = cm > 0 ? (Cs[0] - Cs[0].transpose()).cwiseAbs().maxCoeff() / cm : 0.0;
@@ -358,7 +379,7 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   if (st.measure_geometric) {
     auto Ag = static_detail::assemble(sim, active, index, m, !st.geometric, nullptr);
     std::string dummy;
-    const auto Cg = static_detail::condense(Ag, m, V, {st.regularisation}, st.solver, &dummy);
+    const auto Cg = static_detail::condense(Ag, m, V, {st.regularisation}, st.solver, &dummy, st.cg_tolerance);
     const double Gg = static_detail::triaxial_G(Cg[0], st.triaxial_axis);
     const double Gwith = st.geometric ? r.G_triaxial : Gg;
     const double Gwithout = st.geometric ? Gg : r.G_triaxial;
