@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
                  "stiffness probe: static (contact network, default), dynamic (Eq. 7 strain "
                  "probe) or both; G_MPa is the static G unless --probe dynamic")
       ->check(CLI::IsMember({"static", "dynamic", "both"}));
+  std::string static_solver = "auto";
+  app.add_option("--static-solver", static_solver,
+                 "static probe solver: auto (CHOLMOD when built in, else LDLT), ldlt, cholmod, cg")
+      ->check(CLI::IsMember({"auto", "ldlt", "cholmod", "cg"}));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -302,6 +306,10 @@ int main(int argc, char** argv) {
         if (probe != "dynamic") {
           StaticProbeSettings st;
           st.check_regularisation = false;
+          st.solver = static_solver == "ldlt"      ? StaticSolver::ldlt
+                      : static_solver == "cholmod" ? StaticSolver::cholmod
+                      : static_solver == "cg"      ? StaticSolver::cg
+                                                   : StaticSolver::automatic;
           statics.push_back(static_probe(sim, st));
         }
       };
