@@ -1,0 +1,159 @@
+// LAMMPS scene I/O without LAMMPS: round trip, gzip, malformed files (named errors), boundaries.
+#include "gapstiff/dem/lammps_io.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+using namespace gapstiff::dem;
+namespace lmp = gapstiff::dem::lammps;
+
+namespace {
+const std::string data_dir = GAPSTIFF_LAMMPS_TEST_DATA;
+
+// a bidisperse scene with two densities, positions anywhere (also outside the cell: export wraps)
+Simulation random_scene(std::uint64_t seed) {
+  Simulation s;
+  s.cell.length = {0.0123, 0.0117, 0.0131};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-0.5, 1.5);
+  for (int i = 0; i < 60; ++i) {
+    const bool coarse = i % 7 == 0;
+    const auto id = add_sphere(s.bodies, s.spheres, coarse ? Phase::coarse : Phase::fine,
+                               U(rng) * s.cell.length[0], U(rng) * s.cell.length[1], U(rng) * s.cell.length[2],
+                               coarse ? 3e-3 * (1 + 0.01 * U(rng)) : 0.75e-3 * (1 + 0.01 * U(rng)),
+                               coarse ? 2650.0 * 3.3 : 2710.0 * 1.7);
+    s.bodies.vx[id] = 1e-3 * U(rng); s.bodies.wz[id] = U(rng);
+  }
+  s.dt = 1e-7;
+  s.neighbors.skin = 0.2e-3;
+  return s;
+}
+
+lmp::DataErrorKind kind_of(const std::string& file) {
+  try {
+    (void)lmp::read_data(data_dir + "/" + file, Material{});
+  } catch (const lmp::data_error& e) {
+    INFO(e.what());
+    return e.kind();
+  }
+  FAIL("no error reading " << file);
+  return lmp::DataErrorKind::io;
+}
+}  // namespace
+
+TEST_CASE("LAMMPS round trip: export then import gives the same scene") {
+  const Simulation a = random_scene(3);
+  const std::string text = lmp::data_text(a);
+  const Simulation b = lmp::parse_data(text, "roundtrip", a.material);
+  REQUIRE(b.bodies.size() == a.bodies.size());
+  for (int k = 0; k < 3; ++k) CHECK(b.cell.length[k] == a.cell.length[k]);
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    const double pa[3] = {a.bodies.x[i], a.bodies.y[i], a.bodies.z[i]};
+    const double pb[3] = {b.bodies.x[i], b.bodies.y[i], b.bodies.z[i]};
+    for (int k = 0; k < 3; ++k) {
+      const double L = a.cell.length[k];
+      double d = pb[k] - pa[k];
+      d -= std::round(d / L) * L;  // same point of the periodic cell
+      CHECK(std::abs(d) <= 1e-12 * L);
+      CHECK(pb[k] >= 0.0);
+      CHECK(pb[k] < L);
+    }
+    CHECK(b.spheres.radius[i] == a.spheres.radius[i]);
+    CHECK(b.bodies.phase[i] == a.bodies.phase[i]);
+    CHECK(b.bodies.vx[i] == a.bodies.vx[i]);
+    CHECK(b.bodies.wz[i] == a.bodies.wz[i]);
+    // the density written is the one read back, exactly; the mass agrees to rounding
+    CHECK(lmp::body_density(b, i) == lmp::body_density(a, i));
+    CHECK(b.bodies.inv_mass[i] == a.bodies.inv_mass[i]);
+    CHECK(b.bodies.volume[i] == a.bodies.volume[i]);
+  }
+  // densities exactly: a second trip writes the identical file (17 digits round-trip doubles)
+  const Simulation c = lmp::parse_data(lmp::data_text(b), "second trip", a.material);
+  std::istringstream t1(lmp::data_text(b)), t2(lmp::data_text(c));
+  std::string l1, l2;
+  while (std::getline(t1, l1) && std::getline(t2, l2)) CHECK(l1 == l2);
+  for (std::size_t i = 0; i < b.bodies.size(); ++i)
+    CHECK(lmp::body_density(c, i) == lmp::body_density(b, i));
+}
+
+TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
+  lmp::ImportReport rep;
+  const Simulation s = lmp::read_data(data_dir + "/good.data", Material{}, {}, &rep);
+  REQUIRE(s.bodies.size() == 3);
+  CHECK(rep.fines == 2);
+  CHECK(rep.coarse == 1);
+  CHECK(s.bodies.phase[2] == Phase::coarse);
+  CHECK(s.bodies.z[2] == Approx(0.006));  // image flag -1 unwrapped, then wrapped back
+  CHECK(rep.had_image_flags);
+  CHECK_FALSE(rep.notes.empty());
+  lmp::ImportOptions o;
+  o.type_map = {{1, Phase::coarse}, {2, Phase::fine}};
+  const Simulation m = lmp::read_data(data_dir + "/good.data", Material{}, o);
+  CHECK(m.bodies.phase[0] == Phase::coarse);
+  CHECK(m.bodies.phase[2] == Phase::fine);
+  o.type_map = {{1, Phase::fine}};
+  CHECK_THROWS_AS(lmp::read_data(data_dir + "/good.data", Material{}, o), lmp::data_error);
+  // gzip (through the gzip program)
+  const std::string gz = "lammps_test_good.data.gz";
+  const std::string cmd = "gzip -c '" + data_dir + "/good.data' > " + gz;
+  if (std::system(cmd.c_str()) == 0) {
+    const Simulation g = lmp::read_data(gz, Material{});
+    REQUIRE(g.bodies.size() == 3);
+    CHECK(g.bodies.x[1] == s.bodies.x[1]);
+    // a truncated gzip stream is refused
+    std::ifstream f(gz, std::ios::binary);
+    std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::ofstream(gz + ".cut.gz", std::ios::binary) << all.substr(0, all.size() / 2);
+    CHECK_THROWS_AS(lmp::read_data(gz + ".cut.gz", Material{}), lmp::data_error);
+  } else {
+    WARN("gzip not found: gzip import not tested");
+  }
+}
+
+TEST_CASE("LAMMPS import: malformed files give named errors") {
+  CHECK(kind_of("truncated.data") == lmp::DataErrorKind::truncated);
+  CHECK(kind_of("wrong_count.data") == lmp::DataErrorKind::bad_count);
+  CHECK(kind_of("unknown_style.data") == lmp::DataErrorKind::unknown_style);
+  CHECK(kind_of("triclinic.data") == lmp::DataErrorKind::triclinic);
+  CHECK(kind_of("missing_atoms.data") == lmp::DataErrorKind::missing_section);
+  CHECK(kind_of("does_not_exist.data") == lmp::DataErrorKind::io);
+  // more rows than atoms, a duplicate id, columns of another style, a bad number
+  const std::string head = "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n";
+  auto kind_text = [](const std::string& t) {
+    try { (void)lmp::parse_data(t, "inline", Material{}); } catch (const lmp::data_error& e) { return e.kind(); }
+    return lmp::DataErrorKind::io;
+  };
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n3 1 0.1 1 0.7 0.5 0.5\n") ==
+        lmp::DataErrorKind::bad_count);
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n1 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_count);
+  CHECK(kind_text(head + "1 1 0.5 0.5 0.5\n2 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::unknown_style);
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 zz\n2 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_value);
+  CHECK(kind_text(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_count);
+}
+
+TEST_CASE("LAMMPS boundaries: only p p p is accepted") {
+  CHECK_NOTHROW(lmp::check_boundary_command("boundary p p p"));
+  try {
+    lmp::check_boundary_command("boundary p p f");
+    FAIL("accepted a fixed boundary");
+  } catch (const lmp::data_error& e) {
+    CHECK(e.kind() == lmp::DataErrorKind::non_periodic);
+    CHECK(std::string(e.what()).find("axis z") != std::string::npos);
+  }
+  CHECK_THROWS_AS(lmp::check_input_script_boundary(data_dir + "/nonperiodic.in"), lmp::data_error);
+}
+
+TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters; clumps refused") {
+  Simulation s = random_scene(5);
+  const std::string in = lmp::input_script(s, lmp::ExportOptions{"scene.data"});
+  // E = 2 M (1 + nu) = 23 GPa for M = 10 GPa, nu = 0.15
+  CHECK(in.find("hertz/material 23000000000 0.0 0.14999999999999999 tangential mindlin NULL 0.0 0.29999999999999999") !=
+        std::string::npos);
+  CHECK(in.find("boundary p p p") != std::string::npos);
+  CHECK(in.find("read_data scene.data") != std::string::npos);
+  enable_clumps(s.bodies, s.spheres);
+  CHECK_THROWS_AS(lmp::data_text(s), lmp::data_error);
+}
