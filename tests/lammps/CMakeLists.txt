@@ -17,3 +17,20 @@ else()
   # the echo succeeds; SKIP_REGULAR_EXPRESSION turns it into a skip ctest reports as such
   set_tests_properties(lammps_run_tests:skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()
+
+# The executable (examples/dem-probe, configured before the tests): # exit code 2 on malformed data files and on --probe static (not available yet)
+if(TARGET gapstiff-dem-probe)
+  set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/data")
+  foreach(f truncated wrong_count unknown_style triclinic missing_atoms)
+    add_test(NAME dem_probe_exit2:${f}
+             COMMAND sh -c "\"$0\" \"$1\" --no-probe; test $? -eq 2" $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/${f}.data")
+  endforeach()
+  add_test(NAME dem_probe_exit2:nonperiodic
+           COMMAND sh -c "\"$0\" \"$1\" --boundary-from \"$2\" --no-probe; test $? -eq 2"
+                   $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data" "${_bad}/nonperiodic.in")
+  add_test(NAME dem_probe_exit2:static_probe
+           COMMAND sh -c "\"$0\" \"$1\" --probe static 2>&1 | grep -q static_probe.hpp && { \"$0\" \"$1\" --probe static; test $? -eq 2; }"
+                   $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data")
+  add_test(NAME dem_probe:good_state_json
+           COMMAND sh -c "\"$0\" \"$1\" --no-probe --json | grep -q '\"N\": 3'" $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data")
+endif()
