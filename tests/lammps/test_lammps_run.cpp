@@ -115,3 +115,28 @@ TEST_CASE("LAMMPS pressure after run 0 equals gapstiff's Love-stress p (0.1 %)")
     CHECK(mean_stress(imp) == Approx(p_gap).epsilon(1e-12));
   }
 }
+
+TEST_CASE("LAMMPS small-strain triaxial G of the exported script vs gapstiff's dynamic probe") {
+  // the settled packing at 10 kPa with the probe friction, exported; both codes probe it to
+  // eps_a = 1e-5 in 4000 steps. LAMMPS starts without tangential history and runs undamped with a
+  // Berendsen lateral barostat, gapstiff with its history, local damping and servo: the two dynamic
+  // probes are different experiments on one packing, so the tolerance is 10 % (measured: ~6 %).
+  Simulation sim = fines().sim;
+  ProtocolSettings ps;
+  ps.max_equilibration_steps = 20000;
+  const double p = 10e3;
+  equilibrate_isotropic(sim, p, 0.30, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  lmp::ExportOptions o;
+  o.sigma3 = p;
+  o.probe_strain = 1e-5;
+  o.probe_steps = 4000;
+  lmp::export_scene(sim, "probe_g", o);
+  const auto v = tagged(run_lmp("probe_g"), "GAPSTIFF_PROBE");
+  REQUIRE(v.size() == 4);
+  Simulation g = sim;
+  const double G_gap = dynamic_probe(g, p, o.probe_strain, o.probe_steps, 40, ps).G;
+  WARN("triaxial G: LAMMPS " << v[3] << " Pa, gapstiff dynamic " << G_gap << " Pa, LAMMPS/gapstiff "
+                             << v[3] / G_gap);
+  CHECK(v[0] == Approx(o.probe_strain).epsilon(1e-6));
+  CHECK(v[3] == Approx(G_gap).epsilon(0.10));
+}

@@ -471,8 +471,11 @@ struct ExportOptions {
 /// `run 0` (virial only, no kinetic part), then optionally a relaxation and the triaxial probe.
 /// Damping (quasi-static choice, stated): contacts are undamped (eta_n = 0, x_gamma_t = 0, as
 /// gapstiff's), and the bodies get a background viscous force -gamma v (`fix viscous`) with
-/// gamma = 0.7 * 2 m_min / t_c by default, t_c = critical step of the time step; this is not
-/// gapstiff's local non-viscous damping, so trajectories differ while equilibrium states do not.
+/// gamma = 0.7 * 2 m_min / (10 dt) by default; this is not gapstiff's local non-viscous damping,
+/// so trajectories differ while equilibrium states do not. The probe removes it (see the script)
+/// and runs undamped: z by `fix deform ... remap v` plus the affine velocity profile, x and y by
+/// `fix press/berendsen` (which dilates positions without velocities; the lateral strain is ~5 %
+/// of the axial one).
 inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   const double M = sim.material.shear_modulus, nu = sim.material.poisson;
   const double E = 2.0 * M * (1.0 + nu);
@@ -513,7 +516,14 @@ inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
     else os << "variable s3 equal $(0.5*(v_sxx+v_syy))\n";
     os << "variable q0f equal $(v_szz-0.5*(v_sxx+v_syy))\n"
        << "variable lx0f equal $(lx)\nvariable ly0f equal $(ly)\nvariable lz0f equal $(lz)\n"
-       << "fix probe all deform 1 z trate " << -rate << " remap x\n"
+       << "# the affine motion must reach the contacts' tangential springs: LAMMPS's granular\n"
+       << "# history integrates relative velocities, so the probe uses remap v with the affine\n"
+       << "# velocity profile added (remap x would move atoms without the springs seeing it, which\n"
+       << "# halves G); the background damping is removed, it would damp that profile\n"
+       << "unfix damp\n"
+       << "variable vtop equal $(" << -rate << "*lz*0.5)\nvariable vbot equal $(" << rate << "*lz*0.5)\n"
+       << "velocity all ramp vz ${vbot} ${vtop} z 0 $(lz) sum yes units box\n"
+       << "fix probe all deform 1 z trate " << -rate << " remap v\n"
        << "fix lateral all press/berendsen x ${s3} ${s3} " << 200.0 * dt << " y ${s3} ${s3} "
        << 200.0 * dt << " couple none modulus " << 1e9 << " dilate all\n"
        << "variable epsa equal -ln(lz/v_lz0f)\n"
