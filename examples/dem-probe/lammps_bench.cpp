@@ -50,10 +50,13 @@ int main(int argc, char** argv) {
   CLI::App app{"gapstiff-dem-lammps-bench: gapstiff and LAMMPS side by side on one packing"};
   std::string input, lmp = "lmp", mpirun = "mpirun", work = "lammps-bench";
   std::uint64_t steps = 2000;
+  int tile = 1;
   std::vector<int> cores{1, 2};
   double M = 10e9, nu = 0.15, mu = 0.30;
   app.add_option("input", input, "packing (LAMMPS data file, plain or gzip, or gapstiff checkpoint)")->required();
   app.add_option("--steps", steps, "time steps in each run");
+  app.add_option("--tile", tile, "tile the periodic packing n x n x n times first (same state, n^3 bodies)")
+      ->check(CLI::Range(1, 10));
   app.add_option("--cores", cores, "core counts to run (OpenMP threads / MPI ranks)");
   app.add_option("--lmp", lmp, "LAMMPS executable");
   app.add_option("--mpirun", mpirun, "MPI launcher for more than one LAMMPS rank");
@@ -76,6 +79,26 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-lammps-bench: " << e.what() << "\n";
     return 2;
+  }
+  if (tile > 1) {
+    if (base.bodies.clumps) { std::cerr << "gapstiff-dem-lammps-bench: --tile: sphere scenes only\n"; return 2; }
+    Simulation t = base;
+    t.bodies = Bodies{};
+    t.spheres = Spheres{};
+    const auto L = base.cell.length;
+    for (int i = 0; i < tile; ++i)
+      for (int j = 0; j < tile; ++j)
+        for (int k = 0; k < tile; ++k)
+          for (std::size_t b = 0; b < base.bodies.size(); ++b) {
+            const auto id = add_sphere(t.bodies, t.spheres, base.bodies.phase[b], base.bodies.x[b] + i * L[0],
+                                       base.bodies.y[b] + j * L[1], base.bodies.z[b] + k * L[2],
+                                       base.spheres.radius[b], lammps::body_density(base, b));
+            t.bodies.vx[id] = base.bodies.vx[b]; t.bodies.vy[id] = base.bodies.vy[b];
+            t.bodies.vz[id] = base.bodies.vz[b];
+          }
+    t.cell.length = {tile * L[0], tile * L[1], tile * L[2]};
+    t.invalidate();
+    base = std::move(t);
   }
   base.neighbors.build(base.cell, base.bodies, base.spheres);
   base.compute_forces();
