@@ -5,16 +5,15 @@
 // Both start from the data file (no tangential history in either); the cell is held fixed (all
 // axes strain rate 0). Damping differs (gapstiff: local non-viscous; LAMMPS: fix viscous), so the
 // end stresses agree only as far as the packing is in equilibrium.
-#include "probe_common.hpp"
-
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include "probe_common.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -53,9 +52,12 @@ int main(int argc, char** argv) {
   int tile = 1;
   std::vector<int> cores{1, 2};
   double M = 10e9, nu = 0.15, mu = 0.30;
-  app.add_option("input", input, "packing (LAMMPS data file, plain or gzip, or gapstiff checkpoint)")->required();
+  app.add_option("input", input,
+                 "packing (LAMMPS data file, plain or gzip, or gapstiff checkpoint)")
+      ->required();
   app.add_option("--steps", steps, "time steps in each run");
-  app.add_option("--tile", tile, "tile the periodic packing n x n x n times first (same state, n^3 bodies)")
+  app.add_option("--tile", tile,
+                 "tile the periodic packing n x n x n times first (same state, n^3 bodies)")
       ->check(CLI::Range(1, 10));
   app.add_option("--cores", cores, "core counts to run (OpenMP threads / MPI ranks)");
   app.add_option("--lmp", lmp, "LAMMPS executable");
@@ -69,9 +71,13 @@ int main(int argc, char** argv) {
   Simulation base;
   try {
     Material mat;
-    mat.shear_modulus = M; mat.poisson = nu; mat.friction = mu;
-    if (probe_tool::is_checkpoint(input)) base = load_checkpoint(input);
-    else base = lammps::read_data(input, mat);
+    mat.shear_modulus = M;
+    mat.poisson = nu;
+    mat.friction = mu;
+    if (probe_tool::is_checkpoint(input))
+      base = load_checkpoint(input);
+    else
+      base = lammps::read_data(input, mat);
     base.material.friction = mu;
     // no tangential history in either code: start both from the positions only
     if (probe_tool::is_checkpoint(input))
@@ -81,7 +87,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (tile > 1) {
-    if (base.bodies.clumps) { std::cerr << "gapstiff-dem-lammps-bench: --tile: sphere scenes only\n"; return 2; }
+    if (base.bodies.clumps) {
+      std::cerr << "gapstiff-dem-lammps-bench: --tile: sphere scenes only\n";
+      return 2;
+    }
     Simulation t = base;
     t.bodies = Bodies{};
     t.spheres = Spheres{};
@@ -90,10 +99,12 @@ int main(int argc, char** argv) {
       for (int j = 0; j < tile; ++j)
         for (int k = 0; k < tile; ++k)
           for (std::size_t b = 0; b < base.bodies.size(); ++b) {
-            const auto id = add_sphere(t.bodies, t.spheres, base.bodies.phase[b], base.bodies.x[b] + i * L[0],
-                                       base.bodies.y[b] + j * L[1], base.bodies.z[b] + k * L[2],
-                                       base.spheres.radius[b], lammps::body_density(base, b));
-            t.bodies.vx[id] = base.bodies.vx[b]; t.bodies.vy[id] = base.bodies.vy[b];
+            const auto id =
+                add_sphere(t.bodies, t.spheres, base.bodies.phase[b], base.bodies.x[b] + i * L[0],
+                           base.bodies.y[b] + j * L[1], base.bodies.z[b] + k * L[2],
+                           base.spheres.radius[b], lammps::body_density(base, b));
+            t.bodies.vx[id] = base.bodies.vx[b];
+            t.bodies.vy[id] = base.bodies.vy[b];
             t.bodies.vz[id] = base.bodies.vz[b];
           }
     t.cell.length = {tile * L[0], tile * L[1], tile * L[2]};
@@ -108,8 +119,9 @@ int main(int argc, char** argv) {
   base.servo = Servo{};  // all axes strain rate 0: fixed cell
   std::size_t nc0 = 0;
   for (const auto& c : base.neighbors.pairs) nc0 += c.delta > 0;
-  std::printf("packing %s: %zu bodies, %zu contacts, p = %.9g Pa, dt = %.3g s, %llu steps\n", input.c_str(),
-              base.bodies.size(), nc0, p_start, base.dt, static_cast<unsigned long long>(steps));
+  std::printf("packing %s: %zu bodies, %zu contacts, p = %.9g Pa, dt = %.3g s, %llu steps\n",
+              input.c_str(), base.bodies.size(), nc0, p_start, base.dt,
+              static_cast<unsigned long long>(steps));
 
   std::vector<Row> rows;
   for (int n : cores) {
@@ -119,7 +131,10 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
     omp_set_num_threads(n);
 #else
-    if (n > 1) { std::printf("gapstiff built without OpenMP: %d threads skipped\n", n); continue; }
+    if (n > 1) {
+      std::printf("gapstiff built without OpenMP: %d threads skipped\n", n);
+      continue;
+    }
 #endif
     Simulation sim = base;
     sim.step_count = 0;
@@ -156,15 +171,18 @@ int main(int argc, char** argv) {
     r.cores = n;
     const std::string out = "bench_" + std::to_string(n) + ".out";
     std::string cmd = "cd '" + work + "' && ";
-    if (n > 1) cmd += mpirun + " --allow-run-as-root --oversubscribe -np " + std::to_string(n) + " ";
+    if (n > 1)
+      cmd += mpirun + " --allow-run-as-root --oversubscribe -np " + std::to_string(n) + " ";
     cmd += lmp + " -in bench.in -log none -screen " + out + " > /dev/null 2>&1";
     const int rc = std::system(cmd.c_str());
     const std::string text = slurp(work + "/" + out);
     std::vector<double> p0, nc0v, end;
     const auto lt = text.rfind("Loop time of ");
     if (rc != 0 || lt == std::string::npos || !tagged(text, "GAPSTIFF_P0", p0) ||
-        !tagged(text, "GAPSTIFF_NC0", nc0v) || !tagged(text, "GAPSTIFF_END", end) || end.size() < 2) {
-      std::printf("LAMMPS on %d core(s) failed (rc %d); see %s/%s\n", n, rc, work.c_str(), out.c_str());
+        !tagged(text, "GAPSTIFF_NC0", nc0v) || !tagged(text, "GAPSTIFF_END", end) ||
+        end.size() < 2) {
+      std::printf("LAMMPS on %d core(s) failed (rc %d); see %s/%s\n", n, rc, work.c_str(),
+                  out.c_str());
       continue;
     }
     r.seconds = std::atof(text.c_str() + lt + 13);
@@ -178,8 +196,8 @@ int main(int argc, char** argv) {
   std::printf("\n%-9s %5s %10s %10s %16s %16s %16s\n", "code", "cores", "loop s", "contacts",
               "contact upd/s", "p start (Pa)", "p end (Pa)");
   for (const auto& r : rows)
-    std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g\n", r.code.c_str(), r.cores, r.seconds, r.contacts,
-                r.rate, r.p0, r.p1);
+    std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g\n", r.code.c_str(), r.cores, r.seconds,
+                r.contacts, r.rate, r.p0, r.p1);
   std::printf("\n");
   for (int n : cores) {
     const Row *g = nullptr, *l = nullptr;
@@ -188,8 +206,10 @@ int main(int argc, char** argv) {
       (r.code == "gapstiff" ? g : l) = &r;
     }
     if (g && l)
-      std::printf("%d core(s): gapstiff/LAMMPS speed ratio %.3f; p start differs by %.2e, p end by %.2e (relative)\n",
-                  n, g->rate / l->rate, (g->p0 - l->p0) / l->p0, (g->p1 - l->p1) / l->p1);
+      std::printf(
+          "%d core(s): gapstiff/LAMMPS speed ratio %.3f; p start differs by %.2e, p end by %.2e "
+          "(relative)\n",
+          n, g->rate / l->rate, (g->p0 - l->p0) / l->p0, (g->p1 - l->p1) / l->p1);
   }
   return 0;
 }

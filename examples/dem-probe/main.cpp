@@ -1,16 +1,15 @@
 // gapstiff-dem-probe: probe a packing (a LAMMPS atom_style sphere data file, plain or gzip, or a
 // gapstiff checkpoint): the state (N, e, p, Z, rattlers) and the small-strain triaxial G, in a
 // table or as JSON; optionally export the scene for LAMMPS (data file + input script).
-// Exit codes: 0 done, 1 the run failed, 2 bad input (malformed data file, bad option, --probe static
-// before the static probe is wired in).
-#include "probe_common.hpp"
-
+// Exit codes: 0 done, 1 the run failed, 2 bad input (malformed data file, bad option, --probe
+// static before the static probe is wired in).
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "probe_common.hpp"
 
 using namespace gapstiff::dem;
 using probe_tool::count_rattlers;
@@ -41,7 +40,8 @@ void print_table(const Outcome& o, const std::string& input, const std::string& 
   std::printf("  %-28s %zu (Z without them %.4f)\n", "rattlers (<2 contacts)", o.rattlers, o.z_net);
   std::printf("  %-28s %.3g\n", "unbalanced force ratio", o.unbalanced);
   if (o.settle_steps)
-    std::printf("  %-28s %llu steps (%s)\n", "re-equilibration", static_cast<unsigned long long>(o.settle_steps),
+    std::printf("  %-28s %llu steps (%s)\n", "re-equilibration",
+                static_cast<unsigned long long>(o.settle_steps),
                 o.settled ? "converged" : "NOT converged");
   if (o.probed) {
     std::printf("  %-28s %s, eps_a = %.3g\n", "probe", probe.c_str(), o.probe_strain);
@@ -53,27 +53,36 @@ void print_table(const Outcome& o, const std::string& input, const std::string& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gapstiff-dem-probe: state and small-strain stiffness of a packing (LAMMPS data or checkpoint)"};
+  CLI::App app{
+      "gapstiff-dem-probe: state and small-strain stiffness of a packing (LAMMPS data or "
+      "checkpoint)"};
   std::string input, probe = "dynamic", type_map, units = "si", export_stem, boundary_script;
   double M = 10e9, nu = 0.15, mu = 0.30, density_scale = 1.0, sigma3 = -1.0, strain = 1e-5;
   std::uint64_t probe_steps = 4000, settle_max = 200000;
   bool json = false, no_settle = false, no_probe = false;
-  app.add_option("input", input, "packing: LAMMPS data file (.data, .data.gz) or gapstiff checkpoint")->required();
+  app.add_option("input", input,
+                 "packing: LAMMPS data file (.data, .data.gz) or gapstiff checkpoint")
+      ->required();
   app.add_option("--probe", probe, "dynamic | static")->check(CLI::IsMember({"dynamic", "static"}));
   app.add_option("--shear-modulus", M, "particle shear modulus M, Pa (data files)");
   app.add_option("--poisson", nu, "particle Poisson ratio (data files)");
   app.add_option("--friction", mu, "contact friction of the probe");
-  app.add_option("--density-scale", density_scale, "multiply every mass by this (quasi-static scaling)");
-  app.add_option("--type-map", type_map, "LAMMPS types to phases, e.g. 1:fine,2:coarse (default: by size)");
+  app.add_option("--density-scale", density_scale,
+                 "multiply every mass by this (quasi-static scaling)");
+  app.add_option("--type-map", type_map,
+                 "LAMMPS types to phases, e.g. 1:fine,2:coarse (default: by size)");
   app.add_option("--units", units, "units of the data file: si | cgs");
-  app.add_option("--boundary-from", boundary_script, "LAMMPS input script whose boundary command is checked (p p p)");
-  app.add_option("--sigma3", sigma3, "lateral stress of the probe, Pa (default: the measured mean stress)");
+  app.add_option("--boundary-from", boundary_script,
+                 "LAMMPS input script whose boundary command is checked (p p p)");
+  app.add_option("--sigma3", sigma3,
+                 "lateral stress of the probe, Pa (default: the measured mean stress)");
   app.add_option("--probe-strain", strain, "axial strain of the dynamic probe");
   app.add_option("--probe-steps", probe_steps, "steps of the dynamic probe");
   app.add_option("--settle-max", settle_max, "max steps of the re-equilibration before the probe");
   app.add_flag("--no-settle", no_settle, "probe as loaded (no re-equilibration)");
   app.add_flag("--no-probe", no_probe, "state only");
-  app.add_option("--export", export_stem, "write <stem>.data and <stem>.in for LAMMPS (the loaded scene)");
+  app.add_option("--export", export_stem,
+                 "write <stem>.data and <stem>.in for LAMMPS (the loaded scene)");
   app.add_flag("--json", json, "print JSON instead of the table");
   try {
     app.parse(argc, argv);
@@ -91,7 +100,9 @@ int main(int argc, char** argv) {
   Simulation sim;
   try {
     Material mat;
-    mat.shear_modulus = M; mat.poisson = nu; mat.friction = mu;
+    mat.shear_modulus = M;
+    mat.poisson = nu;
+    mat.friction = mu;
     mat.validate();
     if (!boundary_script.empty()) lammps::check_input_script_boundary(boundary_script);
     if (probe_tool::is_checkpoint(input)) {
@@ -106,7 +117,8 @@ int main(int argc, char** argv) {
       for (const auto& n : rep.notes) o.notes.push_back(n);
     }
     if (sim.bodies.clumps && !export_stem.empty())
-      throw lammps::data_error(lammps::DataErrorKind::unsupported, "clump scenes cannot be exported to LAMMPS yet");
+      throw lammps::data_error(lammps::DataErrorKind::unsupported,
+                               "clump scenes cannot be exported to LAMMPS yet");
   } catch (const lammps::data_error& e) {
     std::cerr << "gapstiff-dem-probe: " << e.what() << "\n";
     return exit_bad_input;
@@ -136,21 +148,27 @@ int main(int argc, char** argv) {
       eo.probe_steps = probe_steps;
       eo.sigma3 = sigma3;
       lammps::export_scene(sim, export_stem, eo);
-      o.notes.push_back("exported " + export_stem + ".data and " + export_stem + ".in (run: lmp -in " +
-                        export_stem + ".in)");
+      o.notes.push_back("exported " + export_stem + ".data and " + export_stem +
+                        ".in (run: lmp -in " + export_stem + ".in)");
     }
     const double target = sigma3 > 0 ? sigma3 : p_loaded;
     set_stage_time_step(sim, ps, std::max({target, p_loaded, 1.0}));
     if (!no_settle && !no_probe) {
-      const auto eq = equilibrate_isotropic(sim, target, mu, ps, ps.unbalanced_tolerance, settle_max);
+      const auto eq =
+          equilibrate_isotropic(sim, target, mu, ps, ps.unbalanced_tolerance, settle_max);
       o.settle_steps = eq.steps;
       o.settled = eq.converged;
     }
     const auto st = measure_state(sim, target);
     o.n = sim.bodies.size();
-    o.n_fines = st.volumes.n_fines; o.n_coarse = st.volumes.n_coarse;
-    o.e = st.e; o.phi_a = st.phi_a; o.p = st.p; o.sigma3 = st.sigma3;
-    o.contacts = st.contacts.n_contacts; o.z = st.contacts.cn_total;
+    o.n_fines = st.volumes.n_fines;
+    o.n_coarse = st.volumes.n_coarse;
+    o.e = st.e;
+    o.phi_a = st.phi_a;
+    o.p = st.p;
+    o.sigma3 = st.sigma3;
+    o.contacts = st.contacts.n_contacts;
+    o.z = st.contacts.cn_total;
     o.unbalanced = st.unbalanced;
     o.rattlers = count_rattlers(sim, &o.z_net);
     if (!no_probe) {
@@ -168,14 +186,26 @@ int main(int argc, char** argv) {
   if (json) {
     nlohmann::json j;
     j["input"] = input;
-    j["N"] = o.n; j["n_fines"] = o.n_fines; j["n_coarse"] = o.n_coarse;
-    j["e"] = o.e; j["phi_a"] = o.phi_a; j["p_Pa"] = o.p; j["sigma3_Pa"] = o.sigma3;
-    j["contacts"] = o.contacts; j["Z"] = o.z; j["rattlers"] = o.rattlers; j["Z_without_rattlers"] = o.z_net;
+    j["N"] = o.n;
+    j["n_fines"] = o.n_fines;
+    j["n_coarse"] = o.n_coarse;
+    j["e"] = o.e;
+    j["phi_a"] = o.phi_a;
+    j["p_Pa"] = o.p;
+    j["sigma3_Pa"] = o.sigma3;
+    j["contacts"] = o.contacts;
+    j["Z"] = o.z;
+    j["rattlers"] = o.rattlers;
+    j["Z_without_rattlers"] = o.z_net;
     j["unbalanced"] = o.unbalanced;
-    j["settle_steps"] = o.settle_steps; j["settled"] = o.settled;
+    j["settle_steps"] = o.settle_steps;
+    j["settled"] = o.settled;
     if (o.probed) {
-      j["probe"] = probe; j["probe_strain"] = o.probe_strain; j["G_triaxial_Pa"] = o.G;
-      j["K_Pa"] = nullptr; j["C_6x6_Pa"] = nullptr;  // static probe only
+      j["probe"] = probe;
+      j["probe_strain"] = o.probe_strain;
+      j["G_triaxial_Pa"] = o.G;
+      j["K_Pa"] = nullptr;
+      j["C_6x6_Pa"] = nullptr;  // static probe only
     }
     j["notes"] = o.notes;
     j["seconds"] = o.seconds;

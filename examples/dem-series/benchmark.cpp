@@ -2,15 +2,14 @@
 // (1 thread and all threads), particle-steps per second, bytes per particle and peak memory for a
 // quick packing and a paper-sized one (the quick packing tiled periodically: same state), and the
 // time per stage of one Series-1 case at quick scale.
-#include "gapstiff/dem/checkpoint.hpp"
-#include "gapstiff/dem/series.hpp"
-
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <string>
+
+#include "gapstiff/dem/checkpoint.hpp"
+#include "gapstiff/dem/series.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -22,14 +21,37 @@ using clk = std::chrono::steady_clock;
 namespace {
 double secs(clk::time_point a) { return std::chrono::duration<double>(clk::now() - a).count(); }
 
-template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
 
 std::size_t memory_bytes(const Simulation& s) {
   const auto& B = s.bodies;
   std::size_t b = 0;
-  for (auto* v : {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, &B.wx, &B.wy, &B.wz, &B.fx, &B.fy, &B.fz,
-                  &B.tx, &B.ty, &B.tz, &B.inv_mass, &B.volume, &B.inv_inertia, &B.qw, &B.qx, &B.qy,
-                  &B.qz, &B.inv_inertia_principal})
+  for (auto* v : {&B.x,
+                  &B.y,
+                  &B.z,
+                  &B.vx,
+                  &B.vy,
+                  &B.vz,
+                  &B.wx,
+                  &B.wy,
+                  &B.wz,
+                  &B.fx,
+                  &B.fy,
+                  &B.fz,
+                  &B.tx,
+                  &B.ty,
+                  &B.tz,
+                  &B.inv_mass,
+                  &B.volume,
+                  &B.inv_inertia,
+                  &B.qw,
+                  &B.qx,
+                  &B.qy,
+                  &B.qz,
+                  &B.inv_inertia_principal})
     b += bytes(*v);
   b += bytes(B.phase) + bytes(B.sphere_begin) + bytes(B.sphere_count);
   const auto& S = s.spheres;
@@ -45,7 +67,11 @@ long peak_rss_kib() {
   std::ifstream f("/proc/self/status");
   std::string k;
   while (f >> k) {
-    if (k == "VmHWM:") { long v; f >> v; return v; }
+    if (k == "VmHWM:") {
+      long v;
+      f >> v;
+      return v;
+    }
   }
   return -1;
 }
@@ -59,9 +85,10 @@ Simulation tile(const Simulation& s, int n) {
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
         for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-          const auto id = add_sphere(t.bodies, t.spheres, s.bodies.phase[b], s.bodies.x[b] + i * L[0],
-                                     s.bodies.y[b] + j * L[1], s.bodies.z[b] + k * L[2],
-                                     s.spheres.radius[b], 1.0 / (s.bodies.inv_mass[b] * s.bodies.volume[b]));
+          const auto id =
+              add_sphere(t.bodies, t.spheres, s.bodies.phase[b], s.bodies.x[b] + i * L[0],
+                         s.bodies.y[b] + j * L[1], s.bodies.z[b] + k * L[2], s.spheres.radius[b],
+                         1.0 / (s.bodies.inv_mass[b] * s.bodies.volume[b]));
           (void)id;
         }
   t.cell.length = {n * L[0], n * L[1], n * L[2]};
@@ -99,12 +126,18 @@ int main(int argc, char** argv) {
   std::uint64_t steps = 2000;
   bool no_case = false;
   std::string packing;
-  app.add_option("--fines", fines, "fines of the quick packing")->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
-  app.add_option("--tile", tiles, "paper-size packing = quick packing tiled n x n x n")->check(CLI::Range(1, 8));
-  app.add_option("--steps", steps, "timed steps per measurement")->check(CLI::Range(std::uint64_t{10}, std::uint64_t{10000000}));
-  app.add_option("--threads", max_threads, "largest thread count measured")->check(CLI::Range(1, 256));
+  app.add_option("--fines", fines, "fines of the quick packing")
+      ->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
+  app.add_option("--tile", tiles, "paper-size packing = quick packing tiled n x n x n")
+      ->check(CLI::Range(1, 8));
+  app.add_option("--steps", steps, "timed steps per measurement")
+      ->check(CLI::Range(std::uint64_t{10}, std::uint64_t{10000000}));
+  app.add_option("--threads", max_threads, "largest thread count measured")
+      ->check(CLI::Range(1, 256));
   app.add_flag("--no-case", no_case, "skip the per-stage timing of one case");
-  app.add_option("--packing", packing, "start from a matrix checkpoint (e.g. from gapstiff-dem-series' parts folder) instead of preparing one")
+  app.add_option("--packing", packing,
+                 "start from a matrix checkpoint (e.g. from gapstiff-dem-series' parts folder) "
+                 "instead of preparing one")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
@@ -126,10 +159,13 @@ int main(int argc, char** argv) {
     set_stage_time_step(quick, ps, 100e3);
     equilibrate_isotropic(quick, 100e3, 0.035, ps, 1e-3, 100000);
     const Simulation big = tile(quick, tiles);
-    std::printf("| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step | list builds | bytes/particle |\n");
+    std::printf(
+        "| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step "
+        "| list builds | bytes/particle |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (int th = 1; th <= max_threads; th *= 2) rate("quick", quick, steps, th);
-    for (int th = 1; th <= max_threads; th *= 2) rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
+    for (int th = 1; th <= max_threads; th *= 2)
+      rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
     std::printf("\npeak resident memory: %.1f MiB\n", peak_rss_kib() / 1024.0);
     if (!no_case) {
 #ifdef _OPENMP
@@ -140,16 +176,19 @@ int main(int argc, char** argv) {
       const CaseSpec& c = cases[3];
       Simulation sim = f.sim;
       t = clk::now();
-      const auto centres = place_aggregates(static_cast<std::size_t>(scaled_aggregates(c, fines)), sim.cell, ps, 1);
+      const auto centres =
+          place_aggregates(static_cast<std::size_t>(scaled_aggregates(c, fines)), sim.cell, ps, 1);
       set_stage_time_step(sim, ps, 5.0 * ps.preparation_stress);
       insert_aggregates(sim, centres, 0.035, ps);
-      equilibrate_isotropic(sim, ps.preparation_stress, 0.035, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+      equilibrate_isotropic(sim, ps.preparation_stress, 0.035, ps, ps.unbalanced_tolerance,
+                            ps.max_equilibration_steps);
       const double t_ins = secs(t);
       double t_cons = 0, t_probe = 0;
       for (double s3 : {50e3, 100e3, 200e3}) {
         t = clk::now();
         set_stage_time_step(sim, ps, s3);
-        equilibrate_isotropic(sim, s3, 0.035, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+        equilibrate_isotropic(sim, s3, 0.035, ps, ps.unbalanced_tolerance,
+                              ps.max_equilibration_steps);
         Simulation p = sim;
         equilibrate_isotropic(p, s3, 0.3, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
         t_cons += secs(t);
@@ -157,9 +196,10 @@ int main(int argc, char** argv) {
         dynamic_probe(p, s3, ps.probe_strain, ps.probe_steps, ps.probe_samples, ps);
         t_probe += secs(t);
       }
-      std::printf("\ntime per stage (%s, %d threads): preparation %.1f s | insertion + 10 kPa %.1f s | "
-                  "consolidation 50/100/200 kPa %.1f s | probes %.1f s\n",
-                  c.name.c_str(), max_threads, t_prep, t_ins, t_cons, t_probe);
+      std::printf(
+          "\ntime per stage (%s, %d threads): preparation %.1f s | insertion + 10 kPa %.1f s | "
+          "consolidation 50/100/200 kPa %.1f s | probes %.1f s\n",
+          c.name.c_str(), max_threads, t_prep, t_ins, t_cons, t_probe);
     }
     return 0;
   } catch (const std::exception& e) {

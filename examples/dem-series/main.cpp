@@ -1,13 +1,12 @@
 // gapstiff-dem-series: regenerates the paper's DEM reference data (Table 1 case list) with the
 // bundled kernel: one CSV row per state. Cases are written atomically one by one to
-// <out>.parts/<case>.csv (a rerun skips finished cases), merged into <out> at the end or by --merge.
-#include "gapstiff/dem/checkpoint.hpp"
-#include "gapstiff/dem/series.hpp"
-#include "gapstiff/dem/static_probe.hpp"
-#include "gapstiff/io/atomic_file.hpp"
+// <out>.parts/<case>.csv (a rerun skips finished cases), merged into <out> at the end or by
+// --merge.
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -18,12 +17,13 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <vector>
-#include <algorithm>
 #include <thread>
+#include <vector>
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "gapstiff/dem/checkpoint.hpp"
+#include "gapstiff/dem/series.hpp"
+#include "gapstiff/dem/static_probe.hpp"
+#include "gapstiff/io/atomic_file.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -36,9 +36,12 @@ namespace {
 
 std::string format_seconds(double s) {
   char b[32];
-  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
-  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  if (s < 120)
+    std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200)
+    std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else
+    std::snprintf(b, sizeof b, "%.1f h", s / 3600);
   return b;
 }
 
@@ -80,17 +83,20 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"quick", "paper"}));
   app.add_option("--fines", fines, "number of initial fines (overrides --scale)")
       ->check(CLI::Range(std::size_t{50}, std::size_t{10000000}));
-  app.add_option("--cases", cases_opt,
-                 "comma-separated case names or prefixes (S1, S2, S3, A, S1-psi8.1, ...); default all");
+  app.add_option(
+      "--cases", cases_opt,
+      "comma-separated case names or prefixes (S1, S2, S3, A, S1-psi8.1, ...); default all");
   app.add_option("--seed", seed, "random seed (gas, aggregate placement, clump shape)");
   app.add_option("--out", out, "output CSV (default dem-<scale>.csv)");
-  app.add_option("--parts", parts_opt, "folder of per-case results and matrix checkpoints (default <out>.parts)");
+  app.add_option("--parts", parts_opt,
+                 "folder of per-case results and matrix checkpoints (default <out>.parts)");
   app.add_option("--shard", shard_opt, "k/N: run only the cases i with i % N == k - 1");
   app.add_flag("--merge", merge_only, "merge the finished case files into --out and exit");
   app.add_flag("--list", list, "list the cases and exit");
   app.add_flag("--target-e", target_e,
                "prepare each matrix to the paper's void ratio (secant search over mu_prep)");
-  app.add_option("--mu-prep", mu_opt, "mu_prep per matrix, e.g. dense=0.035,medium=0.09,loose=0.20");
+  app.add_option("--mu-prep", mu_opt,
+                 "mu_prep per matrix, e.g. dense=0.035,medium=0.09,loose=0.20");
   app.add_flag("--force", force, "rerun cases whose results already exist");
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
       ->check(CLI::Range(1, 1024));
@@ -150,9 +156,11 @@ int main(int argc, char** argv) {
     for (const auto& kv : split(mu_opt, ',')) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || !matrices.count(kv.substr(0, eq)))
-        throw CLI::ValidationError("--mu-prep", "expected dense=<mu>,medium=<mu>,loose=<mu>, got '" + kv + "'");
+        throw CLI::ValidationError("--mu-prep",
+                                   "expected dense=<mu>,medium=<mu>,loose=<mu>, got '" + kv + "'");
       const double mu = std::stod(kv.substr(eq + 1));
-      if (!(mu >= 0.0 && mu <= 1.0)) throw CLI::ValidationError("--mu-prep", "mu_prep must be in [0, 1]");
+      if (!(mu >= 0.0 && mu <= 1.0))
+        throw CLI::ValidationError("--mu-prep", "mu_prep must be in [0, 1]");
       matrices[kv.substr(0, eq)].mu_prep = mu;
     }
     // shard
@@ -205,11 +213,17 @@ int main(int argc, char** argv) {
       std::size_t missing = 0, rows = 0;
       for (const auto& c : selected) {
         const fs::path f = parts / (c.name + ".csv");
-        if (!fs::exists(f)) { ++missing; continue; }
+        if (!fs::exists(f)) {
+          ++missing;
+          continue;
+        }
         std::stringstream ss(read_file(f));
         std::string line;
         while (std::getline(ss, line))
-          if (!line.empty() && line[0] != '#' && line.rfind("case,", 0) != 0) { o << line << "\n"; ++rows; }
+          if (!line.empty() && line[0] != '#' && line.rfind("case,", 0) != 0) {
+            o << line << "\n";
+            ++rows;
+          }
       }
       gapstiff::io::write_file_atomically(out, o.str());
       std::cerr << "merged " << rows << " rows into " << out;
@@ -222,12 +236,14 @@ int main(int argc, char** argv) {
     fs::create_directories(parts);
     std::vector<CaseSpec> mine;
     for (std::size_t i = 0; i < selected.size(); ++i)
-      if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k - 1) mine.push_back(selected[i]);
+      if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) == shard_k - 1)
+        mine.push_back(selected[i]);
     std::size_t states_total = 0, states_done = 0;
     std::vector<CaseSpec> todo;
     for (const auto& c : mine) {
       if (!force && fs::exists(parts / (c.name + ".csv"))) {
-        std::cerr << "skip " << c.name << " (done: " << (parts / (c.name + ".csv")).string() << ")\n";
+        std::cerr << "skip " << c.name << " (done: " << (parts / (c.name + ".csv")).string()
+                  << ")\n";
         continue;
       }
       todo.push_back(c);
@@ -248,7 +264,9 @@ int main(int argc, char** argv) {
               << shard_k << "/" << shard_n << "\n";
     ps.log = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
     const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     std::map<std::string, FinesSpecimen> cache;
     std::size_t failed = 0;
     for (std::size_t ci = 0; ci < todo.size(); ++ci) {
@@ -268,8 +286,13 @@ int main(int argc, char** argv) {
         for (;;) {
           if (fs::exists(ck)) break;
           const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-          if (fd >= 0) { ::close(fd); own_lock = true; break; }
-          std::cerr << "  matrix " << c.matrix << ": waiting for another shard (" << lock.string() << ")\n";
+          if (fd >= 0) {
+            ::close(fd);
+            own_lock = true;
+            break;
+          }
+          std::cerr << "  matrix " << c.matrix << ": waiting for another shard (" << lock.string()
+                    << ")\n";
           std::this_thread::sleep_for(std::chrono::seconds(5));
         }
         if (fs::exists(ck)) {
@@ -281,13 +304,15 @@ int main(int argc, char** argv) {
                     << f.mu_prep << ", e " << f.void_ratio << ")\n";
         } else {
           std::cerr << "  matrix " << c.matrix << ": preparing " << fines << " fines ("
-                    << (target_e ? "target e = " + std::to_string(ms.paper_e50) : "mu_prep = " + std::to_string(ms.mu_prep))
+                    << (target_e ? "target e = " + std::to_string(ms.paper_e50)
+                                 : "mu_prep = " + std::to_string(ms.mu_prep))
                     << ")\n";
           f = target_e ? prepare_fines_to_void_ratio(fines, ms.paper_e50, ps, seed)
                        : prepare_fines(fines, ms.mu_prep, ps, seed);
           if (!f.equilibrium.converged)
-            std::cerr << "  warning: matrix " << c.matrix << " did not reach the equilibrium tolerance ("
-                      << f.equilibrium.unbalanced << ")\n";
+            std::cerr << "  warning: matrix " << c.matrix
+                      << " did not reach the equilibrium tolerance (" << f.equilibrium.unbalanced
+                      << ")\n";
           save_checkpoint(f.sim, ck.string());
           if (own_lock) fs::remove(lock);
         }
@@ -295,51 +320,52 @@ int main(int argc, char** argv) {
       }
       const FinesSpecimen& m = cache.at(c.matrix);
       try {
-      std::ostringstream part;
-      part << "# case " << c.name << " seed " << seed << "\n# command: " << cmd.str() << "\n"
-           << full_header() << "\n";
-      std::size_t idx = 0;
-      // the static probe of each state, taken by the protocol's hook before the dynamic probe
-      std::vector<StaticProbeResult> statics;
-      ps.run_dynamic_probe = probe != "static";
-      ps.on_probe_state = [&](const Simulation& sim) {
-        if (probe != "dynamic") {
-          StaticProbeSettings st;
-          st.check_regularisation = false;
-          st.solver = static_solver == "ldlt"      ? StaticSolver::ldlt
-                      : static_solver == "cholmod" ? StaticSolver::cholmod
-                      : static_solver == "cg"      ? StaticSolver::cg
-                                                   : StaticSolver::automatic;
-          statics.push_back(static_probe(sim, st));
-        }
-      };
-      run_case(c, m, ps, seed, [&](const StateResult& s0) {
-        StateResult s = s0;
-        const double g_dyn = s.probe.G;
-        StaticProbeResult st;
-        if (probe != "dynamic" && idx < statics.size()) st = statics[idx];
-        if (probe == "static") s.probe.G = st.G_triaxial;
-        std::ostringstream extra;
-        extra << std::setprecision(8) << ',' << probe << ',' << st.G_triaxial / 1e6 << ','
-              << st.G_iso / 1e6 << ',' << st.K_iso / 1e6 << ',' << st.anisotropy << ','
-              << (probe == "static" ? std::string() : std::to_string(g_dyn / 1e6)) << ','
-              << st.seconds_total << ',' << st.rattlers_removed + st.cluster_bodies_removed;
-        part << csv_row(c, fines, seed, m.mu_prep, ps.density_scale, ps.probe_strain, s, idx)
-             << extra.str() << "\n";
-        ++idx;
-        ++states_done;
-        const double el = elapsed();
-        const double rate = states_done / el;
-        const double eta = (states_total - states_done) / rate;
-        std::fprintf(stderr,
-                     "[%zu/%zu] %-11s sigma3 = %3.0f kPa: e = %.4f phi_a = %.3f N_f = %zu N_a = %zu "
-                     "G = %.1f MPa sliding %.2f%% | %zu/%zu states, %.2f states/min, elapsed %s, ETA %s\n",
-                     ci + 1, todo.size(), c.name.c_str(), s.sigma3_target / 1e3, s.e, s.phi_a,
-                     s.volumes.n_fines, s.volumes.n_coarse, s.probe.G / 1e6,
-                     s.probe.end.sliding_percent, states_done, states_total, 60.0 * rate,
-                     format_seconds(el).c_str(), format_seconds(eta).c_str());
-      });
-      gapstiff::io::write_file_atomically((parts / (c.name + ".csv")).string(), part.str());
+        std::ostringstream part;
+        part << "# case " << c.name << " seed " << seed << "\n# command: " << cmd.str() << "\n"
+             << full_header() << "\n";
+        std::size_t idx = 0;
+        // the static probe of each state, taken by the protocol's hook before the dynamic probe
+        std::vector<StaticProbeResult> statics;
+        ps.run_dynamic_probe = probe != "static";
+        ps.on_probe_state = [&](const Simulation& sim) {
+          if (probe != "dynamic") {
+            StaticProbeSettings st;
+            st.check_regularisation = false;
+            st.solver = static_solver == "ldlt"      ? StaticSolver::ldlt
+                        : static_solver == "cholmod" ? StaticSolver::cholmod
+                        : static_solver == "cg"      ? StaticSolver::cg
+                                                     : StaticSolver::automatic;
+            statics.push_back(static_probe(sim, st));
+          }
+        };
+        run_case(c, m, ps, seed, [&](const StateResult& s0) {
+          StateResult s = s0;
+          const double g_dyn = s.probe.G;
+          StaticProbeResult st;
+          if (probe != "dynamic" && idx < statics.size()) st = statics[idx];
+          if (probe == "static") s.probe.G = st.G_triaxial;
+          std::ostringstream extra;
+          extra << std::setprecision(8) << ',' << probe << ',' << st.G_triaxial / 1e6 << ','
+                << st.G_iso / 1e6 << ',' << st.K_iso / 1e6 << ',' << st.anisotropy << ','
+                << (probe == "static" ? std::string() : std::to_string(g_dyn / 1e6)) << ','
+                << st.seconds_total << ',' << st.rattlers_removed + st.cluster_bodies_removed;
+          part << csv_row(c, fines, seed, m.mu_prep, ps.density_scale, ps.probe_strain, s, idx)
+               << extra.str() << "\n";
+          ++idx;
+          ++states_done;
+          const double el = elapsed();
+          const double rate = states_done / el;
+          const double eta = (states_total - states_done) / rate;
+          std::fprintf(
+              stderr,
+              "[%zu/%zu] %-11s sigma3 = %3.0f kPa: e = %.4f phi_a = %.3f N_f = %zu N_a = %zu "
+              "G = %.1f MPa sliding %.2f%% | %zu/%zu states, %.2f states/min, elapsed %s, ETA %s\n",
+              ci + 1, todo.size(), c.name.c_str(), s.sigma3_target / 1e3, s.e, s.phi_a,
+              s.volumes.n_fines, s.volumes.n_coarse, s.probe.G / 1e6, s.probe.end.sliding_percent,
+              states_done, states_total, 60.0 * rate, format_seconds(el).c_str(),
+              format_seconds(eta).c_str());
+        });
+        gapstiff::io::write_file_atomically((parts / (c.name + ".csv")).string(), part.str());
       } catch (const run_error& e) {
         // a numerical failure loses this case only; the others still run
         ++failed;
@@ -347,8 +373,11 @@ int main(int argc, char** argv) {
       }
     }
     std::cerr << "done in " << format_seconds(elapsed()) << "\n";
-    if (shard_n == 1) merge();
-    else std::cerr << "shard finished; run with --merge (same --out/--cases) once all shards are done\n";
+    if (shard_n == 1)
+      merge();
+    else
+      std::cerr
+          << "shard finished; run with --merge (same --out/--cases) once all shards are done\n";
     if (failed) {
       std::cerr << "gapstiff-dem-series: " << failed << " case(s) failed (see above)\n";
       return 2;

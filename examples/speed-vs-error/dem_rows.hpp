@@ -4,22 +4,21 @@
 // the time per state.
 #pragma once
 
-#include "report.hpp"
-
-#include <gapstiff/dem/protocol.hpp>
-#include <gapstiff/dem/static_probe.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/dem/protocol.hpp>
+#include <gapstiff/dem/static_probe.hpp>
 #include <string>
 #include <vector>
+
+#include "report.hpp"
 
 namespace speed_vs_error {
 
 struct DemRowSettings {
-  std::size_t fines = 500;                         ///< packing of the probe rows
+  std::size_t fines = 500;                                    ///< packing of the probe rows
   std::vector<std::uint64_t> probe_steps{1000, 4000, 16000};  ///< dynamic probe to eps_a = 1e-5
   std::vector<std::size_t> rev_fines{500, 1000};  ///< REV rows (add 2000 5000 20000 for the issue)
   int rev_seeds = 3;
@@ -90,12 +89,14 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     for (double g : G) mean += g;
     mean /= static_cast<double>(G.size());
     for (double g : G) var += (g - mean) * (g - mean);
-    const double cv = G.size() > 1 ? std::sqrt(var / static_cast<double>(G.size() - 1)) / mean : 0.0;
+    const double cv =
+        G.size() > 1 ? std::sqrt(var / static_cast<double>(G.size() - 1)) / mean : 0.0;
     std::sort(T.begin(), T.end());
     char set[128];
-    std::snprintf(set, sizeof set, "%zu fines, %d seeds, mean G %.1f MPa", nf, ds.rev_seeds, mean / 1e6);
-    rows.push_back(Row{"dem-rev", "REV: prepare + equilibrate + static probe", set,
-                       T[T.size() / 2], "state", cv, "std(G) / mean(G) across seeds"});
+    std::snprintf(set, sizeof set, "%zu fines, %d seeds, mean G %.1f MPa", nf, ds.rev_seeds,
+                  mean / 1e6);
+    rows.push_back(Row{"dem-rev", "REV: prepare + equilibrate + static probe", set, T[T.size() / 2],
+                       "state", cv, "std(G) / mean(G) across seeds"});
   }
 }
 

@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     if (want("dem")) {
       speed_vs_error::dem_rows(rows, dem, repeats);
       speed_vs_error::print_markdown(rows, "dem", "DEM probes (fines at 100 kPa, one core)");
-      speed_vs_error::print_markdown(rows, "dem-rev", "DEM REV size (static probe, fines at 100 kPa)");
+      speed_vs_error::print_markdown(rows, "dem-rev",
+                                     "DEM REV size (static probe, fines at 100 kPa)");
     }
     if (!csv.empty()) speed_vs_error::write_csv(rows, csv);
     return 0;

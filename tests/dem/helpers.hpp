@@ -5,7 +5,8 @@ namespace dem_test {
 using namespace gapstiff::dem;
 
 /// Two spheres in a large periodic cell, along x, centre distance r1 + r2 - delta.
-inline Simulation two_spheres(double r1, double r2, double delta, double x0 = 0.05, double L = 0.1) {
+inline Simulation two_spheres(double r1, double r2, double delta, double x0 = 0.05,
+                              double L = 0.1) {
   Simulation sim;
   sim.cell.length = {L, L, L};
   sim.local_damping = 0.0;

@@ -1,9 +1,8 @@
 // Clump mass properties against exact cases and an independent, finer voxel integration.
-#include "gapstiff/dem/clump.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
+
+#include "gapstiff/dem/clump.hpp"
 
 using namespace gapstiff::dem;
 
@@ -14,7 +13,10 @@ MassProperties brute_voxels(const ClumpShape& s, int n) {
   double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
   const std::vector<double>* c[3] = {&s.x, &s.y, &s.z};
   for (std::size_t k = 0; k < s.r.size(); ++k)
-    for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], (*c[a])[k] - s.r[k]); hi[a] = std::max(hi[a], (*c[a])[k] + s.r[k]); }
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], (*c[a])[k] - s.r[k]);
+      hi[a] = std::max(hi[a], (*c[a])[k] + s.r[k]);
+    }
   const double h = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / n;
   MassProperties m;
   Eigen::Matrix3d S2 = Eigen::Matrix3d::Zero();
@@ -29,7 +31,9 @@ MassProperties brute_voxels(const ClumpShape& s, int n) {
         }
         if (!in) continue;
         const Eigen::Vector3d p(x, y, z);
-        m.volume += h * h * h; S1 += h * h * h * p; S2 += h * h * h * p * p.transpose();
+        m.volume += h * h * h;
+        S1 += h * h * h * p;
+        S2 += h * h * h * p * p.transpose();
       }
   m.centre = S1 / m.volume;
   const Eigen::Matrix3d C = S2 - m.volume * m.centre * m.centre.transpose();
@@ -42,7 +46,8 @@ TEST_CASE("Clump of one sphere and of two disjoint spheres: exact volume and cen
   const double r = 1e-3;
   auto one = make_clump_shape({0.3e-3}, {0}, {-0.2e-3}, {r}, 128);
   CHECK(one.volume == Approx(4.0 / 3.0 * PI * r * r * r).epsilon(2e-3));
-  for (int a = 0; a < 3; ++a) CHECK(one.inertia_per_density[a] == Approx(0.4 * one.volume * r * r).epsilon(4e-3));
+  for (int a = 0; a < 3; ++a)
+    CHECK(one.inertia_per_density[a] == Approx(0.4 * one.volume * r * r).epsilon(4e-3));
   CHECK(std::abs(one.x[0]) + std::abs(one.y[0]) + std::abs(one.z[0]) < 1e-3 * r);
   // two spheres of radii r and r/2, centres 3r apart: parallel-axis theorem
   auto two = make_clump_shape({0, 3 * r}, {0, 0}, {0, 0}, {r, 0.5 * r}, 160);
@@ -58,7 +63,9 @@ TEST_CASE("Clump of one sphere and of two disjoint spheres: exact volume and cen
   CHECK(I[2] == Approx(Iperp).epsilon(5e-3));
 }
 
-TEST_CASE("Natural aggregate of 123 spheres with the 6 mm sphere volume and aspect about 0.83 matches fine voxels") {
+TEST_CASE(
+    "Natural aggregate of 123 spheres with the 6 mm sphere volume and aspect about 0.83 matches "
+    "fine voxels") {
   const ClumpShape s = natural_aggregate(2024);
   REQUIRE(s.r.size() == 123);
   const double V6 = PI * 6e-3 * 6e-3 * 6e-3 / 6.0;

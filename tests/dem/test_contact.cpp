@@ -1,18 +1,17 @@
 // Two-sphere physics of the kernel against closed forms (Hertz, Mindlin, Coulomb) and the
 // periodic boundary, plus the robustness checks (critical step, NaN, blow-up).
-#include "helpers.hpp"
-#include "gapstiff/dem/measure.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
+
+#include "gapstiff/dem/measure.hpp"
+#include "helpers.hpp"
 
 using namespace dem_test;
 
 TEST_CASE("Hertz normal force and stiffness of two spheres equal the closed form") {
   const double M = 10e9, nu = 0.15;
-  const double E = 2.0 * M * (1.0 + nu);                  // Young's modulus of the particles
-  const double Estar = E / (2.0 * (1.0 - nu * nu));       // two identical materials
+  const double E = 2.0 * M * (1.0 + nu);             // Young's modulus of the particles
+  const double Estar = E / (2.0 * (1.0 - nu * nu));  // two identical materials
   for (double r2 : {0.75e-3, 3.0e-3}) {
     const double r1 = 0.75e-3, Rs = r1 * r2 / (r1 + r2);
     for (double delta : {1e-8, 1e-7, 2e-6}) {
@@ -26,7 +25,10 @@ TEST_CASE("Hertz normal force and stiffness of two spheres equal the closed form
       // stiffness: central difference of the kernel's force
       const double h = 1e-4 * delta;
       auto fp = two_spheres(r1, r2, delta + h), fm = two_spheres(r1, r2, delta - h);
-      for (auto* s : {&fp, &fm}) { s->neighbors.build(s->cell, s->bodies, s->spheres); s->compute_forces(); }
+      for (auto* s : {&fp, &fm}) {
+        s->neighbors.build(s->cell, s->bodies, s->spheres);
+        s->compute_forces();
+      }
       const double k = (fp.neighbors.pairs[0].fn - fm.neighbors.pairs[0].fn) / (2 * h);
       CHECK(k == Approx(2.0 * Estar * std::sqrt(Rs * delta)).epsilon(1e-5));
       CHECK(sim.max_kn == Approx(2.0 * Estar * std::sqrt(Rs * delta)).epsilon(1e-9));
@@ -85,14 +87,19 @@ TEST_CASE("Energy is conserved without damping in a frictionless periodic gas") 
     bool ok = true;
     for (std::size_t j = 0; j < sim.bodies.size() && ok; ++j) {
       double d2 = 0;
-      for (auto [a, b] : {std::pair{x, sim.bodies.x[j]}, {y, sim.bodies.y[j]}, {z, sim.bodies.z[j]}}) {
-        double d = a - b; d -= std::round(d / L) * L; d2 += d * d;
+      for (auto [a, b] :
+           {std::pair{x, sim.bodies.x[j]}, {y, sim.bodies.y[j]}, {z, sim.bodies.z[j]}}) {
+        double d = a - b;
+        d -= std::round(d / L) * L;
+        d2 += d * d;
       }
       ok = d2 > 4.4 * r * r;
     }
     if (!ok) continue;
     const auto id = add_sphere(sim.bodies, sim.spheres, Phase::fine, x, y, z, r, 2650);
-    sim.bodies.vx[id] = V(rng); sim.bodies.vy[id] = V(rng); sim.bodies.vz[id] = V(rng);
+    sim.bodies.vx[id] = V(rng);
+    sim.bodies.vy[id] = V(rng);
+    sim.bodies.vz[id] = V(rng);
   }
   const double m = 1.0 / sim.bodies.inv_mass[0];
   const HertzMindlin hm(sim.material);
@@ -111,7 +118,8 @@ TEST_CASE("Energy is conserved without damping in a frictionless periodic gas") 
       collisions += (t && !touching[p]);
       touching[p] = t;
     }
-    if (k % 50 == 0) worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() - E0) / E0);
+    if (k % 50 == 0)
+      worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() - E0) / E0);
   }
   CHECK(collisions > 30);  // collisions happened (list rebuilds may recount a few)
   CHECK(worst < 2e-3);
@@ -123,7 +131,8 @@ TEST_CASE("Tangential spring is kt du_t and rotates with the contact and is capp
   sim.material.friction = 0.3;
   sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
   const HertzMindlin hm(sim.material);
-  const double Rs = 0.5 * r, kt = hm.tangential_stiffness(Rs, delta), Fn = hm.normal_force(Rs, delta);
+  const double Rs = 0.5 * r, kt = hm.tangential_stiffness(Rs, delta),
+               Fn = hm.normal_force(Rs, delta);
   // move sphere 1 tangentially (y) at speed v; the spring force on sphere 0 is +kt u
   const double v = 2e-2;
   sim.dt = 1e-9;
@@ -171,7 +180,9 @@ TEST_CASE("A contact across the periodic boundary equals the same contact inside
   for (auto* s : {&inside, &across}) {
     s->material.friction = 0.3;
     s->dt = 1e-8;
-    s->bodies.vy[1] = 1e-3; s->bodies.vz[0] = -2e-3; s->bodies.wz[1] = 3.0;
+    s->bodies.vy[1] = 1e-3;
+    s->bodies.vz[0] = -2e-3;
+    s->bodies.wz[1] = 3.0;
     s->servo.strain_rate = {1e-2, -2e-2, 0};
     for (int k = 0; k < 300; ++k) s->step();
   }
@@ -183,18 +194,23 @@ TEST_CASE("A contact across the periodic boundary equals the same contact inside
     CHECK(b.ft[k] == Approx(a.ft[k]).epsilon(1e-7).margin(1e-12 * a.fn));
     CHECK(b.n[k] == Approx(a.n[k]).margin(1e-9));
   }
-  for (int k = 0; k < 9; ++k) CHECK(across.stress[k] == Approx(inside.stress[k]).epsilon(1e-6).margin(1e-9 * std::abs(inside.stress[0])));
+  for (int k = 0; k < 9; ++k)
+    CHECK(across.stress[k] ==
+          Approx(inside.stress[k]).epsilon(1e-6).margin(1e-9 * std::abs(inside.stress[0])));
   CHECK(across.bodies.tz[0] == Approx(inside.bodies.tz[0]).epsilon(1e-7));
 }
 
 TEST_CASE("A time step above the critical one is refused with the numbers") {
   auto sim = two_spheres(0.75e-3, 0.75e-3, 1e-6);
   const HertzMindlin hm(sim.material);
-  const double kn = hm.normal_stiffness(0.375e-3, 1e-6), kt = hm.tangential_stiffness(0.375e-3, 1e-6);
+  const double kn = hm.normal_stiffness(0.375e-3, 1e-6),
+               kt = hm.tangential_stiffness(0.375e-3, 1e-6);
   const double tc = critical_time_step(sim.min_mass(), kn, kt);
   sim.dt = 1.01 * tc;
   CHECK_THROWS_AS(sim.check_time_step(kn, kt, "test"), run_error);
-  try { sim.check_time_step(kn, kt, "test"); } catch (const run_error& e) {
+  try {
+    sim.check_time_step(kn, kt, "test");
+  } catch (const run_error& e) {
     CHECK_THAT(e.what(), Catch::Contains("critical step") && Catch::Contains("kn ="));
   }
   sim.dt = 0.99 * tc;
@@ -210,18 +226,26 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   sim.dt = 1e-8;
   sim.run(3);
   sim.bodies.vy[1] = std::nan("");
-  try { sim.step(); FAIL("no error"); } catch (const run_error& e) {
-    CHECK_THAT(e.what(), Catch::Contains("step 3") && Catch::Contains("body 1") && Catch::Contains("NaN"));
+  try {
+    sim.step();
+    FAIL("no error");
+  } catch (const run_error& e) {
+    CHECK_THAT(e.what(),
+               Catch::Contains("step 3") && Catch::Contains("body 1") && Catch::Contains("NaN"));
   }
   auto s2 = two_spheres(0.75e-3, 0.75e-3, -1e-5);
   s2.dt = 1e-8;
   s2.bodies.vx[0] = 1e4;  // would cross 5 % of the radius in one step
-  try { s2.step(); FAIL("no error"); } catch (const run_error& e) {
+  try {
+    s2.step();
+    FAIL("no error");
+  } catch (const run_error& e) {
     CHECK_THAT(e.what(), Catch::Contains("body 0") && Catch::Contains("blow-up"));
   }
 }
 
-TEST_CASE("Contact geometry for a static probe: branch, arms and stiffnesses of a periodic contact") {
+TEST_CASE(
+    "Contact geometry for a static probe: branch, arms and stiffnesses of a periodic contact") {
   const double r1 = 0.75e-3, r2 = 3e-3, delta = 1e-6, L = 0.02;
   auto sim = two_spheres(r1, r2, delta, L - 0.4 * r1, L);
   sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);

@@ -1,15 +1,15 @@
 // The cell-list + Verlet neighbour list against brute force over all periodic images.
-#include "helpers.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <map>
 #include <random>
+
+#include "helpers.hpp"
 
 using namespace dem_test;
 
 namespace {
-// all pairs (a<b, different bodies) with |d + s L| < r_a + r_b + skin for some image s in {-1,0,1}^3
+// all pairs (a<b, different bodies) with |d + s L| < r_a + r_b + skin for some image s in
+// {-1,0,1}^3
 std::map<std::uint64_t, std::array<int, 3>> brute_force(const Simulation& sim) {
   std::map<std::uint64_t, std::array<int, 3>> out;
   const auto& L = sim.cell.length;
@@ -17,12 +17,14 @@ std::map<std::uint64_t, std::array<int, 3>> brute_force(const Simulation& sim) {
   for (std::uint32_t a = 0; a < ns; ++a)
     for (std::uint32_t b = a + 1; b < ns; ++b) {
       if (sim.spheres.body[a] == sim.spheres.body[b]) continue;
-      const auto pa = sphere_position(sim.bodies, sim.spheres, a), pb = sphere_position(sim.bodies, sim.spheres, b);
+      const auto pa = sphere_position(sim.bodies, sim.spheres, a),
+                 pb = sphere_position(sim.bodies, sim.spheres, b);
       const double rc = sim.spheres.radius[a] + sim.spheres.radius[b] + sim.neighbors.skin;
       for (int sx = -2; sx <= 2; ++sx)
         for (int sy = -2; sy <= 2; ++sy)
           for (int sz = -2; sz <= 2; ++sz) {
-            const double dx = pb[0] + sx * L[0] - pa[0], dy = pb[1] + sy * L[1] - pa[1], dz = pb[2] + sz * L[2] - pa[2];
+            const double dx = pb[0] + sx * L[0] - pa[0], dy = pb[1] + sy * L[1] - pa[1],
+                         dz = pb[2] + sz * L[2] - pa[2];
             if (dx * dx + dy * dy + dz * dz < rc * rc) {
               REQUIRE(out.count((std::uint64_t(a) << 32) | b) == 0);  // one image only
               out[(std::uint64_t(a) << 32) | b] = {sx, sy, sz};
@@ -89,10 +91,12 @@ TEST_CASE("Contact state survives list rebuilds and the skin criterion catches a
   sim.step();
   rebuilt.step();
   CHECK(rebuilt.neighbors.builds == builds + 1);
-  for (int k = 0; k < 3; ++k) CHECK(rebuilt.neighbors.pairs[0].ft[k] == sim.neighbors.pairs[0].ft[k]);
+  for (int k = 0; k < 3; ++k)
+    CHECK(rebuilt.neighbors.pairs[0].ft[k] == sim.neighbors.pairs[0].ft[k]);
   // a third sphere coming from outside the list range enters the list before it touches
   Simulation s3 = two_spheres(0.75e-3, 0.75e-3, -0.5e-3);
-  add_sphere(s3.bodies, s3.spheres, Phase::fine, s3.bodies.x[0], s3.bodies.y[0] + 3e-3, 0.05, 0.75e-3, 2650);
+  add_sphere(s3.bodies, s3.spheres, Phase::fine, s3.bodies.x[0], s3.bodies.y[0] + 3e-3, 0.05,
+             0.75e-3, 2650);
   s3.bodies.vy[2] = -2.0;
   s3.dt = 1e-7;
   bool touched = false;
@@ -103,10 +107,10 @@ TEST_CASE("Contact state survives list rebuilds and the skin criterion catches a
   CHECK(touched);
 }
 
-#include "gapstiff/dem/checkpoint.hpp"
-
 #include <cstdio>
 #include <filesystem>
+
+#include "gapstiff/dem/checkpoint.hpp"
 
 TEST_CASE("A checkpointed run resumes exactly where it stopped") {
   auto sim = two_spheres(0.75e-3, 3e-3, 1e-6);
@@ -116,7 +120,8 @@ TEST_CASE("A checkpointed run resumes exactly where it stopped") {
   sim.bodies.vy[1] = 1e-3;
   sim.servo.isotropic(1e3);
   sim.run(50);
-  const std::string path = (std::filesystem::temp_directory_path() / "gapstiff-dem-ckpt-test.bin").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "gapstiff-dem-ckpt-test.bin").string();
   save_checkpoint(sim, path);
   Simulation resumed = load_checkpoint(path);
   std::remove(path.c_str());

@@ -1,10 +1,9 @@
 // Packings through the paper's protocol: frozen-contact affine stiffness, G ~ p^n, sliding,
 // coordination, linearity of the probe, and the Series-1 trend (G rises with phi_a).
-#include "gapstiff/dem/protocol.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
+
+#include "gapstiff/dem/protocol.hpp"
 
 using namespace gapstiff::dem;
 
@@ -32,11 +31,14 @@ TEST_CASE("Fines preparation reaches equilibrium at 10 kPa and phase stresses ad
   CHECK(s.contacts.cn_total < 7.0);
 }
 
-TEST_CASE("Affine strain with frozen contacts gives the stress increment the contact stiffnesses predict") {
+TEST_CASE(
+    "Affine strain with frozen contacts gives the stress increment the contact stiffnesses "
+    "predict") {
   Simulation sim = fines500().sim;
   const HertzMindlin hm(sim.material);
   sim.material.friction = 1e9;  // no sliding: the elastic increment only
-  for (auto* v : {&sim.bodies.vx, &sim.bodies.vy, &sim.bodies.vz, &sim.bodies.wx, &sim.bodies.wy, &sim.bodies.wz})
+  for (auto* v : {&sim.bodies.vx, &sim.bodies.vy, &sim.bodies.vz, &sim.bodies.wx, &sim.bodies.wy,
+                  &sim.bodies.wz})
     std::fill(v->begin(), v->end(), 0.0);
   sim.cell.strain_rate = {0, 0, 0};
   sim.neighbors.dirty = true;
@@ -49,19 +51,27 @@ TEST_CASE("Affine strain with frozen contacts gives the stress increment the con
   std::array<double, 9> pred{};
   for (const auto& c : sim.neighbors.pairs) {
     if (c.delta <= 0) continue;
-    const double ra = sim.spheres.radius[c.a], rb = sim.spheres.radius[c.b], Rs = ra * rb / (ra + rb);
+    const double ra = sim.spheres.radius[c.a], rb = sim.spheres.radius[c.b],
+                 Rs = ra * rb / (ra + rb);
     const std::uint32_t i = sim.spheres.body[c.a], j = sim.spheres.body[c.b];
     const double D[3] = {sim.bodies.x[j] + c.shift[0] * sim.cell.length[0] - sim.bodies.x[i],
                          sim.bodies.y[j] + c.shift[1] * sim.cell.length[1] - sim.bodies.y[i],
                          sim.bodies.z[j] + c.shift[2] * sim.cell.length[2] - sim.bodies.z[i]};
     const double dist = std::sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2]);
     double du[3], un = 0, dn[3], dnft = 0;
-    for (int k = 0; k < 3; ++k) { du[k] = eps[k] * D[k]; un += c.n[k] * du[k]; }
-    for (int k = 0; k < 3; ++k) { dn[k] = (du[k] - un * c.n[k]) / dist; dnft += dn[k] * c.ft[k]; }
+    for (int k = 0; k < 3; ++k) {
+      du[k] = eps[k] * D[k];
+      un += c.n[k] * du[k];
+    }
+    for (int k = 0; k < 3; ++k) {
+      dn[k] = (du[k] - un * c.n[k]) / dist;
+      dnft += dn[k] * c.ft[k];
+    }
     const double kn = hm.normal_stiffness(Rs, c.delta), kt = hm.tangential_stiffness(Rs, c.delta);
     for (int r = 0; r < 3; ++r) {
       const double f = -c.fn * c.n[r] + c.ft[r];
-      const double df = kn * un * c.n[r] - c.fn * dn[r] + kt * (du[r] - un * c.n[r]) - c.n[r] * dnft;
+      const double df =
+          kn * un * c.n[r] - c.fn * dn[r] + kt * (du[r] - un * c.n[r]) - c.n[r] * dnft;
       for (int q = 0; q < 3; ++q) pred[3 * r + q] -= (df * D[q] + f * du[q]) / V0;
     }
   }
@@ -72,19 +82,24 @@ TEST_CASE("Affine strain with frozen contacts gives the stress increment the con
   for (int k = 0; k < 3; ++k) sim.cell.strain_rate[k] = eps[k] / sim.dt;
   sim.compute_forces();  // tangential increment from the affine relative motion
   for (std::size_t i = 0; i < sim.bodies.size(); ++i) {
-    sim.bodies.x[i] *= 1 + eps[0]; sim.bodies.y[i] *= 1 + eps[1]; sim.bodies.z[i] *= 1 + eps[2];
+    sim.bodies.x[i] *= 1 + eps[0];
+    sim.bodies.y[i] *= 1 + eps[1];
+    sim.bodies.z[i] *= 1 + eps[2];
   }
   sim.cell.advance(sim.dt);
   sim.cell.strain_rate = {0, 0, 0};
   sim.compute_forces();  // new geometry, normals, rotated tangential forces
   const double scale = std::abs(pred[8]);
   REQUIRE(scale > 0);
-  for (int k = 0; k < 9; ++k) CHECK((sim.stress[k] - s0[k]) == Approx(pred[k]).epsilon(1e-3).margin(1e-3 * scale));
+  for (int k = 0; k < 9; ++k)
+    CHECK((sim.stress[k] - s0[k]) == Approx(pred[k]).epsilon(1e-3).margin(1e-3 * scale));
   // the affine axial modulus is the frozen-contact stiffness: much larger than the stress
   CHECK(std::abs(pred[8] / eps[2]) > 100 * 10e3);
 }
 
-TEST_CASE("Fines at 50 100 200 kPa: G ~ p^n with n in 0.30-0.45 and sliding under 1% and physical coordination") {
+TEST_CASE(
+    "Fines at 50 100 200 kPa: G ~ p^n with n in 0.30-0.45 and sliding under 1% and physical "
+    "coordination") {
   const ProtocolSettings ps = quick_settings();
   Simulation spec = fines500().sim;
   std::vector<double> G, p;
@@ -104,9 +119,15 @@ TEST_CASE("Fines at 50 100 200 kPa: G ~ p^n with n in 0.30-0.45 and sliding unde
   }
   // least-squares slope of ln G against ln p
   double mx = 0, my = 0;
-  for (int k = 0; k < 3; ++k) { mx += std::log(p[k]) / 3; my += std::log(G[k]) / 3; }
+  for (int k = 0; k < 3; ++k) {
+    mx += std::log(p[k]) / 3;
+    my += std::log(G[k]) / 3;
+  }
   double sxy = 0, sxx = 0;
-  for (int k = 0; k < 3; ++k) { sxy += (std::log(p[k]) - mx) * (std::log(G[k]) - my); sxx += std::pow(std::log(p[k]) - mx, 2); }
+  for (int k = 0; k < 3; ++k) {
+    sxy += (std::log(p[k]) - mx) * (std::log(G[k]) - my);
+    sxx += std::pow(std::log(p[k]) - mx, 2);
+  }
   const double n = sxy / sxx;
   INFO("n = " << n << ", G = " << G[0] << ", " << G[1] << ", " << G[2]);
   CHECK(n > 0.30);
@@ -134,11 +155,12 @@ TEST_CASE("Series-1 mixture: G rises with phi_a for the dense matrix") {
   // about Table 1's psi_a = 28.9 % (101 aggregates per 20,000 fines -> 5 per 1,000)
   const auto centres = place_aggregates(5, mix.cell, ps, 5);
   insert_aggregates(mix, centres, 0.05, ps);
-  equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps, ps.unbalanced_tolerance,
+                        ps.max_equilibration_steps);
   const auto rf = consolidate_and_probe(fines, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
   const auto rm = consolidate_and_probe(mix, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
   INFO("fines: G = " << rf.probe.G << " e = " << rf.e << "; mixture: G = " << rm.probe.G
-       << " e = " << rm.e << " phi_a = " << rm.phi_a);
+                     << " e = " << rm.e << " phi_a = " << rm.phi_a);
   CHECK(rm.volumes.n_coarse == 5);
   CHECK(rm.phi_a > 0.12);
   CHECK(rm.phi_a < 0.25);

@@ -1,9 +1,8 @@
 // The Table 1 case list and the CSV layout of the series runner.
-#include "gapstiff/dem/series.hpp"
-
+#include <algorithm>
 #include <catch2/catch.hpp>
 
-#include <algorithm>
+#include "gapstiff/dem/series.hpp"
 
 using namespace gapstiff::dem;
 

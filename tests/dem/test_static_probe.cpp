@@ -1,12 +1,11 @@
 // The static (contact-network) probe of issue 5: closed-form lattice moduli, symmetry and positive
 // definiteness, isotropy of a fines packing, agreement with the dynamic probe, rattlers and a
 // floating cluster.
+#include <catch2/catch.hpp>
+#include <cmath>
+
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/static_probe.hpp"
-
-#include <catch2/catch.hpp>
-
-#include <cmath>
 
 using namespace gapstiff::dem;
 
@@ -25,8 +24,8 @@ Simulation simple_cubic(int n) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
-        add_sphere(sim.bodies, sim.spheres, Phase::fine, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d,
-                   r0, sim.material.density);
+        add_sphere(sim.bodies, sim.spheres, Phase::fine, (i + 0.5) * d, (j + 0.5) * d,
+                   (k + 0.5) * d, r0, sim.material.density);
   return sim;
 }
 
@@ -45,7 +44,8 @@ const Simulation& fines_packing() {
     FinesSpecimen f = prepare_fines(300, 0.05, ps, 7);
     Simulation spec = f.sim;
     set_stage_time_step(spec, ps, 100e3);
-    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance,
+                          ps.max_equilibration_steps);
     equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
     return spec;
   }();
@@ -131,8 +131,8 @@ TEST_CASE("Static probe: rattlers and a floating cluster are removed and reporte
   const double cr = (2.0 * rs - 2e-7) / std::sqrt(3.0);
   for (int k = 0; k < 3; ++k) {
     const double a = 2.0 * pi * k / 3.0;
-    add_sphere(sim.bodies, sim.spheres, Phase::fine, h2[0] + cr * std::cos(a), h2[1] + cr * std::sin(a),
-               h2[2], rs, rho);
+    add_sphere(sim.bodies, sim.spheres, Phase::fine, h2[0] + cr * std::cos(a),
+               h2[1] + cr * std::sin(a), h2[2], rs, rho);
   }
   update_contacts(sim);
   Simulation clean = simple_cubic(4);
@@ -167,11 +167,12 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   StaticProbeSettings st;
   st.measure_geometric = true;
   const auto r = static_probe(sim, st);
-  INFO("C [MPa] =\n" << r.C / 1e6 << "\nG_tri = " << r.G_triaxial << " G_iso = " << r.G_iso
-       << " K_iso = " << r.K_iso << " anisotropy = " << r.anisotropy << " affine G = "
-       << r.G_affine_triaxial << " geometric effect = " << r.geometric_effect
-       << " regularisation effect = " << r.regularisation_effect << " rattlers = "
-       << r.rattlers_removed << " symmetry error = " << r.symmetry_error);
+  INFO("C [MPa] =\n"
+       << r.C / 1e6 << "\nG_tri = " << r.G_triaxial << " G_iso = " << r.G_iso
+       << " K_iso = " << r.K_iso << " anisotropy = " << r.anisotropy
+       << " affine G = " << r.G_affine_triaxial << " geometric effect = " << r.geometric_effect
+       << " regularisation effect = " << r.regularisation_effect
+       << " rattlers = " << r.rattlers_removed << " symmetry error = " << r.symmetry_error);
   CHECK(r.symmetry_error < 1e-8);
   CHECK(r.min_eigenvalue > 0.0);
   CHECK(r.regularisation_effect < 1e-6);
@@ -204,6 +205,6 @@ TEST_CASE("Static probe agrees with a slow dynamic probe within 1 %") {
   const auto dyn = dynamic_probe(s, 100e3, 1e-5, 16000, 20, ps);
   const double rel = dyn.G / st.G_triaxial - 1.0;
   INFO("static G = " << st.G_triaxial << " dynamic G = " << dyn.G << " relative " << rel
-       << " sliding % " << dyn.end.sliding_percent);
+                     << " sliding % " << dyn.end.sliding_percent);
   CHECK(std::abs(rel) < 0.01);
 }

@@ -1,11 +1,10 @@
 // LAMMPS scene I/O without LAMMPS: round trip, gzip, malformed files (named errors), boundaries.
-#include "gapstiff/dem/lammps_io.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <fstream>
 #include <random>
+
+#include "gapstiff/dem/lammps_io.hpp"
 
 using namespace gapstiff::dem;
 namespace lmp = gapstiff::dem::lammps;
@@ -21,11 +20,13 @@ Simulation random_scene(std::uint64_t seed) {
   std::uniform_real_distribution<double> U(-0.5, 1.5);
   for (int i = 0; i < 60; ++i) {
     const bool coarse = i % 7 == 0;
-    const auto id = add_sphere(s.bodies, s.spheres, coarse ? Phase::coarse : Phase::fine,
-                               U(rng) * s.cell.length[0], U(rng) * s.cell.length[1], U(rng) * s.cell.length[2],
-                               coarse ? 3e-3 * (1 + 0.01 * U(rng)) : 0.75e-3 * (1 + 0.01 * U(rng)),
-                               coarse ? 2650.0 * 3.3 : 2710.0 * 1.7);
-    s.bodies.vx[id] = 1e-3 * U(rng); s.bodies.wz[id] = U(rng);
+    const auto id =
+        add_sphere(s.bodies, s.spheres, coarse ? Phase::coarse : Phase::fine,
+                   U(rng) * s.cell.length[0], U(rng) * s.cell.length[1], U(rng) * s.cell.length[2],
+                   coarse ? 3e-3 * (1 + 0.01 * U(rng)) : 0.75e-3 * (1 + 0.01 * U(rng)),
+                   coarse ? 2650.0 * 3.3 : 2710.0 * 1.7);
+    s.bodies.vx[id] = 1e-3 * U(rng);
+    s.bodies.wz[id] = U(rng);
   }
   s.dt = 1e-7;
   s.neighbors.skin = 0.2e-3;
@@ -121,17 +122,26 @@ TEST_CASE("LAMMPS import: malformed files give named errors") {
   CHECK(kind_of("missing_atoms.data") == lmp::DataErrorKind::missing_section);
   CHECK(kind_of("does_not_exist.data") == lmp::DataErrorKind::io);
   // more rows than atoms, a duplicate id, columns of another style, a bad number
-  const std::string head = "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n";
+  const std::string head =
+      "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n";
   auto kind_text = [](const std::string& t) {
-    try { (void)lmp::parse_data(t, "inline", Material{}); } catch (const lmp::data_error& e) { return e.kind(); }
+    try {
+      (void)lmp::parse_data(t, "inline", Material{});
+    } catch (const lmp::data_error& e) {
+      return e.kind();
+    }
     return lmp::DataErrorKind::io;
   };
   CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n3 1 0.1 1 0.7 0.5 0.5\n") ==
         lmp::DataErrorKind::bad_count);
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n1 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_count);
-  CHECK(kind_text(head + "1 1 0.5 0.5 0.5\n2 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::unknown_style);
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 zz\n2 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_value);
-  CHECK(kind_text(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n") == lmp::DataErrorKind::bad_count);
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n1 1 0.1 1 0.2 0.5 0.5\n") ==
+        lmp::DataErrorKind::bad_count);
+  CHECK(kind_text(head + "1 1 0.5 0.5 0.5\n2 1 0.2 0.5 0.5\n") ==
+        lmp::DataErrorKind::unknown_style);
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 zz\n2 1 0.1 1 0.2 0.5 0.5\n") ==
+        lmp::DataErrorKind::bad_value);
+  CHECK(kind_text(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n") ==
+        lmp::DataErrorKind::bad_count);
 }
 
 TEST_CASE("LAMMPS boundaries: only p p p is accepted") {
@@ -150,8 +160,8 @@ TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters; clumps refused")
   Simulation s = random_scene(5);
   const std::string in = lmp::input_script(s, lmp::ExportOptions{"scene.data"});
   // E = 2 M (1 + nu) = 23 GPa for M = 10 GPa, nu = 0.15
-  CHECK(in.find("hertz/material 23000000000 0.0 0.14999999999999999 tangential mindlin NULL 0.0 0.29999999999999999") !=
-        std::string::npos);
+  CHECK(in.find("hertz/material 23000000000 0.0 0.14999999999999999 tangential mindlin NULL 0.0 "
+                "0.29999999999999999") != std::string::npos);
   CHECK(in.find("boundary p p p") != std::string::npos);
   CHECK(in.find("read_data scene.data") != std::string::npos);
   enable_clumps(s.bodies, s.spheres);

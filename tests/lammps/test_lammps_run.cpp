@@ -1,14 +1,13 @@
 // Against the real LAMMPS (lmp): the contact law of the exported script (two spheres: Fn and kt of
 // Eq. 6) and the pressure after `run 0` on a packing made by gapstiff (Love stress, to 0.1 %).
-#include "gapstiff/dem/lammps_io.hpp"
-#include "gapstiff/dem/measure.hpp"
-#include "gapstiff/dem/protocol.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+
+#include "gapstiff/dem/lammps_io.hpp"
+#include "gapstiff/dem/measure.hpp"
+#include "gapstiff/dem/protocol.hpp"
 
 using namespace gapstiff::dem;
 namespace lmp = gapstiff::dem::lammps;
@@ -20,8 +19,8 @@ std::string slurp(const std::string& p) {
 }
 // runs lmp on <stem>.in in the current directory; returns its screen output
 std::string run_lmp(const std::string& stem) {
-  const std::string cmd = std::string("\"") + GAPSTIFF_LMP + "\" -in " + stem + ".in -log none -screen " +
-                          stem + ".out > /dev/null 2>&1";
+  const std::string cmd = std::string("\"") + GAPSTIFF_LMP + "\" -in " + stem +
+                          ".in -log none -screen " + stem + ".out > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string out = slurp(stem + ".out");
   INFO(out);
@@ -100,7 +99,8 @@ TEST_CASE("LAMMPS pressure after run 0 equals gapstiff's Love-stress p (0.1 %)")
     lmp::export_scene(sim, stem, o);
     const auto v = tagged(run_lmp(stem), "GAPSTIFF_P0");
     REQUIRE(v.size() == 4);
-    INFO("variant " << variant << ": gapstiff p = " << p_gap << " Pa, LAMMPS p = " << v[0] << " Pa");
+    INFO("variant " << variant << ": gapstiff p = " << p_gap << " Pa, LAMMPS p = " << v[0]
+                    << " Pa");
     CHECK(v[0] == Approx(p_gap).epsilon(1e-3));
     WARN("pressure variant " << variant << ": gapstiff " << p_gap << " Pa, LAMMPS " << v[0]
                              << " Pa, relative difference " << (v[0] - p_gap) / p_gap);

@@ -3,9 +3,6 @@
 /// bit for bit: cell, bodies, spheres, contact list with its state, servo, step count, time step.
 #pragma once
 
-#include "gapstiff/dem/integrator.hpp"
-#include "gapstiff/io/atomic_file.hpp"
-
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -15,16 +12,21 @@
 #include <type_traits>
 #include <vector>
 
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/io/atomic_file.hpp"
+
 namespace gapstiff::dem {
 
 namespace detail {
 struct Writer {
   std::string buf;
-  template <class T> void pod(const T& v) {
+  template <class T>
+  void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     buf.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
-  template <class T> void vec(const std::vector<T>& v) {
+  template <class T>
+  void vec(const std::vector<T>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
     if (!v.empty()) buf.append(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
   }
@@ -35,12 +37,14 @@ struct Reader {
   void need(std::size_t n) {
     if (at + n > buf.size()) throw std::runtime_error("dem checkpoint: truncated file");
   }
-  template <class T> void pod(T& v) {
+  template <class T>
+  void pod(T& v) {
     need(sizeof(T));
     std::memcpy(&v, buf.data() + at, sizeof(T));
     at += sizeof(T);
   }
-  template <class T> void vec(std::vector<T>& v) {
+  template <class T>
+  void vec(std::vector<T>& v) {
     std::uint64_t n = 0;
     pod(n);
     need(n * sizeof(T));
@@ -53,18 +57,49 @@ inline constexpr std::uint64_t checkpoint_magic = 0x676170646d310001ULL;  // "ga
 
 template <class IO, class Sim>
 void visit(IO& io, Sim& s) {
-  io.pod(s.cell.length); io.pod(s.cell.strain_rate); io.pod(s.cell.log_strain);
+  io.pod(s.cell.length);
+  io.pod(s.cell.strain_rate);
+  io.pod(s.cell.log_strain);
   auto& B = s.bodies;
-  for (auto* v : {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, &B.wx, &B.wy, &B.wz, &B.fx, &B.fy, &B.fz,
-                  &B.tx, &B.ty, &B.tz, &B.inv_mass, &B.volume, &B.inv_inertia, &B.qw, &B.qx, &B.qy,
-                  &B.qz, &B.inv_inertia_principal})
+  for (auto* v : {&B.x,
+                  &B.y,
+                  &B.z,
+                  &B.vx,
+                  &B.vy,
+                  &B.vz,
+                  &B.wx,
+                  &B.wy,
+                  &B.wz,
+                  &B.fx,
+                  &B.fy,
+                  &B.fz,
+                  &B.tx,
+                  &B.ty,
+                  &B.tz,
+                  &B.inv_mass,
+                  &B.volume,
+                  &B.inv_inertia,
+                  &B.qw,
+                  &B.qx,
+                  &B.qy,
+                  &B.qz,
+                  &B.inv_inertia_principal})
     io.vec(*v);
-  io.vec(B.phase); io.vec(B.sphere_begin); io.vec(B.sphere_count); io.pod(B.clumps);
+  io.vec(B.phase);
+  io.vec(B.sphere_begin);
+  io.vec(B.sphere_count);
+  io.pod(B.clumps);
   auto& S = s.spheres;
-  io.vec(S.radius); io.vec(S.body);
+  io.vec(S.radius);
+  io.vec(S.body);
   for (auto* v : {&S.lx, &S.ly, &S.lz, &S.ox, &S.oy, &S.oz}) io.vec(*v);
-  io.pod(s.material); io.pod(s.servo);
-  io.pod(s.dt); io.pod(s.local_damping); io.pod(s.step_count); io.pod(s.time); io.pod(s.stress);
+  io.pod(s.material);
+  io.pod(s.servo);
+  io.pod(s.dt);
+  io.pod(s.local_damping);
+  io.pod(s.step_count);
+  io.pod(s.time);
+  io.pod(s.stress);
   io.pod(s.axis_stiffness);
   io.pod(s.neighbors.skin);
   io.vec(s.neighbors.pairs);

@@ -8,10 +8,7 @@
 /// form); the test compares them with an independent finer integration and with exact cases.
 #pragma once
 
-#include "gapstiff/dem/particles.hpp"
-
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,6 +16,8 @@
 #include <random>
 #include <stdexcept>
 #include <vector>
+
+#include "gapstiff/dem/particles.hpp"
 
 namespace gapstiff::dem {
 
@@ -30,9 +29,10 @@ struct MassProperties {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre, per unit density
 };
 
-inline MassProperties union_mass_properties(const std::vector<double>& x, const std::vector<double>& y,
-                                            const std::vector<double>& z, const std::vector<double>& r,
-                                            int n) {
+inline MassProperties union_mass_properties(const std::vector<double>& x,
+                                            const std::vector<double>& y,
+                                            const std::vector<double>& z,
+                                            const std::vector<double>& r, int n) {
   if (x.empty()) throw std::invalid_argument("dem::union_mass_properties: no spheres");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (std::size_t k = 0; k < r.size(); ++k) {
@@ -54,13 +54,20 @@ inline MassProperties union_mass_properties(const std::vector<double>& x, const 
       for (std::size_t k = 0; k < r.size(); ++k) {
         const double dx = px - x[k], dy = py - y[k];
         const double q = r[k] * r[k] - dx * dx - dy * dy;
-        if (q > 0) { const double s = std::sqrt(q); iv.emplace_back(z[k] - s, z[k] + s); }
+        if (q > 0) {
+          const double s = std::sqrt(q);
+          iv.emplace_back(z[k] - s, z[k] + s);
+        }
       }
       if (iv.empty()) continue;
       for (int l = 0; l < n; ++l) {
         const double pz = lo.z() + (l + 0.5) * h.z();
         bool in = false;
-        for (const auto& v : iv) if (pz >= v.first && pz <= v.second) { in = true; break; }
+        for (const auto& v : iv)
+          if (pz >= v.first && pz <= v.second) {
+            in = true;
+            break;
+          }
         if (!in) continue;
         V += dv;
         const Eigen::Vector3d p(px, py, pz);
@@ -91,9 +98,10 @@ inline double union_surface_area(const ClumpShape& s, int points = 2000) {
   for (std::size_t k = 0; k < s.r.size(); ++k) {
     int out = 0;
     for (int p = 0; p < points; ++p) {
-      const double zz = 1.0 - 2.0 * (p + 0.5) / points, rr = std::sqrt(1 - zz * zz), ph = golden * p;
-      const double qx = s.x[k] + s.r[k] * rr * std::cos(ph), qy = s.y[k] + s.r[k] * rr * std::sin(ph),
-                   qz = s.z[k] + s.r[k] * zz;
+      const double zz = 1.0 - 2.0 * (p + 0.5) / points, rr = std::sqrt(1 - zz * zz),
+                   ph = golden * p;
+      const double qx = s.x[k] + s.r[k] * rr * std::cos(ph),
+                   qy = s.y[k] + s.r[k] * rr * std::sin(ph), qz = s.z[k] + s.r[k] * zz;
       bool covered = false;
       for (std::size_t m = 0; m < s.r.size() && !covered; ++m) {
         if (m == k) continue;
@@ -117,7 +125,10 @@ inline ClumpDescriptors clump_descriptors(const ClumpShape& s) {
       hi[a] = std::max(hi[a], (*c[a])[k] + s.r[k]);
     }
   double emin = 1e300, emax = 0;
-  for (int a = 0; a < 3; ++a) { emin = std::min(emin, hi[a] - lo[a]); emax = std::max(emax, hi[a] - lo[a]); }
+  for (int a = 0; a < 3; ++a) {
+    emin = std::min(emin, hi[a] - lo[a]);
+    emax = std::max(emax, hi[a] - lo[a]);
+  }
   d.aspect_ratio = emin / emax;
   const double pi = 3.14159265358979323846;
   const double req = std::cbrt(3.0 * s.volume / (4.0 * pi));
@@ -127,15 +138,18 @@ inline ClumpDescriptors clump_descriptors(const ClumpShape& s) {
 
 /// Moves a set of spheres to its principal frame (centre at origin, inertia diagonal) and fills
 /// the shape's mass properties from a voxel integration at resolution n.
-inline ClumpShape make_clump_shape(std::vector<double> x, std::vector<double> y, std::vector<double> z,
-                                   std::vector<double> r, int n = 96) {
+inline ClumpShape make_clump_shape(std::vector<double> x, std::vector<double> y,
+                                   std::vector<double> z, std::vector<double> r, int n = 96) {
   const MassProperties m = union_mass_properties(x, y, z, r, n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.inertia);
   const Eigen::Matrix3d Q = es.eigenvectors();  // columns: principal axes
   ClumpShape s;
   for (std::size_t k = 0; k < r.size(); ++k) {
     const Eigen::Vector3d p = Q.transpose() * (Eigen::Vector3d(x[k], y[k], z[k]) - m.centre);
-    s.x.push_back(p.x()); s.y.push_back(p.y()); s.z.push_back(p.z()); s.r.push_back(r[k]);
+    s.x.push_back(p.x());
+    s.y.push_back(p.y());
+    s.z.push_back(p.z());
+    s.r.push_back(r[k]);
   }
   s.volume = m.volume;
   for (int a = 0; a < 3; ++a) s.inertia_per_density[a] = es.eigenvalues()[a];
@@ -143,7 +157,8 @@ inline ClumpShape make_clump_shape(std::vector<double> x, std::vector<double> y,
 }
 
 namespace detail {
-inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_spheres, double aspect) {
+inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_spheres,
+                                            double aspect) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -153,9 +168,10 @@ inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_
   for (double& v : h) v = 0.06 * N(rng);
   auto radius_along = [&](double ux, double uy, double uz) {
     const double e = 1.0 / std::sqrt(ux * ux / (a * a) + uy * uy / (b * b) + uz * uz / (c * c));
-    const double pert = h[0] * ux * uy + h[1] * uy * uz + h[2] * ux * uz + h[3] * (ux * ux - uy * uy) +
-                        h[4] * (3 * uz * uz - 1) + h[5] * ux * ux * ux + h[6] * uy * uy * uy +
-                        h[7] * uz * uz * uz + h[8] * ux * uy * uz;
+    const double pert = h[0] * ux * uy + h[1] * uy * uz + h[2] * ux * uz +
+                        h[3] * (ux * ux - uy * uy) + h[4] * (3 * uz * uz - 1) +
+                        h[5] * ux * ux * ux + h[6] * uy * uy * uy + h[7] * uz * uz * uz +
+                        h[8] * ux * uy * uz;
     return e * (1.0 + pert);
   };
   auto inside_distance = [&](double px, double py, double pz) {
@@ -179,7 +195,10 @@ inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_
       close = dx * dx + dy * dy + dz * dz < 0.12 * 0.12;
     }
     if (close) continue;
-    x.push_back(px); y.push_back(py); z.push_back(pz); r.push_back(std::min(dist, 0.45));
+    x.push_back(px);
+    y.push_back(py);
+    z.push_back(pz);
+    r.push_back(std::min(dist, 0.45));
   }
   if (static_cast<int>(r.size()) < n_spheres)
     throw std::runtime_error("dem::natural_aggregate: could not place the spheres");
@@ -187,7 +206,12 @@ inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_
   const double pi = 3.14159265358979323846;
   const double target = pi * d * d * d / 6.0;
   const double k = std::cbrt(target / s.volume);
-  for (std::size_t i = 0; i < s.r.size(); ++i) { s.x[i] *= k; s.y[i] *= k; s.z[i] *= k; s.r[i] *= k; }
+  for (std::size_t i = 0; i < s.r.size(); ++i) {
+    s.x[i] *= k;
+    s.y[i] *= k;
+    s.z[i] *= k;
+    s.r[i] *= k;
+  }
   s = make_clump_shape(s.x, s.y, s.z, s.r, 96);
   return s;
 }
@@ -203,7 +227,10 @@ inline ClumpShape natural_aggregate(std::uint64_t seed, double d = 6.0e-3, int n
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (std::size_t i = 0; i < s.r.size(); ++i) {
       const double c[3] = {s.x[i], s.y[i], s.z[i]};
-      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], c[a] - s.r[i]); hi[a] = std::max(hi[a], c[a] + s.r[i]); }
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], c[a] - s.r[i]);
+        hi[a] = std::max(hi[a], c[a] + s.r[i]);
+      }
     }
     const double e0 = hi[0] - lo[0], e1 = hi[1] - lo[1], e2 = hi[2] - lo[2];
     const double ar = std::min({e0, e1, e2}) / std::max({e0, e1, e2});

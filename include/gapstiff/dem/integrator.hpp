@@ -6,16 +6,11 @@
 /// Rotations of clumps use the world-frame inverse inertia and neglect the gyroscopic term
 /// (quasi-static runs; the term is second order in the tiny angular velocities).
 ///
-/// Robustness: run_error stops the run at once naming the step, the body and the cause (a non-finite
-/// velocity, a body moving more than 5 % of the smallest radius in one step, an overlap above 10 %
-/// of the smaller radius, or a time step above the critical one of the current contacts).
+/// Robustness: run_error stops the run at once naming the step, the body and the cause (a
+/// non-finite velocity, a body moving more than 5 % of the smallest radius in one step, an overlap
+/// above 10 % of the smaller radius, or a time step above the critical one of the current
+/// contacts).
 #pragma once
-
-#include "gapstiff/dem/cell.hpp"
-#include "gapstiff/dem/contact.hpp"
-#include "gapstiff/dem/neighbors.hpp"
-#include "gapstiff/dem/particles.hpp"
-#include "gapstiff/dem/servo.hpp"
 
 #include <algorithm>
 #include <array>
@@ -25,6 +20,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "gapstiff/dem/cell.hpp"
+#include "gapstiff/dem/contact.hpp"
+#include "gapstiff/dem/neighbors.hpp"
+#include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/servo.hpp"
 
 namespace gapstiff::dem {
 
@@ -51,8 +52,8 @@ class Simulation {
   Material material;
   NeighborList neighbors;
   Servo servo;
-  double dt = 0.0;              ///< time step, s
-  double local_damping = 0.7;   ///< alpha of the local non-viscous damping
+  double dt = 0.0;             ///< time step, s
+  double local_damping = 0.7;  ///< alpha of the local non-viscous damping
   std::uint64_t step_count = 0;
   double time = 0.0;
   /// Stress of the last force update (Love sum over contacts, compression positive), row-major.
@@ -114,9 +115,15 @@ class Simulation {
     const bool clumps = bodies.clumps;
     Contact* P = neighbors.pairs.data();
     const std::int64_t np = static_cast<std::int64_t>(neighbors.pairs.size());
-    const double* X = bodies.x.data(); const double* Y = bodies.y.data(); const double* Z = bodies.z.data();
-    const double* VX = bodies.vx.data(); const double* VY = bodies.vy.data(); const double* VZ = bodies.vz.data();
-    const double* WX = bodies.wx.data(); const double* WY = bodies.wy.data(); const double* WZ = bodies.wz.data();
+    const double* X = bodies.x.data();
+    const double* Y = bodies.y.data();
+    const double* Z = bodies.z.data();
+    const double* VX = bodies.vx.data();
+    const double* VY = bodies.vy.data();
+    const double* VZ = bodies.vz.data();
+    const double* WX = bodies.wx.data();
+    const double* WY = bodies.wy.data();
+    const double* WZ = bodies.wz.data();
     const double* R = spheres.radius.data();
     const std::uint32_t* SB = spheres.body.data();
     const double* OX = clumps ? spheres.ox.data() : nullptr;
@@ -133,12 +140,21 @@ class Simulation {
       const double Dy = Y[j] + c.shift[1] * L[1] - Y[i];
       const double Dz = Z[j] + c.shift[2] * L[2] - Z[i];
       double oax = 0, oay = 0, oaz = 0, obx = 0, oby = 0, obz = 0;
-      if (clumps) { oax = OX[a]; oay = OY[a]; oaz = OZ[a]; obx = OX[b]; oby = OY[b]; obz = OZ[b]; }
+      if (clumps) {
+        oax = OX[a];
+        oay = OY[a];
+        oaz = OZ[a];
+        obx = OX[b];
+        oby = OY[b];
+        obz = OZ[b];
+      }
       const double dx = Dx + obx - oax, dy = Dy + oby - oay, dz = Dz + obz - oaz;
       const double ra = R[a], rb = R[b], rs = ra + rb;
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rs * rs) {
-        c.delta = rs - std::sqrt(d2); c.fn = 0.0; c.sliding = 0;
+        c.delta = rs - std::sqrt(d2);
+        c.fn = 0.0;
+        c.sliding = 0;
         c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
         continue;
       }
@@ -155,18 +171,28 @@ class Simulation {
       const double aax = oax + la * nx, aay = oay + la * ny, aaz = oaz + la * nz;
       const double abx = obx - lb * nx, aby = oby - lb * ny, abz = obz - lb * nz;
       // relative velocity of the contact point (b w.r.t. a), affine part included
-      const double vrx = (VX[j] + WY[j] * abz - WZ[j] * aby) - (VX[i] + WY[i] * aaz - WZ[i] * aay) + ed[0] * Dx;
-      const double vry = (VY[j] + WZ[j] * abx - WX[j] * abz) - (VY[i] + WZ[i] * aax - WX[i] * aaz) + ed[1] * Dy;
-      const double vrz = (VZ[j] + WX[j] * aby - WY[j] * abx) - (VZ[i] + WX[i] * aay - WY[i] * aax) + ed[2] * Dz;
+      const double vrx =
+          (VX[j] + WY[j] * abz - WZ[j] * aby) - (VX[i] + WY[i] * aaz - WZ[i] * aay) + ed[0] * Dx;
+      const double vry =
+          (VY[j] + WZ[j] * abx - WX[j] * abz) - (VY[i] + WZ[i] * aax - WX[i] * aaz) + ed[1] * Dy;
+      const double vrz =
+          (VZ[j] + WX[j] * aby - WY[j] * abx) - (VZ[i] + WX[i] * aay - WY[i] * aax) + ed[2] * Dz;
       const double vn = vrx * nx + vry * ny + vrz * nz;
       // rotate the previous tangential force into the new tangent plane, keep its magnitude
       double tx = c.ft[0], ty = c.ft[1], tz = c.ft[2];
       const double t2 = tx * tx + ty * ty + tz * tz;
       if (t2 > 0.0) {
         const double tn = tx * nx + ty * ny + tz * nz;
-        tx -= tn * nx; ty -= tn * ny; tz -= tn * nz;
+        tx -= tn * nx;
+        ty -= tn * ny;
+        tz -= tn * nz;
         const double u2 = tx * tx + ty * ty + tz * tz;
-        if (u2 > 0.0) { const double s = std::sqrt(t2 / u2); tx *= s; ty *= s; tz *= s; }
+        if (u2 > 0.0) {
+          const double s = std::sqrt(t2 / u2);
+          tx *= s;
+          ty *= s;
+          tz *= s;
+        }
       }
       tx += kt * (vrx - vn * nx) * h;
       ty += kt * (vry - vn * ny) * h;
@@ -176,25 +202,44 @@ class Simulation {
       std::uint8_t sl = 0;
       if (f2 > cap * cap) {
         const double s = f2 > 0.0 ? cap / std::sqrt(f2) : 0.0;
-        tx *= s; ty *= s; tz *= s;
+        tx *= s;
+        ty *= s;
+        tz *= s;
         sl = 1;
       }
-      c.delta = delta; c.fn = fn; c.sliding = sl;
-      c.n[0] = nx; c.n[1] = ny; c.n[2] = nz;
-      c.ft[0] = tx; c.ft[1] = ty; c.ft[2] = tz;
+      c.delta = delta;
+      c.fn = fn;
+      c.sliding = sl;
+      c.n[0] = nx;
+      c.n[1] = ny;
+      c.n[2] = nz;
+      c.ft[0] = tx;
+      c.ft[1] = ty;
+      c.ft[2] = tz;
       // force on a; sigma_ij = -(1/V) sum f_i D_j (compression positive)
       const double fx = -fn * nx + tx, fy = -fn * ny + ty, fz = -fn * nz + tz;
-      s00 -= fx * Dx; s01 -= fx * Dy; s02 -= fx * Dz;
-      s10 -= fy * Dx; s11 -= fy * Dy; s12 -= fy * Dz;
-      s20 -= fz * Dx; s21 -= fz * Dy; s22 -= fz * Dz;
-      c0 += kn * nx * nx * Dx * Dx; c1 += kn * ny * ny * Dy * Dy; c2 += kn * nz * nz * Dz * Dz;
-      kmax = std::max(kmax, kn); ktmax = std::max(ktmax, kt);
+      s00 -= fx * Dx;
+      s01 -= fx * Dy;
+      s02 -= fx * Dz;
+      s10 -= fy * Dx;
+      s11 -= fy * Dy;
+      s12 -= fy * Dz;
+      s20 -= fz * Dx;
+      s21 -= fz * Dy;
+      s22 -= fz * Dz;
+      c0 += kn * nx * nx * Dx * Dx;
+      c1 += kn * ny * ny * Dy * Dy;
+      c2 += kn * nz * nz * Dz * Dz;
+      kmax = std::max(kmax, kn);
+      ktmax = std::max(ktmax, kt);
       ovl = std::max(ovl, delta / std::min(ra, rb));
     }
     const double iv = 1.0 / cell.volume();
-    stress = {s00 * iv, s01 * iv, s02 * iv, s10 * iv, s11 * iv, s12 * iv, s20 * iv, s21 * iv, s22 * iv};
+    stress = {s00 * iv, s01 * iv, s02 * iv, s10 * iv, s11 * iv,
+              s12 * iv, s20 * iv, s21 * iv, s22 * iv};
     axis_stiffness = {c0 * iv, c1 * iv, c2 * iv};
-    max_kn = kmax; max_kt = ktmax;
+    max_kn = kmax;
+    max_kt = ktmax;
     contact_updates += static_cast<std::uint64_t>(np);
     if (!(ovl <= 0.1)) blow_up_overlap_(ovl);
     if (kmax > 0.0 && (step_count % 64 == 0)) {
@@ -231,12 +276,24 @@ class Simulation {
         const std::uint32_t s = side_b ? c.b : c.a;
         const double l = sg * (R[s] - 0.5 * c.delta);
         double ax = l * c.n[0], ay = l * c.n[1], az = l * c.n[2];
-        if (clumps) { ax += spheres.ox[s]; ay += spheres.oy[s]; az += spheres.oz[s]; }
-        Fx += fx; Fy += fy; Fz += fz;
-        Tx += ay * fz - az * fy; Ty += az * fx - ax * fz; Tz += ax * fy - ay * fx;
+        if (clumps) {
+          ax += spheres.ox[s];
+          ay += spheres.oy[s];
+          az += spheres.oz[s];
+        }
+        Fx += fx;
+        Fy += fy;
+        Fz += fz;
+        Tx += ay * fz - az * fy;
+        Ty += az * fx - ax * fz;
+        Tz += ax * fy - ay * fx;
       }
-      bodies.fx[i] = Fx; bodies.fy[i] = Fy; bodies.fz[i] = Fz;
-      bodies.tx[i] = Tx; bodies.ty[i] = Ty; bodies.tz[i] = Tz;
+      bodies.fx[i] = Fx;
+      bodies.fy[i] = Fy;
+      bodies.fz[i] = Fz;
+      bodies.tx[i] = Tx;
+      bodies.ty[i] = Ty;
+      bodies.tz[i] = Tz;
     }
   }
 
@@ -261,10 +318,13 @@ class Simulation {
       B.x[i] += (B.vx[i] + ed[0] * B.x[i]) * h;
       B.y[i] += (B.vy[i] + ed[1] * B.y[i]) * h;
       B.z[i] += (B.vz[i] + ed[2] * B.z[i]) * h;
-      const double tx = damp(B.tx[i], B.wx[i]), ty = damp(B.ty[i], B.wy[i]), tz = damp(B.tz[i], B.wz[i]);
+      const double tx = damp(B.tx[i], B.wx[i]), ty = damp(B.ty[i], B.wy[i]),
+                   tz = damp(B.tz[i], B.wz[i]);
       if (!clumps || B.sphere_count[i] == 1) {
         const double ii = clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
-        B.wx[i] += tx * ii * h; B.wy[i] += ty * ii * h; B.wz[i] += tz * ii * h;
+        B.wx[i] += tx * ii * h;
+        B.wy[i] += ty * ii * h;
+        B.wz[i] += tz * ii * h;
       } else {
         rotate_clump_(i, tx, ty, tz, h);
       }
@@ -349,14 +409,26 @@ class Simulation {
 
  private:
   double min_mass_ = -1.0, min_radius_ = -1.0;
-  double min_mass_cached_() { if (min_mass_ < 0) min_mass_ = min_mass(); return min_mass_; }
-  double min_radius_cached_() { if (min_radius_ < 0) min_radius_ = min_radius(); return min_radius_; }
+  double min_mass_cached_() {
+    if (min_mass_ < 0) min_mass_ = min_mass();
+    return min_mass_;
+  }
+  double min_radius_cached_() {
+    if (min_radius_ < 0) min_radius_ = min_radius();
+    return min_radius_;
+  }
 
   void rotation_(std::int64_t i, double* Rm) const {
     const double w = bodies.qw[i], x = bodies.qx[i], y = bodies.qy[i], z = bodies.qz[i];
-    Rm[0] = 1 - 2 * (y * y + z * z); Rm[1] = 2 * (x * y - w * z); Rm[2] = 2 * (x * z + w * y);
-    Rm[3] = 2 * (x * y + w * z); Rm[4] = 1 - 2 * (x * x + z * z); Rm[5] = 2 * (y * z - w * x);
-    Rm[6] = 2 * (x * z - w * y); Rm[7] = 2 * (y * z + w * x); Rm[8] = 1 - 2 * (x * x + y * y);
+    Rm[0] = 1 - 2 * (y * y + z * z);
+    Rm[1] = 2 * (x * y - w * z);
+    Rm[2] = 2 * (x * z + w * y);
+    Rm[3] = 2 * (x * y + w * z);
+    Rm[4] = 1 - 2 * (x * x + z * z);
+    Rm[5] = 2 * (y * z - w * x);
+    Rm[6] = 2 * (x * z - w * y);
+    Rm[7] = 2 * (y * z + w * x);
+    Rm[8] = 1 - 2 * (x * x + y * y);
   }
 
   void rotate_clump_(std::int64_t i, double tx, double ty, double tz, double h) {
@@ -364,7 +436,8 @@ class Simulation {
     double Rm[9];
     rotation_(i, Rm);
     // torque to the body frame, divide by principal inertia, back to world
-    const double tb[3] = {Rm[0] * tx + Rm[3] * ty + Rm[6] * tz, Rm[1] * tx + Rm[4] * ty + Rm[7] * tz,
+    const double tb[3] = {Rm[0] * tx + Rm[3] * ty + Rm[6] * tz,
+                          Rm[1] * tx + Rm[4] * ty + Rm[7] * tz,
                           Rm[2] * tx + Rm[5] * ty + Rm[8] * tz};
     double ab[3];
     for (int k = 0; k < 3; ++k) ab[k] = tb[k] * B.inv_inertia_principal[3 * i + k];
@@ -379,23 +452,35 @@ class Simulation {
     double ny = y + 0.5 * h * (oy * w + oz * x - ox * z);
     double nz = z + 0.5 * h * (oz * w + ox * y - oy * x);
     const double s = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-    B.qw[i] = nw * s; B.qx[i] = nx * s; B.qy[i] = ny * s; B.qz[i] = nz * s;
+    B.qw[i] = nw * s;
+    B.qx[i] = nx * s;
+    B.qy[i] = ny * s;
+    B.qz[i] = nz * s;
   }
 
   [[noreturn]] void blow_up_velocity_(double vlim) const {
     std::size_t worst = 0;
     double w = -1.0;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const double v2 = bodies.vx[i] * bodies.vx[i] + bodies.vy[i] * bodies.vy[i] +
-                        bodies.vz[i] * bodies.vz[i];
-      if (!std::isfinite(v2)) { worst = i; w = v2; break; }
-      if (v2 > w) { w = v2; worst = i; }
+      const double v2 =
+          bodies.vx[i] * bodies.vx[i] + bodies.vy[i] * bodies.vy[i] + bodies.vz[i] * bodies.vz[i];
+      if (!std::isfinite(v2)) {
+        worst = i;
+        w = v2;
+        break;
+      }
+      if (v2 > w) {
+        w = v2;
+        worst = i;
+      }
     }
     std::ostringstream os;
     os << "dem: step " << step_count << ": body " << worst << ": ";
-    if (!std::isfinite(w)) os << "non-finite velocity (NaN/Inf)";
-    else os << "energy blow-up: speed " << std::sqrt(w) << " m/s moves it more than 5 % of the "
-            << "smallest radius in one step (limit " << vlim << " m/s)";
+    if (!std::isfinite(w))
+      os << "non-finite velocity (NaN/Inf)";
+    else
+      os << "energy blow-up: speed " << std::sqrt(w) << " m/s moves it more than 5 % of the "
+         << "smallest radius in one step (limit " << vlim << " m/s)";
     throw run_error(os.str());
   }
 
@@ -405,14 +490,20 @@ class Simulation {
     for (std::size_t p = 0; p < neighbors.pairs.size(); ++p) {
       const auto& c = neighbors.pairs[p];
       const double r = c.delta / std::min(spheres.radius[c.a], spheres.radius[c.b]);
-      if (!(r <= w)) { w = r; worst = p; if (!std::isfinite(r)) break; }
+      if (!(r <= w)) {
+        w = r;
+        worst = p;
+        if (!std::isfinite(r)) break;
+      }
     }
     const auto& c = neighbors.pairs[worst];
     std::ostringstream os;
     os << "dem: step " << step_count << ": body " << spheres.body[c.a] << " (sphere " << c.a
        << ") and body " << spheres.body[c.b] << " (sphere " << c.b << "): ";
-    if (!std::isfinite(ovl)) os << "non-finite overlap (NaN)";
-    else os << "overlap " << ovl << " of the smaller radius exceeds 0.1 (energy blow-up)";
+    if (!std::isfinite(ovl))
+      os << "non-finite overlap (NaN)";
+    else
+      os << "overlap " << ovl << " of the smaller radius exceeds 0.1 (energy blow-up)";
     throw run_error(os.str());
   }
 };

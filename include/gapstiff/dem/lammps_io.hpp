@@ -1,31 +1,28 @@
 /// @file
 /// Scene I/O with LAMMPS (issue 9).
 ///
-/// Import: a LAMMPS data file of `atom_style sphere` (Atoms columns `id type diameter density x y z`
-/// with optional image flags `ix iy iz`; optional Velocities section `id vx vy vz wx wy wz`), an
-/// orthogonal periodic box, `units si` (or `cgs`, converted), plain or gzip-compressed (gzip is read
-/// through a `gzip -dc` pipe: no link dependency). Positions are unwrapped with the image flags and
-/// wrapped into [0, L). Types map to fines/coarse by a user map or, by default, by size (diameter
-/// above the geometric mean of the smallest and largest diameter = coarse). A data file carries no
-/// contact (tangential) history: the contacts are rebuilt from the overlaps with zero tangential
-/// force, so a frictional packing imported here holds its normal forces only.
-/// A data file does not say whether the box is periodic (that is the input script's `boundary`);
+/// Import: a LAMMPS data file of `atom_style sphere` (Atoms columns `id type diameter density x y
+/// z` with optional image flags `ix iy iz`; optional Velocities section `id vx vy vz wx wy wz`), an
+/// orthogonal periodic box, `units si` (or `cgs`, converted), plain or gzip-compressed (gzip is
+/// read through a `gzip -dc` pipe: no link dependency). Positions are unwrapped with the image
+/// flags and wrapped into [0, L). Types map to fines/coarse by a user map or, by default, by size
+/// (diameter above the geometric mean of the smallest and largest diameter = coarse). A data file
+/// carries no contact (tangential) history: the contacts are rebuilt from the overlaps with zero
+/// tangential force, so a frictional packing imported here holds its normal forces only. A data
+/// file does not say whether the box is periodic (that is the input script's `boundary`);
 /// `check_boundary_command` refuses anything but `p p p` when the script is given.
 ///
 /// Export: the data file plus an input script that reproduces the Eq. (6) contact law with
 /// `pair_style granular`: `hertz/material E 0 nu` with E = 2 M (1 + nu) gives, for identical
 /// materials, E_eff = 1/(2 (1 - nu^2)/E) = M/(1 - nu) and Fn = 4/3 E_eff sqrt(R*) delta^1.5, i.e.
 /// Eq. (6) exactly; `tangential mindlin NULL 0 mu` takes G = E/(2(1 + nu)) = M and
-/// G_eff = 1/(2 (2 - nu)/G) = M/(2 (2 - nu)), k_t = 8 G_eff sqrt(R* delta) = 4 M sqrt(R* delta)/(2 - nu),
-/// Eq. (6) exactly (no factor difference; checked against `lmp` by tests/lammps). Clumps are
+/// G_eff = 1/(2 (2 - nu)/G) = M/(2 (2 - nu)), k_t = 8 G_eff sqrt(R* delta) = 4 M sqrt(R* delta)/(2
+/// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/lammps). Clumps are
 /// refused (not exported as rigid bodies yet).
 ///
 /// Errors: every refusal is a `lammps::data_error` whose kind() names the category and what() the
 /// file, line and the offending text.
 #pragma once
-
-#include "gapstiff/dem/integrator.hpp"
-#include "gapstiff/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,6 +36,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/io/atomic_file.hpp"
 
 namespace gapstiff::dem::lammps {
 
@@ -56,15 +56,24 @@ enum class DataErrorKind {
 
 inline const char* to_string(DataErrorKind k) {
   switch (k) {
-    case DataErrorKind::io: return "io";
-    case DataErrorKind::truncated: return "truncated";
-    case DataErrorKind::bad_count: return "bad_count";
-    case DataErrorKind::unknown_style: return "unknown_style";
-    case DataErrorKind::triclinic: return "triclinic";
-    case DataErrorKind::missing_section: return "missing_section";
-    case DataErrorKind::non_periodic: return "non_periodic";
-    case DataErrorKind::bad_value: return "bad_value";
-    case DataErrorKind::unsupported: return "unsupported";
+    case DataErrorKind::io:
+      return "io";
+    case DataErrorKind::truncated:
+      return "truncated";
+    case DataErrorKind::bad_count:
+      return "bad_count";
+    case DataErrorKind::unknown_style:
+      return "unknown_style";
+    case DataErrorKind::triclinic:
+      return "triclinic";
+    case DataErrorKind::missing_section:
+      return "missing_section";
+    case DataErrorKind::non_periodic:
+      return "non_periodic";
+    case DataErrorKind::bad_value:
+      return "bad_value";
+    case DataErrorKind::unsupported:
+      return "unsupported";
   }
   return "?";
 }
@@ -116,7 +125,11 @@ inline std::vector<std::string> split(const std::string& s) {
 inline double to_double(const std::string& w, const std::string& where) {
   std::size_t used = 0;
   double v = 0;
-  try { v = std::stod(w, &used); } catch (...) { used = 0; }
+  try {
+    v = std::stod(w, &used);
+  } catch (...) {
+    used = 0;
+  }
   if (used != w.size() || !std::isfinite(v))
     throw data_error(DataErrorKind::bad_value, where + ": '" + w + "' is not a finite number");
   return v;
@@ -124,7 +137,11 @@ inline double to_double(const std::string& w, const std::string& where) {
 inline long long to_int(const std::string& w, const std::string& where) {
   std::size_t used = 0;
   long long v = 0;
-  try { v = std::stoll(w, &used); } catch (...) { used = 0; }
+  try {
+    v = std::stoll(w, &used);
+  } catch (...) {
+    used = 0;
+  }
   if (used != w.size())
     throw data_error(DataErrorKind::bad_value, where + ": '" + w + "' is not an integer");
   return v;
@@ -142,7 +159,12 @@ inline std::string slurp(const std::string& path) {
   if (buf.size() >= 2 && static_cast<unsigned char>(buf[0]) == 0x1f &&
       static_cast<unsigned char>(buf[1]) == 0x8b) {
     std::string q = "'";
-    for (char c : path) { if (c == '\'') q += "'\\''"; else q += c; }
+    for (char c : path) {
+      if (c == '\'')
+        q += "'\\''";
+      else
+        q += c;
+    }
     q += "'";
     const std::string cmd = "gzip -dc -- " + q + " 2>/dev/null";
     FILE* p = ::popen(cmd.c_str(), "r");
@@ -185,23 +207,29 @@ inline bool check_input_script_boundary(const std::string& path) {
   bool found = false;
   while (std::getline(f, line)) {
     const auto w = detail::split(detail::strip_comment(line));
-    if (!w.empty() && w[0] == "boundary") { check_boundary_command(line); found = true; }
+    if (!w.empty() && w[0] == "boundary") {
+      check_boundary_command(line);
+      found = true;
+    }
   }
   return found;
 }
 
 /// Parses a data file held in memory (`name` is used in messages) into a Simulation whose material
 /// is `material` (its density is unused: each atom brings its own).
-inline Simulation parse_data(const std::string& text, const std::string& name, const Material& material,
-                             const ImportOptions& opt = {}, ImportReport* report = nullptr) {
+inline Simulation parse_data(const std::string& text, const std::string& name,
+                             const Material& material, const ImportOptions& opt = {},
+                             ImportReport* report = nullptr) {
   ImportReport rep;
   std::istringstream in(text);
   std::string line;
   std::size_t lineno = 0;
   auto where = [&]() { return name + ":" + std::to_string(lineno); };
   double ls = 1.0, ds = 1.0;
-  if (opt.units == "cgs") { ls = 1e-2; ds = 1e3; }
-  else if (opt.units != "si")
+  if (opt.units == "cgs") {
+    ls = 1e-2;
+    ds = 1e3;
+  } else if (opt.units != "si")
     throw data_error(DataErrorKind::unsupported, "units '" + opt.units + "' (si or cgs)");
 
   if (!std::getline(in, line)) throw data_error(DataErrorKind::truncated, name + ": empty file");
@@ -215,18 +243,27 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
     ++lineno;
     const std::string t = detail::strip_comment(line);
     if (t.empty()) continue;
-    if (detail::is_section_keyword(t)) { pending = line; break; }
+    if (detail::is_section_keyword(t)) {
+      pending = line;
+      break;
+    }
     const auto w = detail::split(t);
     if (w.size() >= 4 && w[2] == "xlo" && w[3] == "xhi") {
-      lo[0] = detail::to_double(w[0], where()); hi[0] = detail::to_double(w[1], where()); have[0] = true;
+      lo[0] = detail::to_double(w[0], where());
+      hi[0] = detail::to_double(w[1], where());
+      have[0] = true;
     } else if (w.size() >= 4 && w[2] == "ylo" && w[3] == "yhi") {
-      lo[1] = detail::to_double(w[0], where()); hi[1] = detail::to_double(w[1], where()); have[1] = true;
+      lo[1] = detail::to_double(w[0], where());
+      hi[1] = detail::to_double(w[1], where());
+      have[1] = true;
     } else if (w.size() >= 4 && w[2] == "zlo" && w[3] == "zhi") {
-      lo[2] = detail::to_double(w[0], where()); hi[2] = detail::to_double(w[1], where()); have[2] = true;
+      lo[2] = detail::to_double(w[0], where());
+      hi[2] = detail::to_double(w[1], where());
+      have[2] = true;
     } else if (w.size() >= 6 && w[3] == "xy" && w[4] == "xz" && w[5] == "yz") {
-      throw data_error(DataErrorKind::triclinic,
-                       where() + ": triclinic box (xy xz yz = " + w[0] + " " + w[1] + " " + w[2] +
-                           "); gapstiff's cell is orthogonal");
+      throw data_error(DataErrorKind::triclinic, where() + ": triclinic box (xy xz yz = " + w[0] +
+                                                     " " + w[1] + " " + w[2] +
+                                                     "); gapstiff's cell is orthogonal");
     } else if (w.size() == 2 && w[1] == "atoms") {
       natoms = detail::to_int(w[0], where());
     } else if (w.size() == 3 && w[1] == "atom" && w[2] == "types") {
@@ -238,12 +275,15 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
         throw data_error(DataErrorKind::unsupported,
                          where() + ": header '" + t + "': atom_style sphere scenes have none");
     } else {
-      throw data_error(DataErrorKind::bad_value, where() + ": unrecognised header line '" + t + "'");
+      throw data_error(DataErrorKind::bad_value,
+                       where() + ": unrecognised header line '" + t + "'");
     }
   }
-  if (natoms < 0) throw data_error(DataErrorKind::missing_section, name + ": no 'N atoms' header line");
+  if (natoms < 0)
+    throw data_error(DataErrorKind::missing_section, name + ": no 'N atoms' header line");
   if (natoms == 0) throw data_error(DataErrorKind::bad_count, name + ": 0 atoms");
-  if (ntypes < 1) throw data_error(DataErrorKind::missing_section, name + ": no 'N atom types' header line");
+  if (ntypes < 1)
+    throw data_error(DataErrorKind::missing_section, name + ": no 'N atom types' header line");
   for (int k = 0; k < 3; ++k) {
     if (!have[k])
       throw data_error(DataErrorKind::missing_section,
@@ -252,9 +292,15 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
       throw data_error(DataErrorKind::bad_value, name + ": empty box along " + "xyz"[k]);
   }
   if (pending.empty())
-    throw data_error(DataErrorKind::missing_section, name + ": no Atoms section (file ends after the header)");
+    throw data_error(DataErrorKind::missing_section,
+                     name + ": no Atoms section (file ends after the header)");
 
-  struct Atom { long long id; int type; double d, rho, x[3], v[6]; bool has_v = false; };
+  struct Atom {
+    long long id;
+    int type;
+    double d, rho, x[3], v[6];
+    bool has_v = false;
+  };
   std::vector<Atom> atoms;
   std::map<long long, std::size_t> by_id;
   bool got_atoms = false;
@@ -263,16 +309,17 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
     std::size_t got = 0;
     while (got < n) {
       if (!std::getline(in, line))
-        throw data_error(DataErrorKind::truncated,
-                         name + ": " + section + " section ends after " + std::to_string(got) + " of " +
-                             std::to_string(n) + " lines");
+        throw data_error(DataErrorKind::truncated, name + ": " + section + " section ends after " +
+                                                       std::to_string(got) + " of " +
+                                                       std::to_string(n) + " lines");
       ++lineno;
       const std::string t = detail::strip_comment(line);
       if (t.empty()) continue;
       if (detail::is_section_keyword(t))
-        throw data_error(DataErrorKind::bad_count,
-                         where() + ": section '" + t + "' starts after " + std::to_string(got) + " of the " +
-                             std::to_string(n) + " " + section + " lines the header announces");
+        throw data_error(DataErrorKind::bad_count, where() + ": section '" + t + "' starts after " +
+                                                       std::to_string(got) + " of the " +
+                                                       std::to_string(n) + " " + section +
+                                                       " lines the header announces");
       row(detail::split(t));
       ++got;
     }
@@ -281,10 +328,12 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
   while (!kw_line.empty()) {
     const std::string kw = detail::strip_comment(kw_line);
     const auto hash = kw_line.find('#');
-    const std::string style = hash == std::string::npos ? "" : detail::trim(kw_line.substr(hash + 1));
+    const std::string style =
+        hash == std::string::npos ? "" : detail::trim(kw_line.substr(hash + 1));
     std::string next;
     if (kw == "Atoms") {
-      if (got_atoms) throw data_error(DataErrorKind::bad_count, where() + ": a second Atoms section");
+      if (got_atoms)
+        throw data_error(DataErrorKind::bad_count, where() + ": a second Atoms section");
       got_atoms = true;
       if (!style.empty() && style != "sphere")
         throw data_error(DataErrorKind::unknown_style,
@@ -292,10 +341,11 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
       atoms.reserve(static_cast<std::size_t>(natoms));
       read_block(static_cast<std::size_t>(natoms), "Atoms", [&](const std::vector<std::string>& w) {
         if (w.size() != 7 && w.size() != 10)
-          throw data_error(style.empty() ? DataErrorKind::unknown_style : DataErrorKind::bad_count,
-                           where() + ": " + std::to_string(w.size()) +
-                               " columns; atom_style sphere has 7 (id type diameter density x y z) or 10 "
-                               "(+ ix iy iz)");
+          throw data_error(
+              style.empty() ? DataErrorKind::unknown_style : DataErrorKind::bad_count,
+              where() + ": " + std::to_string(w.size()) +
+                  " columns; atom_style sphere has 7 (id type diameter density x y z) or 10 "
+                  "(+ ix iy iz)");
         Atom a{};
         a.id = detail::to_int(w[0], where());
         a.type = static_cast<int>(detail::to_int(w[1], where()));
@@ -308,50 +358,59 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
             a.x[k] += static_cast<double>(detail::to_int(w[7 + k], where())) * (hi[k] - lo[k]) * ls;
         }
         if (a.type < 1 || a.type > ntypes)
-          throw data_error(DataErrorKind::bad_count,
-                           where() + ": atom type " + std::to_string(a.type) + " outside 1.." +
-                               std::to_string(ntypes));
+          throw data_error(DataErrorKind::bad_count, where() + ": atom type " +
+                                                         std::to_string(a.type) + " outside 1.." +
+                                                         std::to_string(ntypes));
         if (!(a.d > 0.0))
           throw data_error(DataErrorKind::bad_value,
                            where() + ": diameter " + w[2] + " (point particles are not supported)");
-        if (!(a.rho > 0.0)) throw data_error(DataErrorKind::bad_value, where() + ": density " + w[3]);
+        if (!(a.rho > 0.0))
+          throw data_error(DataErrorKind::bad_value, where() + ": density " + w[3]);
         if (!by_id.emplace(a.id, atoms.size()).second)
-          throw data_error(DataErrorKind::bad_count, where() + ": atom id " + w[0] + " appears twice");
+          throw data_error(DataErrorKind::bad_count,
+                           where() + ": atom id " + w[0] + " appears twice");
         atoms.push_back(a);
       });
     } else if (kw == "Velocities") {
       if (!got_atoms)
         throw data_error(DataErrorKind::missing_section, where() + ": Velocities before Atoms");
-      read_block(static_cast<std::size_t>(natoms), "Velocities", [&](const std::vector<std::string>& w) {
-        if (w.size() != 7)
-          throw data_error(DataErrorKind::bad_count,
-                           where() + ": " + std::to_string(w.size()) +
-                               " columns; sphere Velocities have 7 (id vx vy vz wx wy wz)");
-        const long long id = detail::to_int(w[0], where());
-        const auto it = by_id.find(id);
-        if (it == by_id.end())
-          throw data_error(DataErrorKind::bad_count, where() + ": velocity of unknown atom id " + w[0]);
-        Atom& a = atoms[it->second];
-        for (int k = 0; k < 6; ++k) a.v[k] = detail::to_double(w[1 + k], where()) * (k < 3 ? ls : 1.0);
-        a.has_v = true;
-      });
+      read_block(
+          static_cast<std::size_t>(natoms), "Velocities", [&](const std::vector<std::string>& w) {
+            if (w.size() != 7)
+              throw data_error(DataErrorKind::bad_count,
+                               where() + ": " + std::to_string(w.size()) +
+                                   " columns; sphere Velocities have 7 (id vx vy vz wx wy wz)");
+            const long long id = detail::to_int(w[0], where());
+            const auto it = by_id.find(id);
+            if (it == by_id.end())
+              throw data_error(DataErrorKind::bad_count,
+                               where() + ": velocity of unknown atom id " + w[0]);
+            Atom& a = atoms[it->second];
+            for (int k = 0; k < 6; ++k)
+              a.v[k] = detail::to_double(w[1 + k], where()) * (k < 3 ? ls : 1.0);
+            a.has_v = true;
+          });
       rep.had_velocities = true;
     } else if (kw == "Masses" || kw == "Pair Coeffs" || kw == "PairIJ Coeffs") {
       // not used: sphere atoms carry density and diameter; the contact law is gapstiff's material
     } else {
-      throw data_error(DataErrorKind::unsupported, where() + ": section '" + kw + "' is not read "
-                                                   "(atom_style sphere: Atoms, Velocities)");
+      throw data_error(DataErrorKind::unsupported, where() + ": section '" + kw +
+                                                       "' is not read "
+                                                       "(atom_style sphere: Atoms, Velocities)");
     }
     // skip to the next section keyword (for skipped sections: their rows)
     while (std::getline(in, line)) {
       ++lineno;
       const std::string t = detail::strip_comment(line);
       if (t.empty()) continue;
-      if (detail::is_section_keyword(t)) { next = line; break; }
+      if (detail::is_section_keyword(t)) {
+        next = line;
+        break;
+      }
       if (kw == "Atoms" || kw == "Velocities")
-        throw data_error(DataErrorKind::bad_count,
-                         where() + ": more " + kw + " lines than the " + std::to_string(natoms) +
-                             " atoms the header announces");
+        throw data_error(DataErrorKind::bad_count, where() + ": more " + kw + " lines than the " +
+                                                       std::to_string(natoms) +
+                                                       " atoms the header announces");
     }
     kw_line = next;
   }
@@ -359,7 +418,10 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
 
   // phases: by the map, or by size
   double dmin = std::numeric_limits<double>::infinity(), dmax = 0.0;
-  for (const auto& a : atoms) { dmin = std::min(dmin, a.d); dmax = std::max(dmax, a.d); }
+  for (const auto& a : atoms) {
+    dmin = std::min(dmin, a.d);
+    dmax = std::max(dmax, a.d);
+  }
   const double dsplit = std::sqrt(dmin * dmax);
   const bool by_size = opt.type_map.empty();
   Simulation sim;
@@ -367,12 +429,13 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
   for (int k = 0; k < 3; ++k) sim.cell.length[k] = (hi[k] - lo[k]) * ls;
   for (const auto& a : atoms) {
     Phase ph = Phase::fine;
-    if (by_size) ph = (dmax > dmin * (1 + 1e-9) && a.d > dsplit) ? Phase::coarse : Phase::fine;
+    if (by_size)
+      ph = (dmax > dmin * (1 + 1e-9) && a.d > dsplit) ? Phase::coarse : Phase::fine;
     else {
       const auto it = opt.type_map.find(a.type);
       if (it == opt.type_map.end())
-        throw data_error(DataErrorKind::bad_value,
-                         name + ": atom type " + std::to_string(a.type) + " is not in the type map");
+        throw data_error(DataErrorKind::bad_value, name + ": atom type " + std::to_string(a.type) +
+                                                       " is not in the type map");
       ph = it->second;
     }
     double x[3];
@@ -385,15 +448,20 @@ inline Simulation parse_data(const std::string& text, const std::string& name, c
     }
     const auto id = add_sphere(sim.bodies, sim.spheres, ph, x[0], x[1], x[2], 0.5 * a.d, a.rho);
     if (opt.read_velocities && a.has_v) {
-      sim.bodies.vx[id] = a.v[0]; sim.bodies.vy[id] = a.v[1]; sim.bodies.vz[id] = a.v[2];
-      sim.bodies.wx[id] = a.v[3]; sim.bodies.wy[id] = a.v[4]; sim.bodies.wz[id] = a.v[5];
+      sim.bodies.vx[id] = a.v[0];
+      sim.bodies.vy[id] = a.v[1];
+      sim.bodies.vz[id] = a.v[2];
+      sim.bodies.wx[id] = a.v[3];
+      sim.bodies.wy[id] = a.v[4];
+      sim.bodies.wz[id] = a.v[5];
     }
     (ph == Phase::coarse ? rep.coarse : rep.fines) += 1;
   }
   rep.atoms = atoms.size();
   rep.types = static_cast<std::size_t>(ntypes);
-  rep.notes.push_back("contacts rebuilt from overlaps: a data file carries no tangential history, "
-                      "so every tangential force starts at zero");
+  rep.notes.push_back(
+      "contacts rebuilt from overlaps: a data file carries no tangential history, "
+      "so every tangential force starts at zero");
   sim.neighbors.skin = opt.skin > 0 ? opt.skin : 0.15 * dmin;
   sim.invalidate();
   if (report) *report = rep;
@@ -422,12 +490,13 @@ inline double body_density(const Simulation& sim, std::size_t i) {
   return raw;
 }
 
-/// Writes an atom_style sphere data file (SI, positions wrapped into [0, L), 17 significant digits).
-/// Types: 1 = fines, 2 = coarse. Refuses clumps.
+/// Writes an atom_style sphere data file (SI, positions wrapped into [0, L), 17 significant
+/// digits). Types: 1 = fines, 2 = coarse. Refuses clumps.
 inline std::string data_text(const Simulation& sim, const std::string& title = "gapstiff scene") {
   if (sim.bodies.clumps)
-    throw data_error(DataErrorKind::unsupported,
-                     "export of clumps (rigid bodies) to LAMMPS is not implemented; export sphere scenes");
+    throw data_error(
+        DataErrorKind::unsupported,
+        "export of clumps (rigid bodies) to LAMMPS is not implemented; export sphere scenes");
   const auto& B = sim.bodies;
   std::ostringstream os;
   os << std::setprecision(17);
@@ -463,8 +532,8 @@ struct ExportOptions {
   bool probe = true;              ///< append the small-strain triaxial probe
   double probe_strain = 1e-5;     ///< axial strain (compression) of the probe
   std::uint64_t probe_steps = 4000;
-  double sigma3 = -1.0;           ///< lateral stress held by the probe, Pa; < 0: measured mean
-  double dt = -1.0;               ///< time step, s; < 0: the Simulation's
+  double sigma3 = -1.0;  ///< lateral stress held by the probe, Pa; < 0: measured mean
+  double dt = -1.0;      ///< time step, s; < 0: the Simulation's
 };
 
 /// The input script: Eq. (6) with pair_style granular, the periodic cell, the mean stress after
@@ -480,18 +549,21 @@ inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   const double M = sim.material.shear_modulus, nu = sim.material.poisson;
   const double E = 2.0 * M * (1.0 + nu);
   const double dt = o.dt > 0 ? o.dt : sim.dt;
-  if (!(dt > 0)) throw std::invalid_argument("lammps::input_script: no time step (set ExportOptions::dt)");
+  if (!(dt > 0))
+    throw std::invalid_argument("lammps::input_script: no time step (set ExportOptions::dt)");
   const double mmin = sim.min_mass();
   const double gamma = o.damping_gamma >= 0 ? o.damping_gamma : 0.7 * 2.0 * mmin / (10.0 * dt);
   const double sigma3 = o.sigma3;
   std::ostringstream os;
   os << std::setprecision(17);
-  os << "# gapstiff scene for LAMMPS (pair_style granular reproduces Eq. (6) of the paper exactly)\n"
+  os << "# gapstiff scene for LAMMPS (pair_style granular reproduces Eq. (6) of the paper "
+        "exactly)\n"
      << "# run: mpirun -np <n> lmp -in <this file>\n"
      << "units si\natom_style sphere\ndimension 3\nboundary p p p\n"
      << "comm_modify vel yes\nnewton off\n"
      << "read_data " << o.data_file << "\n"
-     << "# E = 2 M (1 + nu), M = " << M << " Pa; eta_n = 0; tangential mindlin k_t = NULL (from E, nu)\n"
+     << "# E = 2 M (1 + nu), M = " << M
+     << " Pa; eta_n = 0; tangential mindlin k_t = NULL (from E, nu)\n"
      << "pair_style granular\n"
      << "pair_coeff * * hertz/material " << E << " 0.0 " << nu << " tangential mindlin NULL 0.0 "
      << sim.material.friction << " damping viscoelastic\n"
@@ -510,18 +582,23 @@ inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   if (o.relax_steps > 0) os << "run " << o.relax_steps << "\n";
   if (o.probe) {
     const double rate = o.probe_strain / (static_cast<double>(o.probe_steps) * dt);
-    os << "# small-strain triaxial probe: z compressed at constant true strain rate, x and y held at\n"
+    os << "# small-strain triaxial probe: z compressed at constant true strain rate, x and y held "
+          "at\n"
        << "# sigma3 by a Berendsen barostat; G = dq / (3 deps_s), eps_s = 2/3 (eps_a - eps_r)\n";
-    if (sigma3 > 0) os << "variable s3 equal " << sigma3 << "\n";
-    else os << "variable s3 equal $(0.5*(v_sxx+v_syy))\n";
+    if (sigma3 > 0)
+      os << "variable s3 equal " << sigma3 << "\n";
+    else
+      os << "variable s3 equal $(0.5*(v_sxx+v_syy))\n";
     os << "variable q0f equal $(v_szz-0.5*(v_sxx+v_syy))\n"
        << "variable lx0f equal $(lx)\nvariable ly0f equal $(ly)\nvariable lz0f equal $(lz)\n"
        << "# the affine motion must reach the contacts' tangential springs: LAMMPS's granular\n"
        << "# history integrates relative velocities, so the probe uses remap v with the affine\n"
-       << "# velocity profile added (remap x would move atoms without the springs seeing it, which\n"
+       << "# velocity profile added (remap x would move atoms without the springs seeing it, "
+          "which\n"
        << "# halves G); the background damping is removed, it would damp that profile\n"
        << "unfix damp\n"
-       << "variable vtop equal $(" << -rate << "*lz*0.5)\nvariable vbot equal $(" << rate << "*lz*0.5)\n"
+       << "variable vtop equal $(" << -rate << "*lz*0.5)\nvariable vbot equal $(" << rate
+       << "*lz*0.5)\n"
        << "velocity all ramp vz ${vbot} ${vtop} z 0 $(lz) sum yes units box\n"
        << "fix probe all deform 1 z trate " << -rate << " remap v\n"
        << "fix lateral all press/berendsen x ${s3} ${s3} " << 200.0 * dt << " y ${s3} ${s3} "

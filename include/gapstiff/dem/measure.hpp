@@ -10,12 +10,12 @@
 /// lateral (x, y) normal stresses, the axial direction of the probe being z.
 #pragma once
 
-#include "gapstiff/dem/integrator.hpp"
-#include "gapstiff/phase.hpp"
-
 #include <array>
 #include <cmath>
 #include <cstdint>
+
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/phase.hpp"
 
 namespace gapstiff::dem {
 
@@ -39,8 +39,13 @@ inline PhaseVolumes phase_volumes(const Simulation& sim) {
   PhaseVolumes v;
   v.cell = sim.cell.volume();
   for (std::size_t i = 0; i < sim.bodies.size(); ++i) {
-    if (sim.bodies.phase[i] == Phase::coarse) { v.coarse += sim.bodies.volume[i]; ++v.n_coarse; }
-    else { v.fines += sim.bodies.volume[i]; ++v.n_fines; }
+    if (sim.bodies.phase[i] == Phase::coarse) {
+      v.coarse += sim.bodies.volume[i];
+      ++v.n_coarse;
+    } else {
+      v.fines += sim.bodies.volume[i];
+      ++v.n_fines;
+    }
   }
   return v;
 }
@@ -73,7 +78,11 @@ inline PhaseStress phase_stress(const Simulation& sim) {
         f[k] = sg * (-c.fn * c.n[k] + c.ft[k]);
         arm[k] = l * c.n[k];
       }
-      if (B.clumps) { arm[0] += S.ox[s]; arm[1] += S.oy[s]; arm[2] += S.oz[s]; }
+      if (B.clumps) {
+        arm[0] += S.ox[s];
+        arm[1] += S.oy[s];
+        arm[2] += S.oz[s];
+      }
       for (int r = 0; r < 3; ++r)
         for (int q = 0; q < 3; ++q) acc[3 * r + q] += f[r] * arm[q];
     }
@@ -103,9 +112,15 @@ inline double contact_anisotropy(const Tensor3& fabric_sum, std::size_t n, const
   double tr = (fabric_sum[0] + fabric_sum[4] + fabric_sum[8]) / static_cast<double>(n);
   const double ps = (stress[0] + stress[4] + stress[8]) / 3.0;
   for (int k = 0; k < 9; ++k) a[k] = 7.5 * fabric_sum[k] / static_cast<double>(n);
-  for (int k : {0, 4, 8}) { a[k] -= 7.5 * tr / 3.0; sd[k] -= ps; }
+  for (int k : {0, 4, 8}) {
+    a[k] -= 7.5 * tr / 3.0;
+    sd[k] -= ps;
+  }
   double aa = 0, as = 0;
-  for (int k = 0; k < 9; ++k) { aa += a[k] * a[k]; as += a[k] * sd[k]; }
+  for (int k = 0; k < 9; ++k) {
+    aa += a[k] * a[k];
+    as += a[k] * sd[k];
+  }
   const double mag = std::sqrt(1.5 * aa);
   return as < 0.0 ? -mag : mag;
 }
@@ -119,11 +134,17 @@ inline ContactStatistics contact_statistics(const Simulation& sim) {
     if (c.delta <= 0.0) continue;
     ++st.n_contacts;
     if (c.sliding) ++st.n_sliding;
-    const bool ca = B.phase[S.body[c.a]] == Phase::coarse, cb = B.phase[S.body[c.b]] == Phase::coarse;
+    const bool ca = B.phase[S.body[c.a]] == Phase::coarse,
+               cb = B.phase[S.body[c.b]] == Phase::coarse;
     Tensor3* dst = nullptr;
-    if (!ca && !cb) { ++st.n_ff; dst = &fff; }
-    else if (ca != cb) { ++st.n_fa; dst = &ffa; }
-    else ++st.n_aa;
+    if (!ca && !cb) {
+      ++st.n_ff;
+      dst = &fff;
+    } else if (ca != cb) {
+      ++st.n_fa;
+      dst = &ffa;
+    } else
+      ++st.n_aa;
     for (int r = 0; r < 3; ++r)
       for (int q = 0; q < 3; ++q) {
         const double v = c.n[r] * c.n[q];
@@ -173,11 +194,11 @@ inline double mean_stress(const Simulation& sim) {
 /// contact point, the normal, the overlap, the forces and the tangent stiffnesses of Eq. (6).
 struct ContactGeometry {
   std::uint32_t body_a = 0, body_b = 0;
-  double branch[3] = {0, 0, 0};          ///< X_b (image) - X_a, m
+  double branch[3] = {0, 0, 0};                       ///< X_b (image) - X_a, m
   double arm_a[3] = {0, 0, 0}, arm_b[3] = {0, 0, 0};  ///< contact point - body centre, m
-  double n[3] = {0, 0, 0};               ///< unit normal from a to b
+  double n[3] = {0, 0, 0};                            ///< unit normal from a to b
   double delta = 0, fn = 0, kn = 0, kt = 0;
-  double ft[3] = {0, 0, 0};              ///< tangential force on a, N
+  double ft[3] = {0, 0, 0};  ///< tangential force on a, N
 };
 
 inline ContactGeometry contact_geometry(const Simulation& sim, const Contact& c) {

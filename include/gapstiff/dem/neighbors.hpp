@@ -10,9 +10,6 @@
 /// shift stays valid.
 #pragma once
 
-#include "gapstiff/dem/cell.hpp"
-#include "gapstiff/dem/particles.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -21,17 +18,20 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/cell.hpp"
+#include "gapstiff/dem/particles.hpp"
+
 namespace gapstiff::dem {
 
 /// One sphere pair of the neighbour list, and its contact state when touching (delta > 0).
 struct Contact {
-  std::uint32_t a = 0, b = 0;   ///< sphere indices, a < b
+  std::uint32_t a = 0, b = 0;        ///< sphere indices, a < b
   std::int8_t shift[3] = {0, 0, 0};  ///< b is seen at x_b + shift * L from a
-  std::uint8_t sliding = 0;     ///< 1 if the Coulomb cap was active at the last force update
-  double delta = -1.0;          ///< overlap r_a + r_b - |d| (<= 0: apart)
-  double fn = 0.0;              ///< normal force magnitude (repulsive)
-  double n[3] = {0, 0, 0};      ///< unit normal from a to b
-  double ft[3] = {0, 0, 0};     ///< tangential force on a (on b: -ft)
+  std::uint8_t sliding = 0;          ///< 1 if the Coulomb cap was active at the last force update
+  double delta = -1.0;               ///< overlap r_a + r_b - |d| (<= 0: apart)
+  double fn = 0.0;                   ///< normal force magnitude (repulsive)
+  double n[3] = {0, 0, 0};           ///< unit normal from a to b
+  double ft[3] = {0, 0, 0};          ///< tangential force on a (on b: -ft)
 
   [[nodiscard]] std::uint64_t key() const noexcept {
     return (static_cast<std::uint64_t>(a) << 32) | b;
@@ -47,8 +47,8 @@ inline std::array<double, 3> sphere_position(const Bodies& B, const Spheres& S, 
 
 class NeighborList {
  public:
-  double skin = 0.0;                 ///< Verlet skin, m
-  std::vector<Contact> pairs;        ///< sorted by (a, b)
+  double skin = 0.0;                        ///< Verlet skin, m
+  std::vector<Contact> pairs;               ///< sorted by (a, b)
   std::vector<std::uint32_t> body_offset;   ///< CSR: entries of body i in [off[i], off[i+1])
   std::vector<std::uint32_t> body_entries;  ///< 2 * pair + side (0: body of a, 1: body of b)
   std::uint64_t builds = 0;
@@ -67,16 +67,24 @@ class NeighborList {
       B.y[i] -= std::floor(B.y[i] / L[1]) * L[1];
       B.z[i] -= std::floor(B.z[i] / L[2]) * L[2];
     }
-    px_.resize(ns); py_.resize(ns); pz_.resize(ns);
+    px_.resize(ns);
+    py_.resize(ns);
+    pz_.resize(ns);
     for (std::uint32_t s = 0; s < ns; ++s) {
       const auto p = sphere_position(B, S, s);
-      px_[s] = p[0]; py_[s] = p[1]; pz_[s] = p[2];
+      px_[s] = p[0];
+      py_[s] = p[1];
+      pz_[s] = p[2];
     }
     // small / large split
     double r_small = 0.0, r_max = 0.0;
     {
       tmp_r_.assign(S.radius.begin(), S.radius.end());
-      if (tmp_r_.empty()) { pairs.clear(); finish_(cell, B, S); return; }
+      if (tmp_r_.empty()) {
+        pairs.clear();
+        finish_(cell, B, S);
+        return;
+      }
       std::nth_element(tmp_r_.begin(), tmp_r_.begin() + tmp_r_.size() / 2, tmp_r_.end());
       const double median = tmp_r_[tmp_r_.size() / 2];
       for (double r : S.radius) {
@@ -87,10 +95,11 @@ class NeighborList {
     max_range_ = 2.0 * r_max + skin;
     for (int k = 0; k < 3; ++k) {
       if (L[k] <= 2.0 * max_range_)
-        throw std::runtime_error(
-            "dem::NeighborList: cell edge " + std::to_string(L[k]) + " m is not larger than twice "
-            "the largest pair range " + std::to_string(max_range_) +
-            " m; the minimum image would be ambiguous (use a larger cell)");
+        throw std::runtime_error("dem::NeighborList: cell edge " + std::to_string(L[k]) +
+                                 " m is not larger than twice "
+                                 "the largest pair range " +
+                                 std::to_string(max_range_) +
+                                 " m; the minimum image would be ambiguous (use a larger cell)");
     }
     std::array<int, 3> nc{};
     std::array<double, 3> cs{};
@@ -110,7 +119,11 @@ class NeighborList {
     };
     cidx_.resize(ns);
     for (std::uint32_t s = 0; s < ns; ++s) {
-      if (S.radius[s] > r_small) { large_.push_back(s); cidx_[s] = -1; continue; }
+      if (S.radius[s] > r_small) {
+        large_.push_back(s);
+        cidx_[s] = -1;
+        continue;
+      }
       const int c = (cell_of(pz_[s], 2) * nc[1] + cell_of(py_[s], 1)) * nc[0] + cell_of(px_[s], 0);
       cidx_[s] = c;
       next_[s] = head_[c];
@@ -131,14 +144,18 @@ class NeighborList {
       const double rc = S.radius[a] + S.radius[b] + skin;
       if (d2 >= rc * rc) return;
       Contact c;
-      c.a = a; c.b = b;
+      c.a = a;
+      c.b = b;
       for (int k = 0; k < 3; ++k) c.shift[k] = static_cast<std::int8_t>(sh[k]);
       fresh_.push_back(c);
     };
     // offsets per axis for a stencil of half-width m (unique cells modulo nc)
     auto offsets = [&](int k, int m, std::vector<int>& out) {
       out.clear();
-      if (2 * m + 1 >= nc[k]) { for (int o = 0; o < nc[k]; ++o) out.push_back(o); return; }
+      if (2 * m + 1 >= nc[k]) {
+        for (int o = 0; o < nc[k]; ++o) out.push_back(o);
+        return;
+      }
       for (int o = -m; o <= m; ++o) out.push_back(o);
     };
     std::array<std::vector<int>, 3> off1;
@@ -162,7 +179,8 @@ class NeighborList {
                 const int c1 = (qz * nc[1] + qy) * nc[0] + qx;
                 for (std::int32_t a = head_[c0]; a >= 0; a = next_[a])
                   for (std::int32_t b = head_[c1]; b >= 0; b = next_[b])
-                    if (a < b) consider(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
+                    if (a < b)
+                      consider(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
               }
         }
     // large-small: wider stencil; large-large: brute force
@@ -196,8 +214,13 @@ class NeighborList {
       while (o < pairs.size() && pairs[o].key() < k) ++o;
       if (o < pairs.size() && pairs[o].key() == k) {
         const Contact& old = pairs[o];
-        c.sliding = old.sliding; c.delta = old.delta; c.fn = old.fn;
-        for (int q = 0; q < 3; ++q) { c.n[q] = old.n[q]; c.ft[q] = old.ft[q]; }
+        c.sliding = old.sliding;
+        c.delta = old.delta;
+        c.fn = old.fn;
+        for (int q = 0; q < 3; ++q) {
+          c.n[q] = old.n[q];
+          c.ft[q] = old.ft[q];
+        }
       }
     }
     pairs.swap(fresh_);
@@ -242,10 +265,14 @@ class NeighborList {
       body_entries[fill_[S.body[pairs[p].a]]++] = 2 * p;
       body_entries[fill_[S.body[pairs[p].b]]++] = 2 * p + 1;
     }
-    rx_.resize(S.size()); ry_.resize(S.size()); rz_.resize(S.size());
+    rx_.resize(S.size());
+    ry_.resize(S.size());
+    rz_.resize(S.size());
     for (std::uint32_t s = 0; s < S.size(); ++s) {
       const auto p = sphere_position(B, S, s);
-      rx_[s] = p[0]; ry_[s] = p[1]; rz_[s] = p[2];
+      rx_[s] = p[0];
+      ry_[s] = p[1];
+      rz_[s] = p[2];
     }
     ref_L_ = cell.length;
     ++builds;

@@ -17,20 +17,20 @@ enum class Phase : std::uint8_t { fine = 0, coarse = 1 };
 
 /// Rigid bodies, struct of arrays. Velocities are the fluctuations about the cell's affine field.
 struct Bodies {
-  std::vector<double> x, y, z;        ///< centre of mass, m (not wrapped between list rebuilds)
-  std::vector<double> vx, vy, vz;     ///< fluctuating velocity, m/s
-  std::vector<double> wx, wy, wz;     ///< angular velocity, rad/s
-  std::vector<double> fx, fy, fz;     ///< net force of the step, N
-  std::vector<double> tx, ty, tz;     ///< net torque of the step, N m
-  std::vector<double> inv_mass;       ///< 1/m
-  std::vector<double> volume;         ///< solid volume, m^3
-  std::vector<double> inv_inertia;    ///< spheres: 1/I; clumps: unused (see inv_inertia_principal)
+  std::vector<double> x, y, z;      ///< centre of mass, m (not wrapped between list rebuilds)
+  std::vector<double> vx, vy, vz;   ///< fluctuating velocity, m/s
+  std::vector<double> wx, wy, wz;   ///< angular velocity, rad/s
+  std::vector<double> fx, fy, fz;   ///< net force of the step, N
+  std::vector<double> tx, ty, tz;   ///< net torque of the step, N m
+  std::vector<double> inv_mass;     ///< 1/m
+  std::vector<double> volume;       ///< solid volume, m^3
+  std::vector<double> inv_inertia;  ///< spheres: 1/I; clumps: unused (see inv_inertia_principal)
   std::vector<Phase> phase;
   std::vector<std::uint32_t> sphere_begin, sphere_count;  ///< the body's spheres
   // clumps only (empty in sphere-only scenes):
-  std::vector<double> qw, qx, qy, qz;           ///< orientation quaternion body -> world
-  std::vector<double> inv_inertia_principal;    ///< 3 per body: 1/I in the principal body frame
-  bool clumps = false;                          ///< true once enable_clumps() was called
+  std::vector<double> qw, qx, qy, qz;         ///< orientation quaternion body -> world
+  std::vector<double> inv_inertia_principal;  ///< 3 per body: 1/I in the principal body frame
+  bool clumps = false;                        ///< true once enable_clumps() was called
 
   [[nodiscard]] std::size_t size() const noexcept { return x.size(); }
 };
@@ -47,8 +47,8 @@ struct Spheres {
 
 /// A clump shape: spheres in its principal frame (centre of mass at the origin) and its properties.
 struct ClumpShape {
-  std::vector<double> x, y, z, r;           ///< sphere centres (principal frame) and radii, m
-  double volume = 0.0;                      ///< union volume, m^3
+  std::vector<double> x, y, z, r;             ///< sphere centres (principal frame) and radii, m
+  double volume = 0.0;                        ///< union volume, m^3
   double inertia_per_density[3] = {0, 0, 0};  ///< principal moments / density, m^5
 };
 
@@ -60,9 +60,11 @@ inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, do
   const double vol = 4.0 / 3.0 * pi * r * r * r;
   const double m = density * vol;
   const auto id = static_cast<std::uint32_t>(b.size());
-  b.x.push_back(x); b.y.push_back(y); b.z.push_back(z);
-  for (auto* v : {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty,
-                  &b.tz})
+  b.x.push_back(x);
+  b.y.push_back(y);
+  b.z.push_back(z);
+  for (auto* v :
+       {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz})
     v->push_back(0.0);
   b.inv_mass.push_back(1.0 / m);
   b.volume.push_back(vol);
@@ -71,7 +73,10 @@ inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, do
   b.sphere_begin.push_back(static_cast<std::uint32_t>(s.size()));
   b.sphere_count.push_back(1);
   if (b.clumps) {
-    b.qw.push_back(1.0); b.qx.push_back(0.0); b.qy.push_back(0.0); b.qz.push_back(0.0);
+    b.qw.push_back(1.0);
+    b.qx.push_back(0.0);
+    b.qy.push_back(0.0);
+    b.qz.push_back(0.0);
     const double ii = 1.0 / (0.4 * m * r * r);
     for (int k = 0; k < 3; ++k) b.inv_inertia_principal.push_back(ii);
   }
@@ -87,8 +92,10 @@ inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, do
 inline void enable_clumps(Bodies& b, Spheres& s) {
   if (b.clumps) return;
   b.clumps = true;
-  b.qw.assign(b.size(), 1.0); b.qx.assign(b.size(), 0.0);
-  b.qy.assign(b.size(), 0.0); b.qz.assign(b.size(), 0.0);
+  b.qw.assign(b.size(), 1.0);
+  b.qx.assign(b.size(), 0.0);
+  b.qy.assign(b.size(), 0.0);
+  b.qz.assign(b.size(), 0.0);
   b.inv_inertia_principal.resize(3 * b.size());
   for (std::size_t i = 0; i < b.size(); ++i)
     for (int k = 0; k < 3; ++k) b.inv_inertia_principal[3 * i + k] = b.inv_inertia[i];
@@ -102,9 +109,11 @@ inline std::uint32_t add_clump(Bodies& b, Spheres& s, Phase phase, const ClumpSh
   if (!b.clumps)
     throw std::logic_error("dem::add_clump: call enable_clumps() before adding clumps");
   const auto id = static_cast<std::uint32_t>(b.size());
-  b.x.push_back(x); b.y.push_back(y); b.z.push_back(z);
-  for (auto* v : {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty,
-                  &b.tz})
+  b.x.push_back(x);
+  b.y.push_back(y);
+  b.z.push_back(z);
+  for (auto* v :
+       {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz})
     v->push_back(0.0);
   const double m = density * shape.volume;
   b.inv_mass.push_back(1.0 / m);
@@ -113,14 +122,21 @@ inline std::uint32_t add_clump(Bodies& b, Spheres& s, Phase phase, const ClumpSh
   b.phase.push_back(phase);
   b.sphere_begin.push_back(static_cast<std::uint32_t>(s.size()));
   b.sphere_count.push_back(static_cast<std::uint32_t>(shape.r.size()));
-  b.qw.push_back(1.0); b.qx.push_back(0.0); b.qy.push_back(0.0); b.qz.push_back(0.0);
+  b.qw.push_back(1.0);
+  b.qx.push_back(0.0);
+  b.qy.push_back(0.0);
+  b.qz.push_back(0.0);
   for (int k = 0; k < 3; ++k)
     b.inv_inertia_principal.push_back(1.0 / (density * shape.inertia_per_density[k]));
   for (std::size_t k = 0; k < shape.r.size(); ++k) {
     s.radius.push_back(shape.r[k]);
     s.body.push_back(id);
-    s.lx.push_back(shape.x[k]); s.ly.push_back(shape.y[k]); s.lz.push_back(shape.z[k]);
-    s.ox.push_back(shape.x[k]); s.oy.push_back(shape.y[k]); s.oz.push_back(shape.z[k]);
+    s.lx.push_back(shape.x[k]);
+    s.ly.push_back(shape.y[k]);
+    s.lz.push_back(shape.z[k]);
+    s.ox.push_back(shape.x[k]);
+    s.oy.push_back(shape.y[k]);
+    s.oz.push_back(shape.z[k]);
   }
   return id;
 }

@@ -1,24 +1,20 @@
 /// @file
 /// The paper's specimen protocol (§3.1-3.2) on the DEM kernel:
 ///  1. fines (d = 1.5 mm) as a random gas in a periodic cube, compressed isotropically with the
-///     preparation friction mu_prep to 10 kPa (or: mu_prep chosen by secant search to reach a target
-///     void ratio), equilibrated;
+///     preparation friction mu_prep to 10 kPa (or: mu_prep chosen by secant search to reach a
+///     target void ratio), equilibrated;
 ///  2. coarse aggregates placed by the two-step algorithm (oversized random centroids, overlaps
 ///     allowed; DEM relaxation among the aggregates alone; shrink to size), inserted; fines whose
-///     centres fall inside an aggregate deleted. Fines that overlap an aggregate without their centre
-///     inside it would start with huge Hertz forces, so each aggregate is inserted at the largest
-///     radius free of overlaps and grown to its size under the 10 kPa servo (our deviation: the
-///     paper lets the "excessive forces" relax in one go);
+///     centres fall inside an aggregate deleted. Fines that overlap an aggregate without their
+///     centre inside it would start with huge Hertz forces, so each aggregate is inserted at the
+///     largest radius free of overlaps and grown to its size under the 10 kPa servo (our deviation:
+///     the paper lets the "excessive forces" relax in one go);
 ///  3. re-equilibrated at 10 kPa, then servoed in turn to each stress (50, 100, 200 kPa);
 ///  4. at each stress the dynamic probe with mu = 0.30: axial (z) strain-controlled compression to
 ///     eps_a = 1e-5 at constant lateral stress, G = q / (3 eps_s) (Eq. 7), the stiffness-strain
 ///     curve kept (paper Fig. 2). The probe runs on a copy: the next stress starts from the
 ///     unprobed specimen.
 #pragma once
-
-#include "gapstiff/dem/clump.hpp"
-#include "gapstiff/dem/integrator.hpp"
-#include "gapstiff/dem/measure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +24,10 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gapstiff/dem/clump.hpp"
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/dem/measure.hpp"
 
 namespace gapstiff::dem {
 
@@ -41,9 +41,9 @@ struct ProtocolSettings {
   double time_step_safety = 0.3;  ///< dt = safety * critical step at the largest stress
   double skin = 0.15;             ///< Verlet skin / d_fine
   double gas_solid_fraction = 0.30;
-  double preparation_stress = 10e3;  ///< Pa
-  double stress_tolerance = 2e-3;    ///< relative, per axis, for equilibrium
-  double unbalanced_tolerance = 1e-3;  ///< equilibrium criterion (mean |F_net| / mean |f_c|)
+  double preparation_stress = 10e3;          ///< Pa
+  double stress_tolerance = 2e-3;            ///< relative, per axis, for equilibrium
+  double unbalanced_tolerance = 1e-3;        ///< equilibrium criterion (mean |F_net| / mean |f_c|)
   double compaction_strain_per_step = 2e-5;  ///< |d ln L| per step while the gas has no stress
   double servo_gain = 0.05;
   std::uint64_t max_equilibration_steps = 400000;
@@ -51,13 +51,13 @@ struct ProtocolSettings {
   std::uint64_t probe_steps = 4000;  ///< steps to reach it
   std::uint64_t probe_samples = 40;  ///< points on the stiffness-strain curve
   double local_damping = 0.7;
-  double aggregate_gap = 0.5;        ///< two-step placement: oversize = d_coarse + gap * d_fine
-  std::uint64_t growth_steps = 4000; ///< aggregate growth from the free radius to full size
+  double aggregate_gap = 0.5;         ///< two-step placement: oversize = d_coarse + gap * d_fine
+  std::uint64_t growth_steps = 4000;  ///< aggregate growth from the free radius to full size
   std::function<void(const std::string&)> log;  ///< optional progress sink
   /// Optional: called with each probed state (equilibrated, before the dynamic probe), e.g. for
   /// the static probe of static_probe.hpp.
   std::function<void(const Simulation&)> on_probe_state;
-  bool run_dynamic_probe = true;     ///< false: skip the dynamic probe (state measured only)
+  bool run_dynamic_probe = true;  ///< false: skip the dynamic probe (state measured only)
 };
 
 /// The time step from the contact stiffness at the largest expected contact force
@@ -100,13 +100,20 @@ inline Simulation make_fines_gas(std::size_t n, const ProtocolSettings& ps, std:
     for (int dz = -1; dz <= 1 && ok; ++dz)
       for (int dy = -1; dy <= 1 && ok; ++dy)
         for (int dx = -1; dx <= 1 && ok; ++dx) {
-          const auto& cell = grid[((((cz + dz) % ng + ng) % ng) * ng + (((cy + dy) % ng + ng) % ng)) * ng +
-                                  (((cx + dx) % ng + ng) % ng)];
+          const auto& cell =
+              grid[((((cz + dz) % ng + ng) % ng) * ng + (((cy + dy) % ng + ng) % ng)) * ng +
+                   (((cx + dx) % ng + ng) % ng)];
           for (std::uint32_t j : cell) {
             double d[3] = {sim.bodies.x[j] - x, sim.bodies.y[j] - y, sim.bodies.z[j] - z};
             double d2 = 0;
-            for (double& q : d) { q -= std::round(q / Lc) * Lc; d2 += q * q; }
-            if (d2 < ps.d_fine * ps.d_fine) { ok = false; break; }
+            for (double& q : d) {
+              q -= std::round(q / Lc) * Lc;
+              d2 += q * q;
+            }
+            if (d2 < ps.d_fine * ps.d_fine) {
+              ok = false;
+              break;
+            }
           }
         }
     if (!ok) continue;
@@ -146,16 +153,19 @@ inline EquilibriumResult equilibrate_isotropic(Simulation& sim, double p, double
     r.stress_error = err;
     r.unbalanced = unbalanced_force_ratio(sim);
     // once stressed, slow the servo's clamp so it cannot overshoot the target by much
-    if (err < 0.5) sim.servo.max_strain_per_step = std::max(1e-7, 0.1 * ps.compaction_strain_per_step);
+    if (err < 0.5)
+      sim.servo.max_strain_per_step = std::max(1e-7, 0.1 * ps.compaction_strain_per_step);
     if (err < ps.stress_tolerance && r.unbalanced < tol) {
-      if (++good >= 2) { r.converged = true; break; }
+      if (++good >= 2) {
+        r.converged = true;
+        break;
+      }
     } else {
       good = 0;
     }
   }
   return r;
 }
-
 
 /// Sets the time step for a stage whose largest stress is `stress`, refusing it (run_error, with
 /// the numbers) if it exceeds the critical step of the stiffest contact expected at that stress.
@@ -185,9 +195,9 @@ inline FinesSpecimen prepare_fines(std::size_t n, double mu_prep, const Protocol
                                         ps.unbalanced_tolerance, ps.max_equilibration_steps);
   f.void_ratio = phase_volumes(f.sim).void_ratio();
   if (ps.log)
-    ps.log("fines: mu_prep = " + std::to_string(mu_prep) + " -> e = " + std::to_string(f.void_ratio) +
-           " at " + std::to_string(ps.preparation_stress) + " Pa after " +
-           std::to_string(f.equilibrium.steps) + " steps" +
+    ps.log("fines: mu_prep = " + std::to_string(mu_prep) + " -> e = " +
+           std::to_string(f.void_ratio) + " at " + std::to_string(ps.preparation_stress) +
+           " Pa after " + std::to_string(f.equilibrium.steps) + " steps" +
            (f.equilibrium.converged ? "" : " (NOT converged)"));
   return f;
 }
@@ -208,7 +218,9 @@ inline FinesSpecimen prepare_fines_to_void_ratio(std::size_t n, double target_e,
   for (int run = 2; run < max_runs && std::abs(best.void_ratio - target_e) >= tol_e; ++run) {
     double mn = (eb != ea) ? mb + (target_e - eb) * (mb - ma) / (eb - ea) : 0.5 * (ma + mb);
     mn = std::clamp(mn, 0.0, 0.6);
-    ma = mb; ea = eb; mb = mn;
+    ma = mb;
+    ea = eb;
+    mb = mn;
     cur = prepare_fines(n, mb, ps, seed);
     eb = cur.void_ratio;
     if (std::abs(eb - target_e) < std::abs(best.void_ratio - target_e)) best = cur;
@@ -245,12 +257,17 @@ inline std::vector<std::array<double, 3>> place_aggregates(std::size_t n, const 
         }
         if (d2 >= D * D) continue;
         double dist = std::sqrt(d2);
-        if (dist < 1e-12 * D) { d[0] = 1; d[1] = d[2] = 0; dist = 1; }
+        if (dist < 1e-12 * D) {
+          d[0] = 1;
+          d[1] = d[2] = 0;
+          dist = 1;
+        }
         const double ov = D - std::sqrt(d2);
         worst = std::max(worst, ov);
         for (int k = 0; k < 3; ++k) {
           const double m = 0.5 * (1.02 * ov + 1e-6 * D) * d[k] / dist;
-          move[i][k] -= m; move[j][k] += m;
+          move[i][k] -= m;
+          move[j][k] += m;
         }
       }
     if (worst <= 1e-9 * D) return c;
@@ -277,19 +294,30 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
   const auto& L = sim.cell.length;
   std::mt19937_64 rng(seed ^ 0x5bd1e995ULL);
   // world-frame geometry of each aggregate at full size: sphere centres (offsets) and radii
-  struct Geo { std::vector<double> ox, oy, oz, r; double q[4]; };
+  struct Geo {
+    std::vector<double> ox, oy, oz, r;
+    double q[4];
+  };
   std::vector<Geo> geo(centres.size());
   for (auto& g : geo) {
-    if (!shape) { g.ox = {0}; g.oy = {0}; g.oz = {0}; g.r = {Ra}; g.q[0] = 1; g.q[1] = g.q[2] = g.q[3] = 0; continue; }
+    if (!shape) {
+      g.ox = {0};
+      g.oy = {0};
+      g.oz = {0};
+      g.r = {Ra};
+      g.q[0] = 1;
+      g.q[1] = g.q[2] = g.q[3] = 0;
+      continue;
+    }
     std::normal_distribution<double> N(0, 1);
     double q[4] = {N(rng), N(rng), N(rng), N(rng)};
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& v : q) v /= qn;
     for (int k = 0; k < 4; ++k) g.q[k] = q[k];
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                         2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                         2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                         2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                         2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
     for (std::size_t k = 0; k < shape->r.size(); ++k) {
       g.ox.push_back(R[0] * shape->x[k] + R[1] * shape->y[k] + R[2] * shape->z[k]);
       g.oy.push_back(R[3] * shape->x[k] + R[4] * shape->y[k] + R[5] * shape->z[k]);
@@ -310,7 +338,8 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
       if (B0.phase[i] != Phase::fine) continue;
       const double dx = mind(B0.x[i] - centres[a][0], 0), dy = mind(B0.y[i] - centres[a][1], 1),
                    dz = mind(B0.z[i] - centres[a][2], 2);
-      if (dx * dx + dy * dy + dz * dz > (ps.d_coarse + ps.d_fine) * (ps.d_coarse + ps.d_fine)) continue;
+      if (dx * dx + dy * dy + dz * dz > (ps.d_coarse + ps.d_fine) * (ps.d_coarse + ps.d_fine))
+        continue;
       auto overlaps = [&](double s, bool centre_only) {
         for (std::size_t k = 0; k < g.r.size(); ++k) {
           const double ex = dx - s * g.ox[k], ey = dy - s * g.oy[k], ez = dz - s * g.oz[k];
@@ -319,7 +348,10 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
         }
         return false;
       };
-      if (overlaps(1.0, true)) { keep[i] = 0; continue; }
+      if (overlaps(1.0, true)) {
+        keep[i] = 0;
+        continue;
+      }
       if (!keep[i]) continue;
       if (overlaps(1.0, false)) ++touching[i];
     }
@@ -337,7 +369,8 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
       if (!keep[i] || B0.phase[i] != Phase::fine) continue;
       const double dx = mind(B0.x[i] - centres[a][0], 0), dy = mind(B0.y[i] - centres[a][1], 1),
                    dz = mind(B0.z[i] - centres[a][2], 2);
-      if (dx * dx + dy * dy + dz * dz > (ps.d_coarse + ps.d_fine) * (ps.d_coarse + ps.d_fine)) continue;
+      if (dx * dx + dy * dy + dz * dz > (ps.d_coarse + ps.d_fine) * (ps.d_coarse + ps.d_fine))
+        continue;
       auto overlaps = [&](double s) {
         for (std::size_t k = 0; k < g.r.size(); ++k) {
           const double ex = dx - s * g.ox[k], ey = dy - s * g.oy[k], ez = dz - s * g.oz[k];
@@ -369,21 +402,28 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
   for (std::size_t i = 0; i < B0.size(); ++i) {
     if (!keep[i]) continue;
     const double r = sim.spheres.radius[B0.sphere_begin[i]];
-    const auto id = add_sphere(next.bodies, next.spheres, B0.phase[i], B0.x[i], B0.y[i], B0.z[i], r, rho);
-    next.bodies.vx[id] = B0.vx[i]; next.bodies.vy[id] = B0.vy[i]; next.bodies.vz[id] = B0.vz[i];
-    next.bodies.wx[id] = B0.wx[i]; next.bodies.wy[id] = B0.wy[i]; next.bodies.wz[id] = B0.wz[i];
+    const auto id =
+        add_sphere(next.bodies, next.spheres, B0.phase[i], B0.x[i], B0.y[i], B0.z[i], r, rho);
+    next.bodies.vx[id] = B0.vx[i];
+    next.bodies.vy[id] = B0.vy[i];
+    next.bodies.vz[id] = B0.vz[i];
+    next.bodies.wx[id] = B0.wx[i];
+    next.bodies.wy[id] = B0.wy[i];
+    next.bodies.wz[id] = B0.wz[i];
   }
   std::vector<std::uint32_t> ids;
   ClumpShape unit = shape ? *shape : ClumpShape{};
   for (std::size_t a = 0; a < centres.size(); ++a) {
     if (!shape) {
-      ids.push_back(add_sphere(next.bodies, next.spheres, Phase::coarse, centres[a][0], centres[a][1],
-                               centres[a][2], std::max(1e-3, scale[a]) * Ra, rho));
+      ids.push_back(add_sphere(next.bodies, next.spheres, Phase::coarse, centres[a][0],
+                               centres[a][1], centres[a][2], std::max(1e-3, scale[a]) * Ra, rho));
     } else {
       const auto id = add_clump(next.bodies, next.spheres, Phase::coarse, unit, centres[a][0],
                                 centres[a][1], centres[a][2], rho);
-      next.bodies.qw[id] = geo[a].q[0]; next.bodies.qx[id] = geo[a].q[1];
-      next.bodies.qy[id] = geo[a].q[2]; next.bodies.qz[id] = geo[a].q[3];
+      next.bodies.qw[id] = geo[a].q[0];
+      next.bodies.qx[id] = geo[a].q[1];
+      next.bodies.qy[id] = geo[a].q[2];
+      next.bodies.qz[id] = geo[a].q[3];
       ids.push_back(id);
     }
   }
@@ -396,22 +436,31 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
     if (!shape) {
       const double r = s * Ra, vol = 4.0 / 3.0 * pi * r * r * r, m = rho * vol;
       S.radius[B.sphere_begin[id]] = r;
-      B.volume[id] = vol; B.inv_mass[id] = 1.0 / m; B.inv_inertia[id] = 1.0 / (0.4 * m * r * r);
-      if (B.clumps) for (int k = 0; k < 3; ++k) B.inv_inertia_principal[3 * id + k] = B.inv_inertia[id];
+      B.volume[id] = vol;
+      B.inv_mass[id] = 1.0 / m;
+      B.inv_inertia[id] = 1.0 / (0.4 * m * r * r);
+      if (B.clumps)
+        for (int k = 0; k < 3; ++k) B.inv_inertia_principal[3 * id + k] = B.inv_inertia[id];
     } else {
       for (std::uint32_t k = 0; k < B.sphere_count[id]; ++k) {
         const std::uint32_t q = B.sphere_begin[id] + k;
         S.radius[q] = s * unit.r[k];
-        S.lx[q] = s * unit.x[k]; S.ly[q] = s * unit.y[k]; S.lz[q] = s * unit.z[k];
+        S.lx[q] = s * unit.x[k];
+        S.ly[q] = s * unit.y[k];
+        S.lz[q] = s * unit.z[k];
       }
       const double s3 = s * s * s;
       B.volume[id] = s3 * unit.volume;
       B.inv_mass[id] = 1.0 / (rho * B.volume[id]);
       for (int k = 0; k < 3; ++k)
-        B.inv_inertia_principal[3 * id + k] = 1.0 / (rho * s3 * s * s * unit.inertia_per_density[k]);
+        B.inv_inertia_principal[3 * id + k] =
+            1.0 / (rho * s3 * s * s * unit.inertia_per_density[k]);
     }
   };
-  for (std::size_t a = 0; a < ids.size(); ++a) { scale[a] = std::max(scale[a], 1e-3); apply(a, scale[a]); }
+  for (std::size_t a = 0; a < ids.size(); ++a) {
+    scale[a] = std::max(scale[a], 1e-3);
+    apply(a, scale[a]);
+  }
   if (shape) sim.update_offsets();
   sim.invalidate();
   sim.material.friction = mu_prep;
@@ -430,7 +479,6 @@ inline void insert_aggregates(Simulation& sim, const std::vector<std::array<doub
   }
 }
 
-
 /// One point of the stiffness-strain curve (paper Fig. 2).
 struct ProbePoint {
   double eps_a = 0, eps_s = 0, q = 0, G = 0;  ///< strains (compression +), q and G in Pa
@@ -438,9 +486,9 @@ struct ProbePoint {
 };
 
 struct ProbeResult {
-  double G = 0.0;                  ///< Eq. (7) at the final strain (secant from the start), Pa
+  double G = 0.0;  ///< Eq. (7) at the final strain (secant from the start), Pa
   std::vector<ProbePoint> curve;
-  ContactStatistics end;           ///< contacts at the end of the probe (sliding %, beta)
+  ContactStatistics end;  ///< contacts at the end of the probe (sliding %, beta)
   std::uint64_t steps = 0;
 };
 
@@ -456,7 +504,8 @@ inline ProbeResult dynamic_probe(Simulation& sim, double sigma3, double strain, 
   sim.servo.triaxial(2, -strain / (static_cast<double>(steps) * sim.dt), sigma3);
   sim.servo.gain = ps.servo_gain;
   sim.servo.max_strain_per_step = 10.0 * strain / static_cast<double>(steps);
-  const std::uint64_t every = std::max<std::uint64_t>(1, steps / std::max<std::uint64_t>(1, samples));
+  const std::uint64_t every =
+      std::max<std::uint64_t>(1, steps / std::max<std::uint64_t>(1, samples));
   for (std::uint64_t k = 1; k <= steps; ++k) {
     sim.step();
     if (k % every == 0 || k == steps) {
@@ -470,7 +519,10 @@ inline ProbeResult dynamic_probe(Simulation& sim, double sigma3, double strain, 
       p.G = p.eps_s != 0.0 ? p.q / (3.0 * p.eps_s) : 0.0;
       std::size_t ns = 0, nc = 0;
       for (const auto& c : sim.neighbors.pairs)
-        if (c.delta > 0) { ++nc; ns += c.sliding; }
+        if (c.delta > 0) {
+          ++nc;
+          ns += c.sliding;
+        }
       p.sliding_percent = nc ? 100.0 * ns / nc : 0.0;
       r.curve.push_back(p);
     }
@@ -486,13 +538,13 @@ struct StateResult {
   double sigma3_target = 0;
   PhaseVolumes volumes;
   double e = 0, e_m = 0, phi_a = 0, psi_a = 0;
-  double sigma3 = 0, p = 0;                 ///< measured lateral and mean stress, Pa
+  double sigma3 = 0, p = 0;  ///< measured lateral and mean stress, Pa
   double sigma3_m = 0, sigma3_a = 0, mu_sigma = 0;
-  double phase_identity_error = 0;          ///< max |sigma - (1-phi_a) sigma_m - phi_a sigma_a| / p
-  ContactStatistics contacts;               ///< at the state (before the probe)
+  double phase_identity_error = 0;  ///< max |sigma - (1-phi_a) sigma_m - phi_a sigma_a| / p
+  ContactStatistics contacts;       ///< at the state (before the probe)
   double unbalanced = 0;
   ProbeResult probe;
-  std::uint64_t steps = 0;                  ///< steps to reach and settle this state
+  std::uint64_t steps = 0;  ///< steps to reach and settle this state
   double wall_seconds = 0;
 };
 
@@ -513,7 +565,8 @@ inline StateResult measure_state(const Simulation& sim, double sigma3_target) {
   s.mu_sigma = ph.mu_sigma();
   double err = 0;
   for (int k = 0; k < 9; ++k)
-    err = std::max(err, std::abs(ph.total[k] - (1 - ph.phi_a) * ph.matrix[k] - ph.phi_a * ph.aggregates[k]));
+    err = std::max(
+        err, std::abs(ph.total[k] - (1 - ph.phi_a) * ph.matrix[k] - ph.phi_a * ph.aggregates[k]));
   s.phase_identity_error = err / std::max(1e-300, std::abs(s.p));
   s.contacts = contact_statistics(sim);
   s.unbalanced = unbalanced_force_ratio(sim);
@@ -521,7 +574,8 @@ inline StateResult measure_state(const Simulation& sim, double sigma3_target) {
 }
 
 /// Steps 3-4 at one stress: servo the specimen (friction mu_prep) to sigma3 and equilibrate; then,
-/// on a copy with the probe friction, settle, measure and probe. `spec` is left at sigma3, unprobed.
+/// on a copy with the probe friction, settle, measure and probe. `spec` is left at sigma3,
+/// unprobed.
 inline StateResult consolidate_and_probe(Simulation& spec, double sigma3, double mu_prep,
                                          const ProtocolSettings& ps, double probe_strain,
                                          std::uint64_t probe_steps) {

@@ -4,8 +4,6 @@
 /// loose: the additional fines) is prepared once per seed and reused.
 #pragma once
 
-#include "gapstiff/dem/protocol.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -14,29 +12,34 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/protocol.hpp"
+
 namespace gapstiff::dem {
 
 enum class AggregateShape { none, sphere, natural };
 
 inline const char* to_string(AggregateShape s) {
   switch (s) {
-    case AggregateShape::none: return "none";
-    case AggregateShape::sphere: return "sphere";
-    case AggregateShape::natural: return "natural";
+    case AggregateShape::none:
+      return "none";
+    case AggregateShape::sphere:
+      return "sphere";
+    case AggregateShape::natural:
+      return "natural";
   }
   return "?";
 }
 
 /// One row group of Table 1 (the paper's values are kept for comparison columns).
 struct CaseSpec {
-  std::string name;             ///< e.g. "S1-psi28.9"
-  int series = 1;               ///< 1, 2, 3; 4 = the additional loose fines
-  std::string matrix;           ///< "dense", "medium", "loose"
+  std::string name;    ///< e.g. "S1-psi28.9"
+  int series = 1;      ///< 1, 2, 3; 4 = the additional loose fines
+  std::string matrix;  ///< "dense", "medium", "loose"
   AggregateShape shape = AggregateShape::none;
-  int paper_N_a = 0;            ///< aggregates per 20,000 initial fines
+  int paper_N_a = 0;  ///< aggregates per 20,000 initial fines
   int paper_N_f = 20000;
-  double paper_psi_a = 0.0;     ///< %
-  double paper_phi_a = 0.0;     ///< %
+  double paper_psi_a = 0.0;  ///< %
+  double paper_phi_a = 0.0;  ///< %
   std::vector<double> stresses_kPa;
   std::vector<double> paper_e;  ///< per stress
 };
@@ -141,8 +144,8 @@ std::vector<StateResult> run_case(const CaseSpec& c, const FinesSpecimen& matrix
   }
   std::vector<StateResult> out;
   for (double s3 : c.stresses_kPa) {
-    StateResult r = consolidate_and_probe(sim, s3 * 1e3, matrix.mu_prep, ps, ps.probe_strain,
-                                          ps.probe_steps);
+    StateResult r =
+        consolidate_and_probe(sim, s3 * 1e3, matrix.mu_prep, ps, ps.probe_strain, ps.probe_steps);
     r.steps += steps;
     steps = 0;
     r.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();

@@ -17,18 +17,26 @@ struct Servo {
   std::array<AxisMode, 3> mode{AxisMode::strain_rate, AxisMode::strain_rate, AxisMode::strain_rate};
   std::array<double, 3> target_stress{0, 0, 0};  ///< Pa, compression positive
   std::array<double, 3> strain_rate{0, 0, 0};    ///< 1/s for strain-rate axes (+ = extension)
-  double gain = 0.05;                  ///< fraction of the affine correction applied per step
-  double max_strain_per_step = 1e-6;   ///< clamp on |d ln L| per step of a stress axis
+  double gain = 0.05;                 ///< fraction of the affine correction applied per step
+  double max_strain_per_step = 1e-6;  ///< clamp on |d ln L| per step of a stress axis
 
   /// All three axes held at the stress p.
   void isotropic(double p) {
-    for (int k = 0; k < 3; ++k) { mode[k] = AxisMode::stress; target_stress[k] = p; }
+    for (int k = 0; k < 3; ++k) {
+      mode[k] = AxisMode::stress;
+      target_stress[k] = p;
+    }
   }
   /// Axis `axial` strain-driven at `rate`, the other two held at `lateral` stress.
   void triaxial(int axial, double rate, double lateral) {
     for (int k = 0; k < 3; ++k) {
-      if (k == axial) { mode[k] = AxisMode::strain_rate; strain_rate[k] = rate; }
-      else { mode[k] = AxisMode::stress; target_stress[k] = lateral; }
+      if (k == axial) {
+        mode[k] = AxisMode::strain_rate;
+        strain_rate[k] = rate;
+      } else {
+        mode[k] = AxisMode::stress;
+        target_stress[k] = lateral;
+      }
     }
   }
 
@@ -39,7 +47,10 @@ struct Servo {
                                             double dt) const noexcept {
     std::array<double, 3> r{};
     for (int k = 0; k < 3; ++k) {
-      if (mode[k] == AxisMode::strain_rate) { r[k] = strain_rate[k]; continue; }
+      if (mode[k] == AxisMode::strain_rate) {
+        r[k] = strain_rate[k];
+        continue;
+      }
       const double err = stress[k] - target_stress[k];  // > 0: too much stress -> extend
       double de = (stiffness[k] > 0.0) ? gain * err / stiffness[k]
                                        : (err > 0 ? max_strain_per_step : -max_strain_per_step);

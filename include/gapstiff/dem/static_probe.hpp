@@ -38,13 +38,13 @@
 /// not converge).
 #pragma once
 
-#include "gapstiff/dem/integrator.hpp"
-#include "gapstiff/dem/measure.hpp"
-
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+
+#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/dem/measure.hpp"
 
 #if defined(GAPSTIFF_HAVE_CHOLMOD) && __has_include(<Eigen/CholmodSupport>)
 #include <Eigen/CholmodSupport>
@@ -69,29 +69,29 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 enum class StaticSolver { automatic, ldlt, cholmod, cg };
 
 struct StaticProbeSettings {
-  bool geometric = false;          ///< add the -fn/l (I - nn) term to every contact
-  bool measure_geometric = false;  ///< also solve with the term toggled; report the change of G
-  double regularisation = 1e-10;   ///< eps / mean diagonal of K_bb
+  bool geometric = false;            ///< add the -fn/l (I - nn) term to every contact
+  bool measure_geometric = false;    ///< also solve with the term toggled; report the change of G
+  double regularisation = 1e-10;     ///< eps / mean diagonal of K_bb
   bool check_regularisation = true;  ///< second solve at 100 eps; report the change of C
   StaticSolver solver = StaticSolver::automatic;
-  int triaxial_axis = 2;           ///< the axial (strain-given) axis, z as in the dynamic probe
-  double cg_tolerance = 1e-8;      ///< relative residual of each CG solve (solver cg)
+  int triaxial_axis = 2;       ///< the axial (strain-given) axis, z as in the dynamic probe
+  double cg_tolerance = 1e-8;  ///< relative residual of each CG solve (solver cg)
 };
 
 struct StaticProbeResult {
   Matrix6 C = Matrix6::Zero();         ///< relaxed tensor, Voigt (11,22,33,23,13,12), Pa
   Matrix6 C_affine = Matrix6::Zero();  ///< affine tensor K_ee / V (not G!), Pa
-  double G_triaxial = 0;         ///< Eq. (7) under the triaxial condition on triaxial_axis, Pa
+  double G_triaxial = 0;  ///< Eq. (7) under the triaxial condition on triaxial_axis, Pa
   std::array<double, 3> G_triaxial_axis{};  ///< the same with each axis as the axial one
-  double G_affine_triaxial = 0;  ///< the affine number, for the size of the relaxation only
-  double G_iso = 0, K_iso = 0;   ///< isotropic projection (Voigt averages of C), Pa
-  double anisotropy = 0;         ///< |C - C_iso| / |C| in Mandel (tensor) norm
-  double symmetry_error = 0;     ///< max |C - C^T| / max |C|
-  double min_eigenvalue = 0;     ///< of the Mandel form of C, Pa
+  double G_affine_triaxial = 0;      ///< the affine number, for the size of the relaxation only
+  double G_iso = 0, K_iso = 0;       ///< isotropic projection (Voigt averages of C), Pa
+  double anisotropy = 0;             ///< |C - C_iso| / |C| in Mandel (tensor) norm
+  double symmetry_error = 0;         ///< max |C - C^T| / max |C|
+  double min_eigenvalue = 0;         ///< of the Mandel form of C, Pa
   double regularisation_effect = 0;  ///< max |C(100 eps) - C(eps)| / max |C|
-  double geometric_effect = 0;   ///< (G_tri with term - G_tri without) / G_tri without
+  double geometric_effect = 0;       ///< (G_tri with term - G_tri without) / G_tri without
   std::size_t bodies = 0, bodies_active = 0;
-  std::size_t rattlers_removed = 0;          ///< bodies with 0-1 contacts (iterated)
+  std::size_t rattlers_removed = 0;  ///< bodies with 0-1 contacts (iterated)
   std::size_t clusters_removed = 0, cluster_bodies_removed = 0;  ///< non-wrapping groups
   std::size_t contacts = 0, contacts_active = 0, sliding_contacts = 0;
   std::string solver;
@@ -150,21 +150,27 @@ inline std::vector<char> static_probe_active_bodies(const Simulation& sim, Stati
     if (c.delta <= 0.0) continue;
     const auto a = SB[c.a], b = SB[c.b];
     if (a == b) continue;
-    ++deg[a]; ++deg[b];
+    ++deg[a];
+    ++deg[b];
   }
   // rattlers: 0-1 contacts, repeat until none (removing one lowers its partner's count)
   bool changed = true;
   while (changed) {
     changed = false;
     for (std::size_t i = 0; i < nb; ++i)
-      if (active[i] && deg[i] < 2) { active[i] = 0; ++res.rattlers_removed; changed = true; }
+      if (active[i] && deg[i] < 2) {
+        active[i] = 0;
+        ++res.rattlers_removed;
+        changed = true;
+      }
     if (!changed) break;
     std::fill(deg.begin(), deg.end(), 0);
     for (const auto& c : P) {
       if (c.delta <= 0.0) continue;
       const auto a = SB[c.a], b = SB[c.b];
       if (a == b || !active[a] || !active[b]) continue;
-      ++deg[a]; ++deg[b];
+      ++deg[a];
+      ++deg[b];
     }
   }
   // components with image offsets: a component that never closes a loop through a periodic
@@ -195,7 +201,9 @@ inline std::vector<char> static_probe_active_bodies(const Simulation& sim, Stati
       for (const auto& [j, sh] : adj[i]) {
         const std::array<int, 3> o{off[i][0] + sh[0], off[i][1] + sh[1], off[i][2] + sh[2]};
         if (comp[j] < 0) {
-          comp[j] = ncomp; off[j] = o; stack.push_back(j);
+          comp[j] = ncomp;
+          off[j] = o;
+          stack.push_back(j);
         } else if (o != off[j]) {
           wraps = true;
         }
@@ -245,9 +253,12 @@ inline Assembly assemble(const Simulation& sim, const std::vector<char>& active,
     Bm(0, 12) = D[0];
     Bm(1, 13) = D[1];
     Bm(2, 14) = D[2];
-    Bm(1, 15) = 0.5 * D[2]; Bm(2, 15) = 0.5 * D[1];
-    Bm(0, 16) = 0.5 * D[2]; Bm(2, 16) = 0.5 * D[0];
-    Bm(0, 17) = 0.5 * D[1]; Bm(1, 17) = 0.5 * D[0];
+    Bm(1, 15) = 0.5 * D[2];
+    Bm(2, 15) = 0.5 * D[1];
+    Bm(0, 16) = 0.5 * D[2];
+    Bm(2, 16) = 0.5 * D[0];
+    Bm(0, 17) = 0.5 * D[1];
+    Bm(1, 17) = 0.5 * D[0];
     const Eigen::Matrix<double, 18, 18> Ke = Bm.transpose() * Kc * Bm;
     const std::int64_t base[2] = {6 * index[a], 6 * index[b]};
     for (int p = 0; p < 2; ++p) {
@@ -262,7 +273,11 @@ inline Assembly assemble(const Simulation& sim, const std::vector<char>& active,
     }
     A.kee += Ke.block<6, 6>(12, 12);
   }
-  if (res) { res->contacts = nall; res->contacts_active = nc; res->sliding_contacts = ns; }
+  if (res) {
+    res->contacts = nall;
+    res->contacts_active = nc;
+    res->sliding_contacts = ns;
+  }
   return A;
 }
 
@@ -300,27 +315,36 @@ inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
         X.col(k) = cg.solve(A.kbe.col(k));
         ok = cg.info() == Eigen::Success && X.col(k).allFinite();
       }
-      if (ok) { done = true; if (solver_used) *solver_used = "cg+ichol"; }
+      if (ok) {
+        done = true;
+        if (solver_used) *solver_used = "cg+ichol";
+      }
     }
 #ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
     if (!done && solver != StaticSolver::ldlt && solver != StaticSolver::cg) {
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ch(Kr);
       if (ch.info() == Eigen::Success) {
         X = ch.solve(A.kbe);
-        if (ch.info() == Eigen::Success && X.allFinite()) { done = true; if (solver_used) *solver_used = "cholmod"; }
+        if (ch.info() == Eigen::Success && X.allFinite()) {
+          done = true;
+          if (solver_used) *solver_used = "cholmod";
+        }
       }
     }
 #else
-    if (solver == StaticSolver::cholmod && solver_used) *solver_used = "ldlt (cholmod not built in)";
+    if (solver == StaticSolver::cholmod && solver_used)
+      *solver_used = "ldlt (cholmod not built in)";
 #endif
     if (!done) {
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ld(Kr);
       if (ld.info() != Eigen::Success)
-        throw std::runtime_error("dem::static_probe: LDLT factorisation of the body stiffness failed");
+        throw std::runtime_error(
+            "dem::static_probe: LDLT factorisation of the body stiffness failed");
       X = ld.solve(A.kbe);
       if (!X.allFinite())
         throw std::runtime_error("dem::static_probe: non-finite solution of the body stiffness");
-      if (solver_used && (solver_used->empty() || solver == StaticSolver::cg)) *solver_used = "ldlt";
+      if (solver_used && (solver_used->empty() || solver == StaticSolver::cg))
+        *solver_used = "ldlt";
     }
     const Matrix6 C = (A.kee - A.kbe.transpose() * X) / V;
     out.push_back(C);  // raw: the caller measures its asymmetry, then symmetrises
@@ -357,14 +381,16 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   r.C_affine = A.kee / V;
   const auto t2 = clock::now();
   const double cmax = r.C.cwiseAbs().maxCoeff();
-  if (Cs.size() > 1 && cmax > 0) r.regularisation_effect = (Cs[1] - Cs[0]).cwiseAbs().maxCoeff() / cmax;
+  if (Cs.size() > 1 && cmax > 0)
+    r.regularisation_effect = (Cs[1] - Cs[0]).cwiseAbs().maxCoeff() / cmax;
   for (int k = 0; k < 3; ++k) r.G_triaxial_axis[k] = static_detail::triaxial_G(r.C, k);
   r.G_triaxial = r.G_triaxial_axis[static_cast<std::size_t>(st.triaxial_axis)];
   r.G_affine_triaxial = static_detail::triaxial_G(r.C_affine, st.triaxial_axis);
   const Matrix6& C = r.C;
   r.K_iso = (C(0, 0) + C(1, 1) + C(2, 2) + 2.0 * (C(0, 1) + C(0, 2) + C(1, 2))) / 9.0;
   r.G_iso = ((C(0, 0) + C(1, 1) + C(2, 2)) - (C(0, 1) + C(0, 2) + C(1, 2)) +
-             3.0 * (C(3, 3) + C(4, 4) + C(5, 5))) / 15.0;
+             3.0 * (C(3, 3) + C(4, 4) + C(5, 5))) /
+            15.0;
   Matrix6 Ciso = Matrix6::Zero();
   const double lam = r.K_iso - 2.0 / 3.0 * r.G_iso;
   for (int i = 0; i < 3; ++i) {
@@ -379,7 +405,8 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   if (st.measure_geometric) {
     auto Ag = static_detail::assemble(sim, active, index, m, !st.geometric, nullptr);
     std::string dummy;
-    const auto Cg = static_detail::condense(Ag, m, V, {st.regularisation}, st.solver, &dummy, st.cg_tolerance);
+    const auto Cg =
+        static_detail::condense(Ag, m, V, {st.regularisation}, st.solver, &dummy, st.cg_tolerance);
     const double Gg = static_detail::triaxial_G(Cg[0], st.triaxial_axis);
     const double Gwith = st.geometric ? r.G_triaxial : Gg;
     const double Gwithout = st.geometric ? Gg : r.G_triaxial;
