@@ -29,30 +29,7 @@ std::size_t bytes(const std::vector<T>& v) {
 std::size_t memory_bytes(const Simulation& s) {
   const auto& B = s.bodies;
   std::size_t b = 0;
-  for (auto* v : {&B.x,
-                  &B.y,
-                  &B.z,
-                  &B.vx,
-                  &B.vy,
-                  &B.vz,
-                  &B.wx,
-                  &B.wy,
-                  &B.wz,
-                  &B.fx,
-                  &B.fy,
-                  &B.fz,
-                  &B.tx,
-                  &B.ty,
-                  &B.tz,
-                  &B.inv_mass,
-                  &B.volume,
-                  &B.inv_inertia,
-                  &B.qw,
-                  &B.qx,
-                  &B.qy,
-                  &B.qz,
-                  &B.inv_inertia_principal})
-    b += bytes(*v);
+  for (auto* v : Bodies::double_arrays_of(B)) b += bytes(*v);
   b += bytes(B.phase) + bytes(B.sphere_begin) + bytes(B.sphere_count);
   const auto& S = s.spheres;
   b += bytes(S.radius) + bytes(S.body);

@@ -61,30 +61,7 @@ void visit(IO& io, Sim& s) {
   io.pod(s.cell.strain_rate);
   io.pod(s.cell.log_strain);
   auto& B = s.bodies;
-  for (auto* v : {&B.x,
-                  &B.y,
-                  &B.z,
-                  &B.vx,
-                  &B.vy,
-                  &B.vz,
-                  &B.wx,
-                  &B.wy,
-                  &B.wz,
-                  &B.fx,
-                  &B.fy,
-                  &B.fz,
-                  &B.tx,
-                  &B.ty,
-                  &B.tz,
-                  &B.inv_mass,
-                  &B.volume,
-                  &B.inv_inertia,
-                  &B.qw,
-                  &B.qx,
-                  &B.qy,
-                  &B.qz,
-                  &B.inv_inertia_principal})
-    io.vec(*v);
+  for (auto* v : Bodies::double_arrays_of(B)) io.vec(*v);
   io.vec(B.phase);
   io.vec(B.sphere_begin);
   io.vec(B.sphere_count);

@@ -5,6 +5,7 @@
 /// never touch the orientation arrays (clump bookkeeping costs nothing when unused).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,34 @@ struct Bodies {
   bool clumps = false;                        ///< true once enable_clumps() was called
 
   [[nodiscard]] std::size_t size() const noexcept { return x.size(); }
+
+  /// Every per-body array of doubles, in a fixed order (checkpoints, memory accounting).
+  template <class Self>
+  static auto double_arrays_of(Self& b) {
+    return std::array{&b.x,
+                      &b.y,
+                      &b.z,
+                      &b.vx,
+                      &b.vy,
+                      &b.vz,
+                      &b.wx,
+                      &b.wy,
+                      &b.wz,
+                      &b.fx,
+                      &b.fy,
+                      &b.fz,
+                      &b.tx,
+                      &b.ty,
+                      &b.tz,
+                      &b.inv_mass,
+                      &b.volume,
+                      &b.inv_inertia,
+                      &b.qw,
+                      &b.qx,
+                      &b.qy,
+                      &b.qz,
+                      &b.inv_inertia_principal};
+  }
 };
 
 /// Spheres, struct of arrays. World position = body centre + world offset.
