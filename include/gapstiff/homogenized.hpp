@@ -325,7 +325,9 @@ struct Evaluation {
   Regime regime;   ///< matrix-sustained or transitional (aggregate-sustained is refused)
 };
 
-/// Evaluates one state in full. Throws gapstiff::invalid_state like shear_modulus.
+/// Evaluates one state in full. Throws gapstiff::invalid_state like shear_modulus, and with
+/// Status::overflow when G itself is representable but one of its factors G_m or xi is not
+/// (G = G_m xi is computed from logarithms, so it can be finite while G_m underflows).
 template <class S>
 Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double>& s) {
   throw_if_invalid(check_inputs(p, m, s));
@@ -341,8 +343,9 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   r.G = shear_modulus_unchecked(pd, m, s);
   r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
-  throw_if_invalid(
-      detail::first_failure(detail::check_modulus("G_m", r.G_m), detail::check_modulus("G", r.G)));
+  throw_if_invalid(detail::first_failure(detail::check_modulus("G_m", r.G_m),
+                                         detail::check_modulus("xi", r.xi),
+                                         detail::check_modulus("G", r.G)));
   return r;
 }
 

@@ -243,6 +243,27 @@ TEST_CASE("Valid inputs whose result overflows are refused, never returned as in
   CHECK_THROWS_AS(shear_modulus(p, Mixture{0.0}, State<double>{1e-90, 100e3}), invalid_state);
 }
 
+TEST_CASE("evaluate refuses a representable G whose factor xi or G_m is not representable",
+          "[errors][hard]") {
+  // G = G_m xi is formed from logarithms, so it stays finite when xi overflows and G_m is tiny:
+  // xi = 10^400 (eta = 400, 1 - phi_a / phi_tilde = 0.1) and G_m = A sigma_r e_m^-alpha
+  // (sigma3 / sigma_r)^n = 1 x 1 x (1e5 / 1e300)^0.9 = 10^-265.5 Pa (e_m = 1) give G = 10^134.5.
+  const Mixture m{0.5, 2650.0, 2650.0};
+  const State<double> s{0.5, 100e3};
+  const double phi_a = coarse_volume_fraction(s.e, m.psi_a, m.rho_f, m.rho_a);
+  const Parameters<double> p{1e-300, 3.9, 0.9, 400.0, phi_a / 0.9, 1e300};
+  const double g = shear_modulus(p, m, s);
+  CHECK(std::isfinite(g));
+  CHECK(std::log10(g) == Approx(134.5).margin(1e-9));
+  try {
+    (void)evaluate(p, m, s);
+    FAIL("evaluate returned xi = inf");
+  } catch (const invalid_state& refusal) {
+    CHECK(refusal.diagnostic().status == Status::overflow);
+    CHECK(std::string(refusal.what()).find("xi = inf is not representable") != std::string::npos);
+  }
+}
+
 TEST_CASE("Low-level functions check their own preconditions", "[errors]") {
   const auto& p = presets::dem_spherical.parameters;
   CHECK_THROWS_WITH(matrix_shear_modulus(p, -0.5, 100e3),

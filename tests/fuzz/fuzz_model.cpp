@@ -43,9 +43,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fail("accepted G not finite and positive", g.value);
     if (threw) fail("shear_modulus threw where try_shear_modulus succeeded", g.value);
     if (shear_modulus(p, m, s) != g.value) fail("throwing and non-throwing G differ", g.value);
-    const Evaluation ev = evaluate(p, m, s);
-    if (!(ev.xi >= 1.0) || !(ev.G_m > 0.0) || !(ev.phi_a >= 0.0) || !(ev.phi_a < p.phi_tilde)) {
-      fail("evaluation out of its ranges", ev.xi);
+    // evaluate() may refuse, but only because a factor (G_m or xi) of the representable G is
+    // itself not representable; then its status says so.
+    try {
+      const Evaluation ev = evaluate(p, m, s);
+      if (!(ev.xi >= 1.0) || !std::isfinite(ev.xi) || !(ev.G_m > 0.0) || !std::isfinite(ev.G_m) ||
+          !(ev.phi_a >= 0.0) || !(ev.phi_a < p.phi_tilde)) {
+        fail("evaluation out of its ranges", ev.xi);
+      }
+    } catch (const invalid_state& refusal) {
+      if (refusal.diagnostic().status != Status::overflow) {
+        fail("evaluate refused a state that shear_modulus accepted", g.value);
+      }
     }
   } else {
     if (!threw) fail("try_shear_modulus refused but shear_modulus did not throw", 0.0);
