@@ -9,7 +9,10 @@ function(gapstiff_add_catch_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_LIBS})
   gapstiff_set_warnings(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${ARG_PROPERTIES})
+  # --warn NoTests: a CTest entry whose name selects no test case fails instead of passing
+  # silently (a ';' in a test name splits it into two entries that select nothing)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests
+                       PROPERTIES ${ARG_PROPERTIES})
 endfunction()
 
 foreach(component core io package examples tidy calibration dem fe models)

@@ -20,6 +20,7 @@ endif()
 add_executable(gapstiff-dem-probe main.cpp)
 target_link_libraries(gapstiff-dem-probe PRIVATE gapstiff::dem CLI11::CLI11 nlohmann_json::nlohmann_json)
 gapstiff_set_warnings(gapstiff-dem-probe)
+gapstiff_use_cholmod(gapstiff-dem-probe)
 
 add_executable(gapstiff-dem-lammps-bench lammps_bench.cpp)
 target_link_libraries(gapstiff-dem-lammps-bench PRIVATE gapstiff::dem CLI11::CLI11)

@@ -1,14 +1,16 @@
 // gapstiff-dem-probe: probe a packing (a LAMMPS atom_style sphere data file, plain or gzip, or a
 // gapstiff checkpoint): the state (N, e, p, Z, rattlers) and the small-strain triaxial G, in a
-// table or as JSON; optionally export the scene for LAMMPS (data file + input script).
-// Exit codes: 0 done, 1 the run failed, 2 bad input (malformed data file, bad option, --probe
-// static before the static probe is wired in).
+// table or as JSON: with --probe static (default) also K and the 6x6 tensor of the contact
+// network (gapstiff/dem/static_probe.hpp), with --probe dynamic G of a strain-driven run;
+// optionally export the scene for LAMMPS (data file + input script with the stiffness probe).
+// Exit codes: 0 done, 1 the run failed, 2 bad input (malformed data file, bad option).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "gapstiff/dem/static_probe.hpp"
 #include "probe_common.hpp"
 
 using namespace gapstiff::dem;
@@ -22,6 +24,8 @@ struct Outcome {
   double e = 0, phi_a = 0, p = 0, sigma3 = 0, z = 0, z_net = 0, unbalanced = 0;
   double G = 0, probe_strain = 0;
   bool probed = false;
+  bool have_tensor = false;  // the static probe
+  StaticProbeResult st;
   std::uint64_t settle_steps = 0;
   bool settled = true;
   double seconds = 0;
@@ -43,10 +47,31 @@ void print_table(const Outcome& o, const std::string& input, const std::string& 
     std::printf("  %-28s %llu steps (%s)\n", "re-equilibration",
                 static_cast<unsigned long long>(o.settle_steps),
                 o.settled ? "converged" : "NOT converged");
-  if (o.probed) {
+  if (o.probed && !o.have_tensor) {
     std::printf("  %-28s %s, eps_a = %.3g\n", "probe", probe.c_str(), o.probe_strain);
     std::printf("  %-28s %.6g Pa\n", "G (triaxial)", o.G);
-    std::printf("  %-28s %s\n", "K, 6x6 tensor", "need the static probe (not available yet)");
+    std::printf("  %-28s %s\n", "K, 6x6 tensor", "from --probe static only");
+  }
+  if (o.have_tensor) {
+    const StaticProbeResult& s = o.st;
+    std::printf("  %-28s static (contact network, %s), %zu of %zu bodies active\n", "probe",
+                s.solver.c_str(), s.bodies_active, s.bodies);
+    std::printf("  %-28s %zu rattlers, %zu floating clusters (%zu bodies)\n", "removed",
+                s.rattlers_removed, s.clusters_removed, s.cluster_bodies_removed);
+    std::printf("  %-28s %.6g Pa (z axial; x %.6g, y %.6g)\n", "G (triaxial)", s.G_triaxial,
+                s.G_triaxial_axis[0], s.G_triaxial_axis[1]);
+    std::printf("  %-28s G %.6g Pa, K %.6g Pa\n", "isotropic projection", s.G_iso, s.K_iso);
+    std::printf("  %-28s %.4f (|C - C_iso| / |C|)\n", "anisotropy", s.anisotropy);
+    std::printf("  %-28s %.2e (regularisation effect %.1e)\n", "symmetry error", s.symmetry_error,
+                s.regularisation_effect);
+    std::printf("  6x6 tensor C, Pa (Voigt 11 22 33 23 13 12, engineering shear strains):\n");
+    for (int i = 0; i < 6; ++i) {
+      std::printf("   ");
+      for (int j = 0; j < 6; ++j) std::printf(" %12.5g", s.C(i, j));
+      std::printf("\n");
+    }
+    std::printf("  %-28s %.3g s (assemble %.3g s, solve %.3g s)\n", "probe time", s.seconds_total,
+                s.seconds_assemble, s.seconds_solve);
   }
   for (const auto& n : o.notes) std::printf("  note: %s\n", n.c_str());
 }
@@ -56,14 +81,17 @@ int main(int argc, char** argv) {
   CLI::App app{
       "gapstiff-dem-probe: state and small-strain stiffness of a packing (LAMMPS data or "
       "checkpoint)"};
-  std::string input, probe = "dynamic", type_map, units = "si", export_stem, boundary_script;
+  std::string input, probe = "static", type_map, units = "si", export_stem, boundary_script;
   double M = 10e9, nu = 0.15, mu = 0.30, density_scale = 1.0, sigma3 = -1.0, strain = 1e-5;
   std::uint64_t probe_steps = 4000, settle_max = 200000;
   bool json = false, no_settle = false, no_probe = false;
   app.add_option("input", input,
                  "packing: LAMMPS data file (.data, .data.gz) or gapstiff checkpoint")
       ->required();
-  app.add_option("--probe", probe, "dynamic | static")->check(CLI::IsMember({"dynamic", "static"}));
+  app.add_option("--probe", probe,
+                 "static: K, G and the 6x6 tensor of the contact network (default); dynamic: G "
+                 "of a strain-driven run")
+      ->check(CLI::IsMember({"dynamic", "static"}));
   app.add_option("--shear-modulus", M, "particle shear modulus M, Pa (data files)");
   app.add_option("--poisson", nu, "particle Poisson ratio (data files)");
   app.add_option("--friction", mu, "contact friction of the probe");
@@ -75,9 +103,12 @@ int main(int argc, char** argv) {
   app.add_option("--boundary-from", boundary_script,
                  "LAMMPS input script whose boundary command is checked (p p p)");
   app.add_option("--sigma3", sigma3,
-                 "lateral stress of the probe, Pa (default: the measured mean stress)");
-  app.add_option("--probe-strain", strain, "axial strain of the dynamic probe");
-  app.add_option("--probe-steps", probe_steps, "steps of the dynamic probe");
+                 "stress of the re-equilibration and lateral stress of the dynamic probe, Pa "
+                 "(default: the measured mean stress)");
+  app.add_option("--probe-strain", strain,
+                 "axial strain of the dynamic probe and of the exported LAMMPS probe");
+  app.add_option("--probe-steps", probe_steps,
+                 "steps of the dynamic probe and of each exported LAMMPS strain ramp");
   app.add_option("--settle-max", settle_max, "max steps of the re-equilibration before the probe");
   app.add_flag("--no-settle", no_settle, "probe as loaded (no re-equilibration)");
   app.add_flag("--no-probe", no_probe, "state only");
@@ -89,11 +120,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : exit_bad_input;
-  }
-  if (probe == "static" && !no_probe) {
-    std::cerr << "gapstiff-dem-probe: --probe static needs include/gapstiff/dem/static_probe.hpp, "
-                 "which is not in this build yet; use --probe dynamic\n";
-    return exit_bad_input;
   }
   const auto t0 = std::chrono::steady_clock::now();
   Outcome o;
@@ -146,7 +172,6 @@ int main(int argc, char** argv) {
       lammps::ExportOptions eo;
       eo.probe_strain = strain;
       eo.probe_steps = probe_steps;
-      eo.sigma3 = sigma3;
       lammps::export_scene(sim, export_stem, eo);
       o.notes.push_back("exported " + export_stem + ".data and " + export_stem +
                         ".in (run: lmp -in " + export_stem + ".in)");
@@ -171,7 +196,12 @@ int main(int argc, char** argv) {
     o.z = st.contacts.cn_total;
     o.unbalanced = st.unbalanced;
     o.rattlers = count_rattlers(sim, &o.z_net);
-    if (!no_probe) {
+    if (!no_probe && probe == "static") {
+      o.st = static_probe(sim);
+      o.G = o.st.G_triaxial;
+      o.have_tensor = true;
+      o.probed = true;
+    } else if (!no_probe) {
       Simulation copy = sim;
       const auto pr = dynamic_probe(copy, target, strain, probe_steps, ps.probe_samples, ps);
       o.G = pr.G;
@@ -202,10 +232,33 @@ int main(int argc, char** argv) {
     j["settled"] = o.settled;
     if (o.probed) {
       j["probe"] = probe;
-      j["probe_strain"] = o.probe_strain;
       j["G_triaxial_Pa"] = o.G;
-      j["K_Pa"] = nullptr;
-      j["C_6x6_Pa"] = nullptr;  // static probe only
+      if (o.have_tensor) {
+        const StaticProbeResult& s = o.st;
+        j["G_triaxial_axes_Pa"] = {s.G_triaxial_axis[0], s.G_triaxial_axis[1],
+                                   s.G_triaxial_axis[2]};
+        j["G_iso_Pa"] = s.G_iso;
+        j["K_Pa"] = s.K_iso;
+        nlohmann::json rows = nlohmann::json::array();
+        for (int i = 0; i < 6; ++i) {
+          nlohmann::json row = nlohmann::json::array();
+          for (int k = 0; k < 6; ++k) row.push_back(s.C(i, k));
+          rows.push_back(row);
+        }
+        j["C_6x6_Pa"] = rows;  // Voigt 11 22 33 23 13 12, engineering shear strains
+        j["anisotropy"] = s.anisotropy;
+        j["symmetry_error"] = s.symmetry_error;
+        j["regularisation_effect"] = s.regularisation_effect;
+        j["bodies_active"] = s.bodies_active;
+        j["rattlers_removed"] = s.rattlers_removed;
+        j["clusters_removed"] = s.clusters_removed;
+        j["solver"] = s.solver;
+        j["probe_seconds"] = s.seconds_total;
+      } else {
+        j["probe_strain"] = o.probe_strain;
+        j["K_Pa"] = nullptr;  // static probe only
+        j["C_6x6_Pa"] = nullptr;
+      }
     }
     j["notes"] = o.notes;
     j["seconds"] = o.seconds;

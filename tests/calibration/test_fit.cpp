@@ -94,7 +94,7 @@ TEST_CASE("95 % intervals cover the truth in >= 90 % of 200 noisy repetitions", 
   }
 }
 
-TEST_CASE("fit_matrix then fit_structure is the two-stage fit; fit_joint is the joint one",
+TEST_CASE("fit_matrix then fit_structure is the two-stage fit, fit_joint is the joint one",
           "[fit][stages]") {
   const cal::Dataset d = preset_data(gapstiff::presets::gonzalez_hurtado_newson, 0.03, 21);
   const cal::FitResult two = cal::calibrate(d);
@@ -216,7 +216,7 @@ TEST_CASE("one void ratio: alpha is held at the preset value and said so",
   CHECK_THROWS_WITH(cal::calibrate(d, bare), Contains("alpha cannot be identified"));
 }
 
-TEST_CASE("one stress fixes n; a collinear design is caught by the rank test",
+TEST_CASE("one stress fixes n, a collinear design is caught by the rank test",
           "[fit][identifiability]") {
   const auto& P = gapstiff::presets::ruan_et_al;
   FitOptions o;

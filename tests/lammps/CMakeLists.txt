@@ -9,6 +9,7 @@ if(GAPSTIFF_LMP)
   message(STATUS "gapstiff: LAMMPS found (${GAPSTIFF_LMP}): LAMMPS comparison tests enabled")
   gapstiff_add_catch_test(lammps_run_tests SOURCES test_lammps_run.cpp LIBS gapstiff::dem)
   target_compile_definitions(lammps_run_tests PRIVATE GAPSTIFF_LMP="${GAPSTIFF_LMP}")
+  gapstiff_use_cholmod(lammps_run_tests)
 else()
   message(STATUS "gapstiff: LAMMPS (lmp) not found: LAMMPS comparison tests are skipped "
                  "(Debian: apt-get install lammps)")
@@ -18,7 +19,8 @@ else()
   set_tests_properties(lammps_run_tests:skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()
 
-# The executable (examples/dem-probe, configured before the tests): # exit code 2 on malformed data files and on --probe static (not available yet)
+# The executable (examples/dem-probe, configured before the tests): exit code 2 on malformed data
+# files; a LAMMPS-written packing probed with one command
 if(TARGET gapstiff-dem-probe)
   set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/data")
   foreach(f truncated wrong_count unknown_style triclinic missing_atoms)
@@ -28,9 +30,12 @@ if(TARGET gapstiff-dem-probe)
   add_test(NAME dem_probe_exit2:nonperiodic
            COMMAND sh -c "\"$0\" \"$1\" --boundary-from \"$2\" --no-probe; test $? -eq 2"
                    $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data" "${_bad}/nonperiodic.in")
-  add_test(NAME dem_probe_exit2:static_probe
-           COMMAND sh -c "\"$0\" \"$1\" --probe static 2>&1 | grep -q static_probe.hpp && { \"$0\" \"$1\" --probe static; test $? -eq 2; }"
-                   $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data")
+  # a packing written by LAMMPS (write_data after the exported script's relaxation, 160 spheres
+  # at 10 kPa) probed with one command: the static probe's JSON carries K and the 6x6 tensor
+  add_test(NAME dem_probe:static_lammps_packing
+           COMMAND sh -c "\"$0\" \"$1\" --probe static --no-settle --json > dem_probe_static.json && grep -q '\"K_Pa\": [0-9]' dem_probe_static.json && grep -q '\"C_6x6_Pa\": \\[' dem_probe_static.json && grep -q '\"rattlers_removed\"' dem_probe_static.json"
+                   $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/lammps-written-160.data.gz")
+  set_tests_properties(dem_probe:static_lammps_packing PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
   add_test(NAME dem_probe:good_state_json
            COMMAND sh -c "\"$0\" \"$1\" --no-probe --json | grep -q '\"N\": 3'" $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data")
 endif()

@@ -142,6 +142,17 @@ TEST_CASE("LAMMPS import: malformed files give named errors") {
         lmp::DataErrorKind::bad_value);
   CHECK(kind_text(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n") ==
         lmp::DataErrorKind::bad_count);
+  // an overflowing number is refused; a subnormal one (LAMMPS's write_data prints decayed
+  // velocities such as -3e-323) is a finite number and is read
+  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 1e999\n2 1 0.1 1 0.2 0.5 0.5\n") ==
+        lmp::DataErrorKind::bad_value);
+  const Simulation sub =
+      lmp::parse_data(head +
+                          "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n\nVelocities\n\n"
+                          "1 -3e-323 0 0 0 0 0\n2 0 0 4.9e-324 0 0 0\n",
+                      "inline", Material{});
+  CHECK(sub.bodies.vx[0] == -3e-323);
+  CHECK(sub.bodies.vz[1] == 4.9e-324);
 }
 
 TEST_CASE("LAMMPS boundaries: only p p p is accepted") {
@@ -156,12 +167,15 @@ TEST_CASE("LAMMPS boundaries: only p p p is accepted") {
   CHECK_THROWS_AS(lmp::check_input_script_boundary(data_dir + "/nonperiodic.in"), lmp::data_error);
 }
 
-TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters; clumps refused") {
+TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters, clumps refused") {
   Simulation s = random_scene(5);
-  const std::string in = lmp::input_script(s, lmp::ExportOptions{"scene.data"});
+  lmp::ExportOptions o;
+  o.data_file = "scene.data";
+  const std::string in = lmp::input_script(s, o);
   // E = 2 M (1 + nu) = 23 GPa for M = 10 GPa, nu = 0.15
-  CHECK(in.find("hertz/material 23000000000 0.0 0.14999999999999999 tangential mindlin NULL 0.0 "
-                "0.29999999999999999") != std::string::npos);
+  CHECK(in.find(
+            "hertz/material 23000000000 0.0 0.14999999999999999 tangential mindlin/force NULL 0.0 "
+            "0.29999999999999999") != std::string::npos);
   CHECK(in.find("boundary p p p") != std::string::npos);
   CHECK(in.find("read_data scene.data") != std::string::npos);
   enable_clumps(s.bodies, s.spheres);

@@ -1,5 +1,6 @@
 // Against the real LAMMPS (lmp): the contact law of the exported script (two spheres: Fn and kt of
-// Eq. 6) and the pressure after `run 0` on a packing made by gapstiff (Love stress, to 0.1 %).
+// Eq. 6), the pressure after `run 0` on a packing made by gapstiff (Love stress, to 0.1 %) and
+// the small-strain stiffness of the exported probe against gapstiff's static probe (2 %).
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "gapstiff/dem/lammps_io.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/static_probe.hpp"
 
 using namespace gapstiff::dem;
 namespace lmp = gapstiff::dem::lammps;
@@ -46,7 +48,8 @@ const FinesSpecimen& fines() {
 }
 }  // namespace
 
-TEST_CASE("LAMMPS hertz/material + tangential mindlin with E = 2M(1+nu) is Eq. (6): Fn and kt") {
+TEST_CASE(
+    "LAMMPS hertz/material + tangential mindlin/force with E = 2M(1+nu) is Eq. (6): Fn and kt") {
   Simulation s;
   s.cell.length = {0.1, 0.1, 0.1};
   const double r1 = 1e-3, r2 = 1.5e-3, delta = 1e-5, v = 1e-3, dt = 1e-9;
@@ -57,6 +60,7 @@ TEST_CASE("LAMMPS hertz/material + tangential mindlin with E = 2M(1+nu) is Eq. (
   s.neighbors.skin = 1e-4;
   lmp::ExportOptions o;
   o.probe = false;
+  o.relax_steps = 0;
   o.damping_gamma = 0.0;
   lmp::export_scene(s, "two_spheres", o);
   // append: one step, then the pair forces (p1..p3 normal? the granular single(): p2 = |Ft|)
@@ -95,6 +99,7 @@ TEST_CASE("LAMMPS pressure after run 0 equals gapstiff's Love-stress p (0.1 %)")
     REQUIRE(p_gap > 0);
     lmp::ExportOptions o;
     o.probe = false;
+    o.relax_steps = 0;
     const std::string stem = "pressure_" + std::to_string(variant);
     lmp::export_scene(sim, stem, o);
     const auto v = tagged(run_lmp(stem), "GAPSTIFF_P0");
@@ -116,27 +121,43 @@ TEST_CASE("LAMMPS pressure after run 0 equals gapstiff's Love-stress p (0.1 %)")
   }
 }
 
-TEST_CASE("LAMMPS small-strain triaxial G of the exported script vs gapstiff's dynamic probe") {
-  // the settled packing at 10 kPa with the probe friction, exported; both codes probe it to
-  // eps_a = 1e-5 in 4000 steps. LAMMPS starts without tangential history and runs undamped with a
-  // Berendsen lateral barostat, gapstiff with its history, local damping and servo: the two dynamic
-  // probes are different experiments on one packing, so the tolerance is 10 % (measured: ~6 %).
+TEST_CASE(
+    "LAMMPS small-strain stiffness of the exported script equals gapstiff's static probe (2 %)") {
+  // The settled packing at 10 kPa with the probe friction, exported. LAMMPS starts without the
+  // tangential forces (a data file carries no contact history), relaxes on the fixed box and
+  // writes that state; gapstiff's static probe is run on exactly it (its stiffness needs the
+  // overlaps, not the history). LAMMPS measures the normal 3x3 block column by column (strain
+  // 1e-5, undamped ramp, damped hold) and the triaxial G from it.
   Simulation sim = fines().sim;
   ProtocolSettings ps;
   ps.max_equilibration_steps = 20000;
   const double p = 10e3;
   equilibrate_isotropic(sim, p, 0.30, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
   lmp::ExportOptions o;
-  o.sigma3 = p;
   o.probe_strain = 1e-5;
-  o.probe_steps = 4000;
+  o.relaxed_data_file = "probe_g.relaxed.data";
   lmp::export_scene(sim, "probe_g", o);
-  const auto v = tagged(run_lmp("probe_g"), "GAPSTIFF_PROBE");
-  REQUIRE(v.size() == 4);
-  Simulation g = sim;
-  const double G_gap = dynamic_probe(g, p, o.probe_strain, o.probe_steps, 40, ps).G;
-  WARN("triaxial G: LAMMPS " << v[3] << " Pa, gapstiff dynamic " << G_gap << " Pa, LAMMPS/gapstiff "
-                             << v[3] / G_gap);
-  CHECK(v[0] == Approx(o.probe_strain).epsilon(1e-6));
-  CHECK(v[3] == Approx(G_gap).epsilon(0.10));
+  const std::string out = run_lmp("probe_g");
+  const auto v = tagged(out, "GAPSTIFF_PROBE");
+  REQUIRE(v.size() == 1);
+  Simulation relaxed = lmp::read_data(o.relaxed_data_file, sim.material);
+  relaxed.neighbors.skin = sim.neighbors.skin;
+  relaxed.neighbors.build(relaxed.cell, relaxed.bodies, relaxed.spheres);
+  relaxed.compute_forces();
+  CHECK(mean_stress(relaxed) == Approx(p).epsilon(0.01));
+  const StaticProbeResult st = static_probe(relaxed);
+  WARN("triaxial G: LAMMPS " << v[0] << " Pa, gapstiff static probe " << st.G_triaxial
+                             << " Pa, LAMMPS/static " << v[0] / st.G_triaxial);
+  CHECK(v[0] == Approx(st.G_triaxial).epsilon(0.02));
+  const char* axes[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    const auto c = tagged(out, std::string("GAPSTIFF_COLUMN ") + axes[k]);
+    REQUIRE(c.size() == 4);
+    CHECK(c[0] == Approx(o.probe_strain).epsilon(1e-6));
+    INFO("column " << axes[k] << ": LAMMPS " << c[1] << " " << c[2] << " " << c[3] << ", static "
+                   << st.C(0, k) << " " << st.C(1, k) << " " << st.C(2, k));
+    CHECK(c[1 + k] == Approx(st.C(k, k)).epsilon(0.02));  // the diagonal term
+    for (int i = 0; i < 3; ++i)  // off-diagonal terms are ~1/6 of it (measured: 3-8 % higher)
+      CHECK(c[1 + i] == Approx(st.C(i, k)).epsilon(0.12));
+  }
 }

@@ -15,10 +15,13 @@
 /// Export: the data file plus an input script that reproduces the Eq. (6) contact law with
 /// `pair_style granular`: `hertz/material E 0 nu` with E = 2 M (1 + nu) gives, for identical
 /// materials, E_eff = 1/(2 (1 - nu^2)/E) = M/(1 - nu) and Fn = 4/3 E_eff sqrt(R*) delta^1.5, i.e.
-/// Eq. (6) exactly; `tangential mindlin NULL 0 mu` takes G = E/(2(1 + nu)) = M and
+/// Eq. (6) exactly; `tangential mindlin/force NULL 0 mu` takes G = E/(2(1 + nu)) = M and
 /// G_eff = 1/(2 (2 - nu)/G) = M/(2 (2 - nu)), k_t = 8 G_eff sqrt(R* delta) = 4 M sqrt(R* delta)/(2
-/// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/lammps). Clumps are
-/// refused (not exported as rigid bodies yet).
+/// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/lammps). The
+/// /force variant keeps the tangential force as history and adds dFt = -k_t dxi, as gapstiff's
+/// incremental spring does (plain `mindlin` keeps the displacement and scales all of it by the
+/// current k_t). Clumps are refused with a data_error: LAMMPS rigid bodies (fix rigid/small) would
+/// need the 123-sphere templates as molecules, which this exporter does not write.
 ///
 /// Errors: every refusal is a `lammps::data_error` whose kind() names the category and what() the
 /// file, line and the offending text.
@@ -27,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -123,13 +127,12 @@ inline std::vector<std::string> split(const std::string& s) {
   return out;
 }
 inline double to_double(const std::string& w, const std::string& where) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(w, &used);
-  } catch (...) {
-    used = 0;
-  }
+  // strtod, not stod: stod throws on a subnormal value (ERANGE), which LAMMPS writes for
+  // velocities that have decayed to ~1e-320; an overflow gives inf and is refused below
+  const char* begin = w.c_str();
+  char* end = nullptr;
+  const double v = w.empty() ? 0.0 : std::strtod(begin, &end);
+  const std::size_t used = w.empty() ? 0 : static_cast<std::size_t>(end - begin);
   if (used != w.size() || !std::isfinite(v))
     throw data_error(DataErrorKind::bad_value, where + ": '" + w + "' is not a finite number");
   return v;
@@ -526,92 +529,139 @@ inline std::string data_text(const Simulation& sim, const std::string& title = "
 }
 
 struct ExportOptions {
-  std::string data_file;          ///< name the script reads (default: <stem>.data, relative)
-  double damping_gamma = -1.0;    ///< fix viscous gamma, kg/s; < 0: see input_script
-  std::uint64_t relax_steps = 0;  ///< steps of damped relaxation before the probe (0: none)
-  bool probe = true;              ///< append the small-strain triaxial probe
-  double probe_strain = 1e-5;     ///< axial strain (compression) of the probe
-  std::uint64_t probe_steps = 4000;
-  double sigma3 = -1.0;  ///< lateral stress held by the probe, Pa; < 0: measured mean
-  double dt = -1.0;      ///< time step, s; < 0: the Simulation's
+  std::string data_file;        ///< name the script reads (default: <stem>.data, relative)
+  double damping_gamma = -1.0;  ///< fix viscous gamma, kg/s; < 0: see input_script
+  /// damped steps on the fixed box before the probe: LAMMPS starts without the tangential forces
+  /// (a data file has no contact history), so the scene is re-equilibrated first
+  std::uint64_t relax_steps = 10000;
+  std::string relaxed_data_file;     ///< if set, the script writes the relaxed scene there
+  bool probe = true;                 ///< append the small-strain stiffness probe
+  double probe_strain = 1e-5;        ///< strain (compression) of each of the three probes
+  std::uint64_t probe_steps = 4000;  ///< steps of each strain ramp (undamped)
+  std::uint64_t hold_steps = 10000;  ///< damped steps at the final strain before measuring
+  double dt = -1.0;                  ///< time step, s; < 0: the Simulation's
 };
 
-/// The input script: Eq. (6) with pair_style granular, the periodic cell, the mean stress after
-/// `run 0` (virial only, no kinetic part), then optionally a relaxation and the triaxial probe.
-/// Damping (quasi-static choice, stated): contacts are undamped (eta_n = 0, x_gamma_t = 0, as
-/// gapstiff's), and the bodies get a background viscous force -gamma v (`fix viscous`) with
-/// gamma = 0.7 * 2 m_min / (10 dt) by default; this is not gapstiff's local non-viscous damping,
-/// so trajectories differ while equilibrium states do not. The probe removes it (see the script)
-/// and runs undamped: z by `fix deform ... remap v` plus the affine velocity profile, x and y by
-/// `fix press/berendsen` (which dilates positions without velocities; the lateral strain is ~5 %
-/// of the axial one).
-inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
+namespace detail {
+
+/// Everything the script needs before a run: units, box and atoms, Eq. (6), integrator, virial.
+inline std::string script_setup(const Simulation& sim, const ExportOptions& o, double dt) {
   const double M = sim.material.shear_modulus, nu = sim.material.poisson;
   const double E = 2.0 * M * (1.0 + nu);
-  const double dt = o.dt > 0 ? o.dt : sim.dt;
-  if (!(dt > 0))
-    throw std::invalid_argument("lammps::input_script: no time step (set ExportOptions::dt)");
-  const double mmin = sim.min_mass();
-  const double gamma = o.damping_gamma >= 0 ? o.damping_gamma : 0.7 * 2.0 * mmin / (10.0 * dt);
-  const double sigma3 = o.sigma3;
   std::ostringstream os;
   os << std::setprecision(17);
-  os << "# gapstiff scene for LAMMPS (pair_style granular reproduces Eq. (6) of the paper "
-        "exactly)\n"
-     << "# run: mpirun -np <n> lmp -in <this file>\n"
-     << "units si\natom_style sphere\ndimension 3\nboundary p p p\n"
+  os << "units si\natom_style sphere\ndimension 3\nboundary p p p\n"
      << "comm_modify vel yes\nnewton off\n"
      << "read_data " << o.data_file << "\n"
      << "# E = 2 M (1 + nu), M = " << M
      << " Pa; eta_n = 0; tangential mindlin k_t = NULL (from E, nu)\n"
      << "pair_style granular\n"
-     << "pair_coeff * * hertz/material " << E << " 0.0 " << nu << " tangential mindlin NULL 0.0 "
-     << sim.material.friction << " damping viscoelastic\n"
+     << "pair_coeff * * hertz/material " << E << " 0.0 " << nu
+     << " tangential mindlin/force NULL 0.0 " << sim.material.friction << " damping viscoelastic\n"
      << "neighbor " << sim.neighbors.skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "timestep " << dt << "\n"
      << "fix integrate all nve/sphere\n"
      << "compute pvir all pressure NULL virial\n"
-     << "variable p equal c_pvir\n"
-     << "variable sxx equal c_pvir[1]\nvariable syy equal c_pvir[2]\nvariable szz equal c_pvir[3]\n"
      << "thermo_style custom step atoms c_pvir c_pvir[1] c_pvir[2] c_pvir[3] lx ly lz\n"
-     << "thermo_modify format float %.17g norm no\n"
+     << "thermo_modify format float %.17g norm no\n";
+  return os.str();
+}
+
+}  // namespace detail
+
+/// The input script: Eq. (6) with pair_style granular, the periodic cell, the mean stress after
+/// `run 0` (virial only, no kinetic part), then optionally a relaxation and the stiffness probe.
+/// Damping (quasi-static choice, stated): contacts are undamped (eta_n = 0, x_gamma_t = 0, as
+/// gapstiff's), and the bodies get a background viscous force -gamma v (`fix viscous`) with
+/// gamma = 0.7 * 2 m_min / (10 dt) by default; this is not gapstiff's local non-viscous damping,
+/// so trajectories differ while equilibrium states do not.
+///
+/// Before the probe the scene relaxes on the fixed box for relax_steps (LAMMPS starts without
+/// the tangential forces, which a data file cannot carry) and is optionally written out
+/// (relaxed_data_file) so that a static probe can be run on exactly that state.
+///
+/// The probe measures the normal 3x3 block of the stiffness tensor, one column per axis, in turn:
+/// compress that axis by probe_strain, the other box lengths fixed, in probe_steps undamped steps
+/// (`fix deform ... remap v` plus the affine velocity profile: LAMMPS's granular history
+/// integrates relative velocities, so the springs see the affine motion only this way; `remap x`
+/// would move atoms without them seeing it and halve G), then stop the box, zero the velocities
+/// and relax with the background damping for hold_steps; the stress change over the measured
+/// strain is the column. Each column starts from the same relaxed state (`clear`, the data file
+/// read again and the same relaxation: LAMMPS repeats it bit for bit on the same processor
+/// count; carrying on from the previous column's strained state instead measured the later
+/// columns' diagonal terms 2-4 % stiffer, a cause not pinned down). The triaxial G with z axial
+/// (lateral stresses held, as gapstiff's static probe, static_detail::triaxial_G) follows from
+/// the block and is printed as GAPSTIFF_PROBE <G>; each column as
+/// GAPSTIFF_COLUMN <axis> <strain> <C_x> <C_y> <C_z> (Pa, compression positive).
+inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
+  const double dt = o.dt > 0 ? o.dt : sim.dt;
+  if (!(dt > 0))
+    throw std::invalid_argument("lammps::input_script: no time step (set ExportOptions::dt)");
+  const double mmin = sim.min_mass();
+  const double gamma = o.damping_gamma >= 0 ? o.damping_gamma : 0.7 * 2.0 * mmin / (10.0 * dt);
+  const std::string setup = detail::script_setup(sim, o, dt);
+  std::ostringstream os;
+  os << std::setprecision(17);
+  os << "# gapstiff scene for LAMMPS (pair_style granular reproduces Eq. (6) of the paper "
+        "exactly)\n"
+     << "# run: mpirun -np <n> lmp -in <this file>\n"
+     << setup << "variable p equal c_pvir\n"
+     << "variable sxx equal c_pvir[1]\nvariable syy equal c_pvir[2]\nvariable szz equal c_pvir[3]\n"
      << "run 0\n"
      << "print \"GAPSTIFF_P0 ${p} ${sxx} ${syy} ${szz}\"\n";
   os << "# quasi-static damping: background viscous force -gamma v (see gapstiff lammps_io.hpp)\n"
      << "fix damp all viscous " << gamma << "\n";
-  if (o.relax_steps > 0) os << "run " << o.relax_steps << "\n";
-  if (o.probe) {
-    const double rate = o.probe_strain / (static_cast<double>(o.probe_steps) * dt);
-    os << "# small-strain triaxial probe: z compressed at constant true strain rate, x and y held "
-          "at\n"
-       << "# sigma3 by a Berendsen barostat; G = dq / (3 deps_s), eps_s = 2/3 (eps_a - eps_r)\n";
-    if (sigma3 > 0)
-      os << "variable s3 equal " << sigma3 << "\n";
-    else
-      os << "variable s3 equal $(0.5*(v_sxx+v_syy))\n";
-    os << "variable q0f equal $(v_szz-0.5*(v_sxx+v_syy))\n"
-       << "variable lx0f equal $(lx)\nvariable ly0f equal $(ly)\nvariable lz0f equal $(lz)\n"
-       << "# the affine motion must reach the contacts' tangential springs: LAMMPS's granular\n"
-       << "# history integrates relative velocities, so the probe uses remap v with the affine\n"
-       << "# velocity profile added (remap x would move atoms without the springs seeing it, "
-          "which\n"
-       << "# halves G); the background damping is removed, it would damp that profile\n"
+  if (o.relax_steps > 0)
+    os << "# re-equilibrate on the fixed box (the data file carries no tangential history)\n"
+       << "run " << o.relax_steps << "\n";
+  if (!o.relaxed_data_file.empty()) os << "write_data " << o.relaxed_data_file << "\n";
+  if (!o.probe) return os.str();
+  if (!(o.probe_strain > 0) || o.probe_steps == 0)
+    throw std::invalid_argument(
+        "lammps::input_script: probe_strain must be > 0 and probe_steps "
+        ">= 1 (got " +
+        std::to_string(o.probe_strain) + ", " + std::to_string(o.probe_steps) + ")");
+  const double rate = o.probe_strain / (static_cast<double>(o.probe_steps) * dt);
+  const std::uint64_t thermo_every = std::max<std::uint64_t>(1, (o.probe_steps + o.hold_steps) / 4);
+  const char axes[3] = {'x', 'y', 'z'};
+  for (char a : axes) {
+    os << "\n# ---- probe column " << a << ": compress " << a << " by " << o.probe_strain
+       << ", the other box lengths fixed\n";
+    if (a != 'x') {
+      // start again from the same state: the same commands on the same data give it bit for bit
+      os << "clear\n" << setup << "fix damp all viscous " << gamma << "\n";
+      if (o.relax_steps > 0) os << "run " << o.relax_steps << "\n";
+    }
+    os << "run 0\n"
+       << "variable s0x equal $(c_pvir[1])\nvariable s0y equal $(c_pvir[2])\n"
+       << "variable s0z equal $(c_pvir[3])\nvariable l0 equal $(l" << a << ")\n"
        << "unfix damp\n"
-       << "variable vtop equal $(" << -rate << "*lz*0.5)\nvariable vbot equal $(" << rate
-       << "*lz*0.5)\n"
-       << "velocity all ramp vz ${vbot} ${vtop} z 0 $(lz) sum yes units box\n"
-       << "fix probe all deform 1 z trate " << -rate << " remap v\n"
-       << "fix lateral all press/berendsen x ${s3} ${s3} " << 200.0 * dt << " y ${s3} ${s3} "
-       << 200.0 * dt << " couple none modulus " << 1e9 << " dilate all\n"
-       << "variable epsa equal -ln(lz/v_lz0f)\n"
-       << "variable epsr equal -0.5*(ln(lx/v_lx0f)+ln(ly/v_ly0f))\n"
-       << "variable q equal v_szz-0.5*(v_sxx+v_syy)-v_q0f\n"
-       << "variable G equal v_q/(3*2/3*(v_epsa-v_epsr))\n"
-       << "thermo " << std::max<std::uint64_t>(1, o.probe_steps / 10) << "\n"
-       << "thermo_style custom step c_pvir v_epsa v_epsr v_q v_G\n"
+       << "velocity all ramp v" << a << " $(" << rate << "*v_l0*0.5) $(" << -rate << "*v_l0*0.5) "
+       << a << " $(" << a << "lo) $(" << a << "hi) sum yes units box\n"
+       << "fix probe all deform 1 " << a << " trate " << -rate << " remap v\n"
+       << "thermo " << thermo_every << "\n"
        << "run " << o.probe_steps << "\n"
-       << "print \"GAPSTIFF_PROBE ${epsa} ${epsr} ${q} ${G}\"\n";
+       << "unfix probe\n"
+       << "velocity all set 0.0 0.0 0.0 units box\n"
+       << "fix damp all viscous " << gamma << "\n"
+       << "run " << o.hold_steps << "\n"
+       << "variable eps_" << a << " equal $(-ln(l" << a << "/v_l0))\n";
+    for (char s : axes)
+      os << "variable C" << s << a << " equal $((c_pvir[" << (s - 'x' + 1) << "]-v_s0" << s
+         << ")/v_eps_" << a << ")\n";
+    os << "print \"GAPSTIFF_COLUMN " << a << " ${eps_" << a << "} ${Cx" << a << "} ${Cy" << a
+       << "} ${Cz" << a << "}\"\n";
   }
+  // z axial, lateral stresses held: el = lateral strains per unit axial strain from
+  // [Cxx Cxy; Cyx Cyy] el = -[Cxz; Cyz]; q = Czx el_x + Czy el_y + Czz (the lateral stress
+  // changes vanish); eps_s = 2/3 (1 - (el_x + el_y) / 2); G = q / (3 eps_s).
+  os << "\n# triaxial G (z axial, x and y stresses held), from the 3x3 block\n"
+     << "variable det equal $(v_Cxx*v_Cyy-v_Cxy*v_Cyx)\n"
+     << "variable elx equal $((-v_Cxz*v_Cyy+v_Cxy*v_Cyz)/v_det)\n"
+     << "variable ely equal $((-v_Cxx*v_Cyz+v_Cyx*v_Cxz)/v_det)\n"
+     << "variable qt equal $(v_Czx*v_elx+v_Czy*v_ely+v_Czz)\n"
+     << "variable G equal $(v_qt/(3*2/3*(1-0.5*(v_elx+v_ely))))\n"
+     << "print \"GAPSTIFF_PROBE ${G}\"\n";
   return os.str();
 }
 
