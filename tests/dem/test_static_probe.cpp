@@ -196,6 +196,26 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   CHECK(r.geometric_effect < 0.0);
 }
 
+TEST_CASE("Static probe: the first-order regularisation effect bounds a second factorisation") {
+  // C(100 eps) - C(eps) from two factorisations against the reported 99 eps dC/deps; at a
+  // regularisation large enough to matter (1e-4, 1e-3) so that the exact change is well above
+  // round-off.
+  const Simulation& sim = fines_packing();
+  for (double eps : {1e-4, 1e-3}) {
+    StaticProbeSettings a, b;
+    a.regularisation = eps;
+    a.solver = b.solver = StaticSolver::ldlt;
+    b.regularisation = 100.0 * eps;
+    b.check_regularisation = false;
+    const auto ra = static_probe(sim, a), rb = static_probe(sim, b);
+    const double exact = (rb.C - ra.C).cwiseAbs().maxCoeff() / ra.C.cwiseAbs().maxCoeff();
+    INFO("eps " << eps << ": exact " << exact << ", first order " << ra.regularisation_effect);
+    CHECK(exact > 1e-9);
+    CHECK(ra.regularisation_effect >= 0.9 * exact);   // it does not understate the change
+    CHECK(ra.regularisation_effect <= 30.0 * exact);  // and is of its order
+  }
+}
+
 TEST_CASE("Static probe agrees with a slow dynamic probe within 1 %") {
   const Simulation& spec = fines_packing();
   const auto st = static_probe(spec);

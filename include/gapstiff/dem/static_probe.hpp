@@ -25,7 +25,10 @@
 ///    these null vectors (contact forces come in equal and opposite pairs at the same point: no net
 ///    force, no net moment on any body group they do not load), so the null components of the
 ///    solution vanish exactly and the regularisation perturbs C only by O(eps / lambda_min); the
-///    probe measures that by a second solve at 100 eps and reports the relative change.
+///    probe reports the change of C that 100 eps would make, to first order from the one
+///    factorisation: dC/deps = X^T S X / V (X = (K_bb + eps S)^-1 K_be, S the diagonal scales),
+///    so C(100 eps) - C(eps) ~ 99 eps X^T S X / V (per eigen-direction of K_bb this overstates the
+///    exact change; a test compares it with a second factorisation).
 ///
 /// Geometric (force-dependent) stiffness: optionally the term -fn/l (I - n n^T) of the rotating
 /// normal force (l the distance of the two sphere centres) is added to K_c. Its size is of order
@@ -72,7 +75,7 @@ struct StaticProbeSettings {
   bool geometric = false;            ///< add the -fn/l (I - nn) term to every contact
   bool measure_geometric = false;    ///< also solve with the term toggled; report the change of G
   double regularisation = 1e-10;     ///< eps / mean diagonal of K_bb
-  bool check_regularisation = true;  ///< second solve at 100 eps; report the change of C
+  bool check_regularisation = true;  ///< report the first-order change of C at 100 eps
   StaticSolver solver = StaticSolver::automatic;
   int triaxial_axis = 2;       ///< the axial (strain-given) axis, z as in the dynamic probe
   double cg_tolerance = 1e-8;  ///< relative residual of each CG solve (solver cg)
@@ -88,7 +91,7 @@ struct StaticProbeResult {
   double anisotropy = 0;             ///< |C - C_iso| / |C| in Mandel (tensor) norm
   double symmetry_error = 0;         ///< max |C - C^T| / max |C|
   double min_eigenvalue = 0;         ///< of the Mandel form of C, Pa
-  double regularisation_effect = 0;  ///< max |C(100 eps) - C(eps)| / max |C|
+  double regularisation_effect = 0;  ///< max |C(100 eps) - C(eps)| / max |C|, first order
   double geometric_effect = 0;       ///< (G_tri with term - G_tri without) / G_tri without
   std::size_t bodies = 0, bodies_active = 0;
   std::size_t rattlers_removed = 0;  ///< bodies with 0-1 contacts (iterated)
@@ -281,14 +284,20 @@ inline Assembly assemble(const Simulation& sim, const std::vector<char>& active,
   return A;
 }
 
-/// C = (K_ee - K_eb (K_bb + eps)^-1 K_be) / V for each eps scale in `regs`.
-inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
-                                     const std::vector<double>& regs, StaticSolver solver,
-                                     std::string* solver_used, double cg_tol = 1e-8) {
+/// C = (K_ee - K_eb (K_bb + eps S)^-1 K_be) / V and its derivative dC/deps = X^T S X / V, with
+/// X = (K_bb + eps S)^-1 K_be and S the diagonal scales (mean translational / rotational diagonal
+/// of K_bb), from one factorisation.
+struct Condensed {
+  Matrix6 C = Matrix6::Zero();        ///< raw: the caller measures its asymmetry, then symmetrises
+  Matrix6 dC_deps = Matrix6::Zero();  ///< per unit of the relative regularisation eps
+};
+
+inline Condensed condense(const Assembly& A, std::size_t m, double V, double reg,
+                          StaticSolver solver, std::string* solver_used, double cg_tol = 1e-8) {
   const auto n = static_cast<Eigen::Index>(6 * m);
-  std::vector<Matrix6> out;
+  Condensed out;
   if (m == 0) {
-    for (std::size_t k = 0; k < regs.size(); ++k) out.push_back(A.kee / V);
+    out.C = A.kee / V;
     return out;
   }
   Eigen::SparseMatrix<double> K(n, n);
@@ -297,58 +306,65 @@ inline std::vector<Matrix6> condense(const Assembly& A, std::size_t m, double V,
   for (Eigen::Index i = 0; i < n; ++i) ((i % 6) < 3 ? dt : dr) += K.coeff(i, i);
   dt /= 3.0 * static_cast<double>(m);
   dr /= 3.0 * static_cast<double>(m);
-  for (double reg : regs) {
-    Eigen::SparseMatrix<double> Kr = K;
-    for (Eigen::Index i = 0; i < n; ++i) Kr.coeffRef(i, i) += reg * ((i % 6) < 3 ? dt : dr);
-    Eigen::MatrixXd X;
-    bool done = false;
-    if (solver == StaticSolver::cg) {
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                               Eigen::IncompleteCholesky<double>>
-          cg;
-      cg.setTolerance(cg_tol);
-      cg.setMaxIterations(static_cast<Eigen::Index>(std::max<std::size_t>(1000, 6 * m)));
-      cg.compute(Kr);
-      X.resize(n, 6);
-      bool ok = cg.info() == Eigen::Success;
-      for (int k = 0; k < 6 && ok; ++k) {
-        X.col(k) = cg.solve(A.kbe.col(k));
-        ok = cg.info() == Eigen::Success && X.col(k).allFinite();
-      }
-      if (ok) {
-        done = true;
-        if (solver_used) *solver_used = "cg+ichol";
-      }
+  auto scale = [&](Eigen::Index i) { return (i % 6) < 3 ? dt : dr; };
+  for (Eigen::Index i = 0; i < n; ++i) K.coeffRef(i, i) += reg * scale(i);
+  Eigen::MatrixXd X;
+  bool done = false;
+  if (solver == StaticSolver::cg) {
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                             Eigen::IncompleteCholesky<double>>
+        cg;
+    cg.setTolerance(cg_tol);
+    cg.setMaxIterations(static_cast<Eigen::Index>(std::max<std::size_t>(1000, 6 * m)));
+    cg.compute(K);
+    X.resize(n, 6);
+    bool ok = cg.info() == Eigen::Success;
+    for (int k = 0; k < 6 && ok; ++k) {
+      X.col(k) = cg.solve(A.kbe.col(k));
+      ok = cg.info() == Eigen::Success && X.col(k).allFinite();
     }
-#ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
-    if (!done && solver != StaticSolver::ldlt && solver != StaticSolver::cg) {
-      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ch(Kr);
-      if (ch.info() == Eigen::Success) {
-        X = ch.solve(A.kbe);
-        if (ch.info() == Eigen::Success && X.allFinite()) {
-          done = true;
-          if (solver_used) *solver_used = "cholmod";
-        }
-      }
+    if (ok) {
+      done = true;
+      if (solver_used) *solver_used = "cg+ichol";
     }
-#else
-    if (solver == StaticSolver::cholmod && solver_used)
-      *solver_used = "ldlt (cholmod not built in)";
-#endif
-    if (!done) {
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ld(Kr);
-      if (ld.info() != Eigen::Success)
-        throw std::runtime_error(
-            "dem::static_probe: LDLT factorisation of the body stiffness failed");
-      X = ld.solve(A.kbe);
-      if (!X.allFinite())
-        throw std::runtime_error("dem::static_probe: non-finite solution of the body stiffness");
-      if (solver_used && (solver_used->empty() || solver == StaticSolver::cg))
-        *solver_used = "ldlt";
-    }
-    const Matrix6 C = (A.kee - A.kbe.transpose() * X) / V;
-    out.push_back(C);  // raw: the caller measures its asymmetry, then symmetrises
   }
+#ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
+  if (!done && solver != StaticSolver::ldlt && solver != StaticSolver::cg) {
+    // nested dissection (METIS) first: on a 3-D contact network it fills less than AMD
+    // (2,000 fines: factorisation 0.63 s against 0.66 s; 500 fines: 51 against 77 ms)
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ch;
+    ch.cholmod().nmethods = 1;
+    ch.cholmod().method[0].ordering = CHOLMOD_METIS;
+    ch.compute(K);
+    if (ch.info() != Eigen::Success) {
+      ch.cholmod().nmethods = 0;  // CHOLMOD's default choice (AMD, and METIS when it helps)
+      ch.compute(K);
+    }
+    if (ch.info() == Eigen::Success) {
+      X = ch.solve(A.kbe);
+      if (ch.info() == Eigen::Success && X.allFinite()) {
+        done = true;
+        if (solver_used) *solver_used = "cholmod";
+      }
+    }
+  }
+#else
+  if (solver == StaticSolver::cholmod && solver_used) *solver_used = "ldlt (cholmod not built in)";
+#endif
+  if (!done) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ld(K);
+    if (ld.info() != Eigen::Success)
+      throw std::runtime_error(
+          "dem::static_probe: LDLT factorisation of the body stiffness failed");
+    X = ld.solve(A.kbe);
+    if (!X.allFinite())
+      throw std::runtime_error("dem::static_probe: non-finite solution of the body stiffness");
+    if (solver_used && (solver_used->empty() || solver == StaticSolver::cg)) *solver_used = "ldlt";
+  }
+  out.C = (A.kee - A.kbe.transpose() * X) / V;
+  Eigen::VectorXd s(n);
+  for (Eigen::Index i = 0; i < n; ++i) s[i] = scale(i);
+  out.dC_deps = X.transpose() * s.asDiagonal() * X / V;
   return out;
 }
 
@@ -370,19 +386,18 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   const double V = sim.cell.volume();
   auto A = static_detail::assemble(sim, active, index, m, st.geometric, &r);
   const auto t1 = clock::now();
-  std::vector<double> regs{st.regularisation};
-  if (st.check_regularisation) regs.push_back(100.0 * st.regularisation);
-  const auto Cs = static_detail::condense(A, m, V, regs, st.solver, &r.solver, st.cg_tolerance);
+  const auto cond =
+      static_detail::condense(A, m, V, st.regularisation, st.solver, &r.solver, st.cg_tolerance);
   {
-    const double cm = Cs[0].cwiseAbs().maxCoeff();
-    r.symmetry_error = cm > 0 ? (Cs[0] - Cs[0].transpose()).cwiseAbs().maxCoeff() / cm : 0.0;
+    const double cm = cond.C.cwiseAbs().maxCoeff();
+    r.symmetry_error = cm > 0 ? (cond.C - cond.C.transpose()).cwiseAbs().maxCoeff() / cm : 0.0;
   }
-  r.C = 0.5 * (Cs[0] + Cs[0].transpose());
+  r.C = 0.5 * (cond.C + cond.C.transpose());
   r.C_affine = A.kee / V;
   const auto t2 = clock::now();
   const double cmax = r.C.cwiseAbs().maxCoeff();
-  if (Cs.size() > 1 && cmax > 0)
-    r.regularisation_effect = (Cs[1] - Cs[0]).cwiseAbs().maxCoeff() / cmax;
+  if (st.check_regularisation && cmax > 0)
+    r.regularisation_effect = 99.0 * st.regularisation * cond.dC_deps.cwiseAbs().maxCoeff() / cmax;
   for (int k = 0; k < 3; ++k) r.G_triaxial_axis[k] = static_detail::triaxial_G(r.C, k);
   r.G_triaxial = r.G_triaxial_axis[static_cast<std::size_t>(st.triaxial_axis)];
   r.G_affine_triaxial = static_detail::triaxial_G(r.C_affine, st.triaxial_axis);
@@ -406,8 +421,8 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
     auto Ag = static_detail::assemble(sim, active, index, m, !st.geometric, nullptr);
     std::string dummy;
     const auto Cg =
-        static_detail::condense(Ag, m, V, {st.regularisation}, st.solver, &dummy, st.cg_tolerance);
-    const double Gg = static_detail::triaxial_G(Cg[0], st.triaxial_axis);
+        static_detail::condense(Ag, m, V, st.regularisation, st.solver, &dummy, st.cg_tolerance);
+    const double Gg = static_detail::triaxial_G(Cg.C, st.triaxial_axis);
     const double Gwith = st.geometric ? r.G_triaxial : Gg;
     const double Gwithout = st.geometric ? Gg : r.G_triaxial;
     r.geometric_effect = (Gwith - Gwithout) / Gwithout;
