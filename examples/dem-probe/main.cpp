@@ -162,6 +162,7 @@ int main(int argc, char** argv) {
     sim.material.friction = mu;
     sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
     sim.compute_forces();
+    sim.gather();  // net body forces: the unbalanced force ratio of the state as loaded
     const double p_loaded = mean_stress(sim);
     if (!(p_loaded > 0) && !no_probe)
       throw run_error("the packing carries no compressive stress (p = " + std::to_string(p_loaded) +
