@@ -34,9 +34,7 @@ std::size_t memory_bytes(const Simulation& s) {
   const auto& S = s.spheres;
   b += bytes(S.radius) + bytes(S.body);
   for (auto* v : {&S.lx, &S.ly, &S.lz, &S.ox, &S.oy, &S.oz}) b += bytes(*v);
-  b += bytes(s.neighbors.pairs) * 2;  // the list and its rebuild buffer
-  b += bytes(s.neighbors.body_offset) + bytes(s.neighbors.body_entries);
-  b += s.spheres.size() * (6 * sizeof(double) + 3 * sizeof(std::int32_t));  // build scratch
+  b += s.neighbors.memory_bytes();  // the list, its CSR index, the build scratch and history
   return b;
 }
 
@@ -88,10 +86,13 @@ void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
   const double s = secs(t);
   std::size_t touching = 0;
   for (const auto& c : sim.neighbors.pairs) touching += c.delta > 0;
-  std::printf("| %s | %d | %zu | %zu | %.3g | %.3g | %.3g | %llu | %zu |\n", label, threads,
+  const std::size_t bytes_now = memory_bytes(sim) / sim.bodies.size();
+  sim.neighbors.dirty = true;  // one more step with a rebuild: the memory a run settles at
+  sim.step();
+  std::printf("| %s | %d | %zu | %zu | %.3g | %.3g | %.3g | %llu | %zu | %zu |\n", label, threads,
               sim.bodies.size(), touching, (sim.contact_updates - u0) / s,
               static_cast<double>(sim.bodies.size()) * steps / s, s / steps * 1e3,
-              static_cast<unsigned long long>(sim.neighbors.builds - b0),
+              static_cast<unsigned long long>(sim.neighbors.builds - b0 - 1), bytes_now,
               memory_bytes(sim) / sim.bodies.size());
 }
 }  // namespace
@@ -138,8 +139,8 @@ int main(int argc, char** argv) {
     const Simulation big = tile(quick, tiles);
     std::printf(
         "| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step "
-        "| list builds | bytes/particle |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        "| list builds | bytes/particle | after a rebuild |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     for (int th = 1; th <= max_threads; th *= 2) rate("quick", quick, steps, th);
     for (int th = 1; th <= max_threads; th *= 2)
       rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);

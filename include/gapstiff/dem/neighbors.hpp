@@ -1,7 +1,11 @@
 /// @file
 /// Verlet neighbour list of sphere pairs built from a cell list on the periodic cell. Each pair
-/// (a < b, spheres of different bodies) keeps its contact state (tangential force, normal, overlap)
-/// from one rebuild to the next, so the list is also the contact table a static probe reads.
+/// (a < b, spheres of different bodies) keeps its contact history (the tangential force and the
+/// sliding flag) from one rebuild to the next; overlap, normal force and normal are functions of
+/// the positions and are recomputed by the next force update (Simulation::compute_forces), so
+/// after a force update the list is also the contact table a static probe reads. Memory: the
+/// list is rebuilt in place; only the pairs with a tangential history are set aside during a
+/// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list.
 ///
 /// Spheres are "small" (radius <= 2 x the median: they fill the cell grid, 27-cell stencil) or
 /// "large" (coarse aggregates: searched with a wider stencil against the small ones, brute force
@@ -53,6 +57,14 @@ class NeighborList {
   std::vector<std::uint32_t> body_entries;  ///< 2 * pair + side (0: body of a, 1: body of b)
   std::uint64_t builds = 0;
   bool dirty = false;  ///< set to force a rebuild at the next step (radii changed)
+
+  /// Bytes held by the list, its CSR index and its build scratch (vector capacities).
+  [[nodiscard]] std::size_t memory_bytes() const noexcept {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return b(pairs) + b(body_offset) + b(body_entries) + b(px_) + b(py_) + b(pz_) + b(rx_) +
+           b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) + b(cidx_) + b(large_) + b(fill_) +
+           b(history_);
+  }
 
   /// Largest pair cut-off r_a + r_b + skin seen at the last build (for the rebuild criterion).
   [[nodiscard]] double max_range() const noexcept { return max_range_; }
@@ -129,7 +141,21 @@ class NeighborList {
       next_[s] = head_[c];
       head_[c] = static_cast<std::int32_t>(s);
     }
-    fresh_.clear();
+    // set the tangential history aside (pairs is sorted by key, so is history_), then rebuild
+    // the list in place
+    auto has_history = [](const Contact& c) {
+      return c.ft[0] != 0.0 || c.ft[1] != 0.0 || c.ft[2] != 0.0 || c.sliding;
+    };
+    history_.clear();
+    history_.reserve(static_cast<std::size_t>(
+        std::count_if(pairs.begin(), pairs.end(), has_history)));  // exact: no doubling
+    for (const auto& c : pairs)
+      if (has_history(c)) history_.push_back({c.key(), {c.ft[0], c.ft[1], c.ft[2]}, c.sliding});
+    // room for 1/8 more pairs than last time: a list that grows a little does not double its
+    // capacity (reserving on the cleared list reallocates without copying)
+    const std::size_t room = pairs.size() + pairs.size() / 8 + 16;
+    pairs.clear();
+    if (pairs.capacity() < room) pairs.reserve(room);
     auto consider = [&](std::uint32_t a, std::uint32_t b) {
       if (S.body[a] == S.body[b]) return;
       if (a > b) std::swap(a, b);
@@ -147,7 +173,7 @@ class NeighborList {
       c.a = a;
       c.b = b;
       for (int k = 0; k < 3; ++k) c.shift[k] = static_cast<std::int8_t>(sh[k]);
-      fresh_.push_back(c);
+      pairs.push_back(c);
     };
     // offsets per axis for a stencil of half-width m (unique cells modulo nc)
     auto offsets = [&](int k, int m, std::vector<int>& out) {
@@ -205,25 +231,22 @@ class NeighborList {
     }
     for (std::size_t i = 0; i < large_.size(); ++i)
       for (std::size_t j = i + 1; j < large_.size(); ++j) consider(large_[i], large_[j]);
-    std::sort(fresh_.begin(), fresh_.end(),
+    std::sort(pairs.begin(), pairs.end(),
               [](const Contact& x, const Contact& y) { return x.key() < y.key(); });
-    // carry the contact state over (both lists sorted by key)
+    // carry the tangential history over (both sorted by key)
     std::size_t o = 0;
-    for (auto& c : fresh_) {
+    for (auto& c : pairs) {
       const auto k = c.key();
-      while (o < pairs.size() && pairs[o].key() < k) ++o;
-      if (o < pairs.size() && pairs[o].key() == k) {
-        const Contact& old = pairs[o];
-        c.sliding = old.sliding;
-        c.delta = old.delta;
-        c.fn = old.fn;
-        for (int q = 0; q < 3; ++q) {
-          c.n[q] = old.n[q];
-          c.ft[q] = old.ft[q];
-        }
+      while (o < history_.size() && history_[o].key < k) ++o;
+      if (o < history_.size() && history_[o].key == k) {
+        const TangentialHistory& h = history_[o];
+        c.sliding = h.sliding;
+        for (int q = 0; q < 3; ++q) c.ft[q] = h.ft[q];
       }
     }
-    pairs.swap(fresh_);
+    // a first build (or one after many pairs left) grew the list by doubling: trim the slack
+    if (pairs.capacity() > pairs.size() + pairs.size() / 4 + 64)
+      std::vector<Contact>(pairs.begin(), pairs.end()).swap(pairs);
     finish_(cell, B, S);
   }
 
@@ -284,7 +307,12 @@ class NeighborList {
   std::vector<double> px_, py_, pz_, rx_, ry_, rz_, tmp_r_;
   std::vector<std::int32_t> head_, next_, cidx_;
   std::vector<std::uint32_t> large_, fill_;
-  std::vector<Contact> fresh_;
+  struct TangentialHistory {
+    std::uint64_t key;
+    double ft[3];
+    std::uint8_t sliding;
+  };
+  std::vector<TangentialHistory> history_;
 };
 
 }  // namespace gapstiff::dem
