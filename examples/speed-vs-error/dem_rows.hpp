@@ -14,16 +14,9 @@
 #include <vector>
 
 #include "report.hpp"
+#include "vectorised_rows.hpp"
 
 namespace speed_vs_error {
-
-struct DemRowSettings {
-  std::size_t fines = 500;                                    ///< packing of the probe rows
-  std::vector<std::uint64_t> probe_steps{1000, 4000, 16000};  ///< dynamic probe to eps_a = 1e-5
-  std::vector<std::size_t> rev_fines{500, 1000};  ///< REV rows (add 2000 5000 20000 for the issue)
-  int rev_seeds = 3;
-  double sigma3 = 100e3;
-};
 
 /// A fines packing at sigma3 with the probe friction, equilibrated tightly (unbalanced < 1e-4).
 inline gapstiff::dem::Simulation dem_packing(std::size_t n, std::uint64_t seed, double sigma3) {

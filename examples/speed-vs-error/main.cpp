@@ -1,24 +1,55 @@
 // gapstiff-speed-vs-error: every method's speed against its error, in one run.
 //
-//   gapstiff-speed-vs-error [--states 1000000] [--repeats 5] [--csv FILE] [--plot FILE.svg]
+//   gapstiff-speed-vs-error [--sections model,calibration,dem] [--states 1000000] [--repeats 5]
+//                           [--cal-rows 30 1000 100000] [--csv FILE] [--plot FILE.svg]
 //
 // Prints Markdown tables (method, setting, median time, error). Times are medians over repeats
 // on this machine; errors are against a reference in the same run (quad precision for the
-// model).
+// model, the generating constants for the calibration, a tight static probe for the DEM).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
-#include "dem_rows.hpp"
-#include "model_rows.hpp"
+#include "calibration_rows.hpp"
+#include "plot.hpp"
 #include "report.hpp"
+#include "vectorised_rows.hpp"
+
+namespace {
+
+const char* const known_sections[] = {"model", "calibration", "dem"};
+
+/// The comma-separated section list, or throws naming the option, the value and what is allowed.
+std::vector<std::string> parse_sections(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    bool known = false;
+    for (const char* k : known_sections) known = known || name == k;
+    if (!known) {
+      throw std::invalid_argument("--sections " + list + ": unknown section '" + name +
+                                  "' (allowed: a comma-separated list of model, calibration, dem)");
+    }
+    out.push_back(name);
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"gapstiff-speed-vs-error: speed against error for every method"};
   int states = 1000000, repeats = 5;
-  std::string csv, sections = "model";
+  std::string csv, plot, sections = "model,calibration,dem";
   app.add_option("--states", states, "states for the model rows")
       ->check(CLI::Range(1000, 100000000))
       ->capture_default_str();
@@ -26,7 +57,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--csv", csv, "also write the rows as CSV (atomically)");
-  app.add_option("--sections", sections, "comma-separated sections to run: model, dem")
+  app.add_option("--plot", plot, "draw time against error (log-log) into FILE.svg (gnuplot)");
+  app.add_option("--sections", sections, "comma-separated sections to run: model, calibration, dem")
+      ->capture_default_str();
+  speed_vs_error::CalibrationRowSettings cal;
+  app.add_option("--cal-rows", cal.rows, "data set sizes (rows) of the calibration rows")
+      ->check(CLI::Range(std::size_t{12}, std::size_t{10000000}))
+      ->capture_default_str();
+  app.add_option("--cal-noise", cal.noise, "log-normal noise on G of the calibration data")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  std::string cal_loss = "huber";
+  app.add_option("--cal-loss", cal_loss, "robust loss of the calibration rows: huber or cauchy")
+      ->check(CLI::IsMember({"huber", "cauchy"}))
       ->capture_default_str();
   speed_vs_error::DemRowSettings dem;
   app.add_option("--dem-fines", dem.fines, "fines of the DEM probe-row packing")
@@ -36,26 +79,43 @@ int main(int argc, char** argv) {
   app.add_option("--dem-seeds", dem.rev_seeds, "seeds per REV size")->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
   try {
+    const std::vector<std::string> chosen = parse_sections(sections);
+    if (!plot.empty()) speed_vs_error::check_plot_request(plot);
+    cal.robust = cal_loss == "cauchy" ? gapstiff::calibration::LossKind::cauchy
+                                      : gapstiff::calibration::LossKind::huber;
     std::vector<speed_vs_error::Row> rows;
     std::printf(
         "# gapstiff speed against error\n\nmachine: %u hardware threads; model rows: %d states, "
         "median of %d runs\n",
         std::thread::hardware_concurrency(), states, repeats);
     auto want = [&](const std::string& name) {
-      return ("," + sections + ",").find("," + name + ",") != std::string::npos;
+      return std::find(chosen.begin(), chosen.end(), name) != chosen.end();
     };
     if (want("model")) {
-      speed_vs_error::model_rows(rows, states, repeats);
+      speed_vs_error::run_model_rows(rows, states, repeats);
       speed_vs_error::print_markdown(rows, "model", "Model evaluation (ns per state)");
     }
+    if (want("calibration")) {
+      speed_vs_error::calibration_rows(rows, cal, repeats);
+      speed_vs_error::print_markdown(
+          rows, "calibration",
+          "Calibration (dem-spherical truth; time per full fit, error against the truth)");
+    }
     if (want("dem")) {
-      speed_vs_error::dem_rows(rows, dem, repeats);
+      speed_vs_error::run_dem_rows(rows, dem, repeats);
       speed_vs_error::print_markdown(rows, "dem", "DEM probes (fines at 100 kPa, one core)");
       speed_vs_error::print_markdown(rows, "dem-rev",
                                      "DEM REV size (static probe, fines at 100 kPa)");
     }
     if (!csv.empty()) speed_vs_error::write_csv(rows, csv);
+    if (!plot.empty()) {
+      speed_vs_error::write_plot(rows, plot);
+      std::printf("\npicture: %s\n", plot.c_str());
+    }
     return 0;
+  } catch (const gapstiff::io::write_error& ex) {
+    std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";
+    return 1;
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";
     return 2;

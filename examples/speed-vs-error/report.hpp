@@ -46,6 +46,16 @@ inline std::string format_time(double s) {
   return buf;
 }
 
+/// A Markdown table cell: '|' escaped so it does not end the cell.
+inline std::string markdown_cell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 inline void print_markdown(const std::vector<Row>& rows, const std::string& section,
                            const std::string& title) {
   std::printf(
@@ -53,8 +63,9 @@ inline void print_markdown(const std::vector<Row>& rows, const std::string& sect
       title.c_str());
   for (const Row& r : rows) {
     if (r.section != section) continue;
-    std::printf("| %s | %s | %s / %s | %.3g | %s |\n", r.method.c_str(), r.setting.c_str(),
-                format_time(r.seconds).c_str(), r.per.c_str(), r.error, r.error_kind.c_str());
+    std::printf("| %s | %s | %s / %s | %.3g | %s |\n", markdown_cell(r.method).c_str(),
+                markdown_cell(r.setting).c_str(), format_time(r.seconds).c_str(), r.per.c_str(),
+                r.error, markdown_cell(r.error_kind).c_str());
   }
   std::fflush(stdout);
 }

@@ -1,0 +1,116 @@
+// The picture of the report: time per unit against error on log-log axes, one point set per
+// section, drawn by gnuplot into an SVG written atomically (gnuplot draws a temporary file in the
+// destination's folder, which is renamed over the destination).
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <gapstiff/calibration/plot.hpp>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "report.hpp"
+
+namespace speed_vs_error {
+
+/// Errors below this (exactly 0 included) are drawn at it: a log axis has no 0.
+inline constexpr double plot_error_floor = 1e-17;
+
+inline std::string section_label(const std::string& s) {
+  if (s == "model") return "model evaluation (per state)";
+  if (s == "calibration") return "calibration (per fit)";
+  if (s == "dem") return "DEM probes (per probe)";
+  if (s == "dem-rev") return "DEM REV size (per state; error = spread across seeds)";
+  return s;
+}
+
+/// A gnuplot single-quoted string's contents (quotes doubled; drawn with noenhanced).
+inline std::string gnuplot_text(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out;
+}
+
+/// The gnuplot script drawing `rows` into `output` (SVG).
+inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std::string& output) {
+  std::vector<std::string> order;
+  std::map<std::string, std::string> data;
+  std::size_t clamped = 0, skipped = 0;
+  for (const Row& r : rows) {
+    if (!(r.seconds > 0.0) || !std::isfinite(r.seconds) || !std::isfinite(r.error)) {
+      ++skipped;
+      continue;
+    }
+    if (data.find(r.section) == data.end()) order.push_back(r.section);
+    double e = std::abs(r.error);
+    if (e < plot_error_floor) {
+      e = plot_error_floor;
+      ++clamped;
+    }
+    char line[96];
+    std::snprintf(line, sizeof line, "%.6e %.6e\n", r.seconds, e);
+    data[r.section] += line;
+  }
+  std::string title = "gapstiff: time per unit against error";
+  if (clamped > 0)
+    title +=
+        " (" + std::to_string(clamped) + " errors below 1e-17, e.g. exactly 0, drawn at 1e-17)";
+  if (skipped > 0)
+    title += " (" + std::to_string(skipped) + " rows without a finite error left out)";
+  std::string s = "# gapstiff-speed-vs-error picture; run: gnuplot THIS_FILE\n";
+  s += "set terminal svg size 1000,650 dynamic font 'sans,12'\n";
+  s += "set output '" + gnuplot_text(output) + "'\n";
+  s += "set title '" + gnuplot_text(title) + "' noenhanced\n";
+  s += "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n";
+  s += "set xlabel 'median time per unit (s)'\n";
+  s += "set ylabel 'error (each section''s own measure, see the tables)'\n";
+  s += "set key outside bottom center horizontal noenhanced\nset grid\n";
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    s += "$S" + std::to_string(k) + " << EOD\n" + data[order[k]] + "EOD\n";
+  }
+  const char* colors[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e"};
+  const int points[] = {7, 5, 9, 13, 11};
+  if (order.empty()) {
+    s += "set xrange [1e-9:1]\nset yrange [1e-17:1]\nplot 1/0 notitle\n";
+  } else {
+    s += "plot ";
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (k > 0) s += ", \\\n     ";
+      s += "$S" + std::to_string(k) + " u 1:2 w p pt " + std::to_string(points[k % 5]) +
+           " ps 1.3 lc rgb '" + colors[k % 5] + "' title '" +
+           gnuplot_text(section_label(order[k])) + "'";
+    }
+    s += "\n";
+  }
+  s += "unset output\n";
+  return s;
+}
+
+/// Throws std::invalid_argument unless `path` ends in .svg; std::runtime_error if gnuplot does not
+/// run (the message says how to install it or point $GAPSTIFF_GNUPLOT at it).
+inline void check_plot_request(const std::string& path) {
+  const std::string ext = ".svg";
+  if (path.size() < ext.size() || path.compare(path.size() - ext.size(), ext.size(), ext) != 0) {
+    throw std::invalid_argument("--plot " + path + ": the picture must be an .svg file");
+  }
+  if (!gapstiff::calibration::gnuplot_available()) {
+    throw std::runtime_error("--plot " + path + ": gnuplot (" +
+                             gapstiff::calibration::gnuplot_command() +
+                             ") not found: install it (Debian: apt-get install gnuplot-nox) or "
+                             "set GAPSTIFF_GNUPLOT to its path");
+  }
+}
+
+/// Draws the picture into a temporary SVG next to `path` and renames it over `path`.
+inline void write_plot(const std::vector<Row>& rows, const std::string& path) {
+  const std::string tmp = gapstiff::calibration::render_script_to_temporary(
+      path, [&](const std::string& out) { return speed_vs_error_script(rows, out); });
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw gapstiff::io::write_error("gapstiff: cannot rename a temporary file onto '" + path + "'");
+  }
+}
+
+}  // namespace speed_vs_error
