@@ -27,3 +27,38 @@ gapstiff_expect_refusal(evaluate:refuses-missing-column "missing required column
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/missing-column.csv")
 gapstiff_expect_refusal(evaluate:refuses-incomplete-state "one state needs --e, --psi-a and --sigma3-kPa"
   ${evaluate} --e 0.5)
+
+# gapstiff-speed-vs-error with tiny settings: the CSV has every calibration method with a finite
+# error against the generating truth (a few seconds); bad options and a missing gnuplot refused.
+if(TARGET gapstiff_speed_vs_error)
+  set(speed $<TARGET_FILE:gapstiff_speed_vs_error>)
+  add_test(NAME speed_vs_error:calibration-csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=${speed}
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/speed-vs-error/csv
+                   -DCLEAN_BOUND=0.05 -DBOUND=0.2
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/check_speed_vs_error.cmake")
+  set_tests_properties(speed_vs_error:calibration-csv PROPERTIES LABELS "cli" TIMEOUT 60)
+  find_program(GAPSTIFF_GNUPLOT_PROGRAM gnuplot)
+  if(GAPSTIFF_GNUPLOT_PROGRAM)
+    add_test(NAME speed_vs_error:plot
+             COMMAND ${CMAKE_COMMAND} -DEXE=${speed}
+                     "-DARGS=--sections|calibration|--repeats|1|--cal-rows|30|--plot|sve.svg"
+                     -DRC=0 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/speed-vs-error/plot
+                     -DPRESENT=sve.svg
+                     -P "${PROJECT_SOURCE_DIR}/tests/calibration/check_cli.cmake")
+    set_tests_properties(speed_vs_error:plot PROPERTIES LABELS "cli" TIMEOUT 60)
+  endif()
+  gapstiff_expect_refusal(speed_vs_error:refuses-missing-gnuplot
+    "--plot out.svg: gnuplot \\(/nonexistent/gnuplot\\) not found"
+    ${CMAKE_COMMAND} -E env GAPSTIFF_GNUPLOT=/nonexistent/gnuplot
+    ${speed} --sections calibration --cal-rows 30 --plot out.svg)
+  gapstiff_expect_refusal(speed_vs_error:refuses-plot-format
+    "--plot out.png: the picture must be an .svg file"
+    ${speed} --sections calibration --cal-rows 30 --plot out.png)
+  gapstiff_expect_refusal(speed_vs_error:refuses-unknown-section
+    "--sections model,fe: unknown section 'fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
+    ${speed} --sections model,fe)
+  foreach(t refuses-missing-gnuplot refuses-plot-format refuses-unknown-section)
+    set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")
+  endforeach()
+endif()
