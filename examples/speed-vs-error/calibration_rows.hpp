@@ -155,7 +155,7 @@ inline void calibration_rows(std::vector<Row>& rows, const CalibrationRowSetting
         }
       }
     }
-    std::fprintf(stderr, "calibration: %zu rows done\n", N);
+    std::fprintf(stderr, "gapstiff-speed-vs-error: calibration, %zu rows done\n", N);
   }
 }
 

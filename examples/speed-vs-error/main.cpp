@@ -8,6 +8,7 @@
 // model, the generating constants for the calibration, a tight static probe for the DEM).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -73,10 +74,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   speed_vs_error::DemRowSettings dem;
   app.add_option("--dem-fines", dem.fines, "fines of the DEM probe-row packing")
+      ->check(CLI::Range(std::size_t{50}, std::size_t{1000000}))
       ->capture_default_str();
-  app.add_option("--dem-steps", dem.probe_steps, "dynamic probe step counts (eps_a = 1e-5)");
-  app.add_option("--dem-rev", dem.rev_fines, "REV sizes (fines), e.g. 500 1000 2000 5000 20000");
-  app.add_option("--dem-seeds", dem.rev_seeds, "seeds per REV size")->check(CLI::Range(1, 100));
+  app.add_option("--dem-steps", dem.probe_steps,
+                 "dynamic probe step counts (eps_a = 1e-5), e.g. 1000 4000 16000")
+      ->check(CLI::Range(std::uint64_t{10}, std::uint64_t{100000000}))
+      ->capture_default_str();
+  app.add_option("--dem-rev", dem.rev_fines, "REV sizes (fines), e.g. 500 1000 2000 5000 20000")
+      ->check(CLI::Range(std::size_t{50}, std::size_t{1000000}))
+      ->capture_default_str();
+  app.add_option("--dem-seeds", dem.rev_seeds, "seeds per REV size")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const std::vector<std::string> chosen = parse_sections(sections);
@@ -84,28 +93,44 @@ int main(int argc, char** argv) {
     cal.robust = cal_loss == "cauchy" ? gapstiff::calibration::LossKind::cauchy
                                       : gapstiff::calibration::LossKind::huber;
     std::vector<speed_vs_error::Row> rows;
+    std::string load = "unknown";
+    if (std::ifstream in("/proc/loadavg"); in) {
+      std::string a, b, c;
+      if (in >> a >> b >> c) load = a + " " + b + " " + c;
+    }
     std::printf(
-        "# gapstiff speed against error\n\nmachine: %u hardware threads; model rows: %d states, "
-        "median of %d runs\n",
-        std::thread::hardware_concurrency(), states, repeats);
+        "# gapstiff speed against error\n\nmachine: %u hardware threads, load average %s at "
+        "the start; model rows: %d states, median of %d runs\n",
+        std::thread::hardware_concurrency(), load.c_str(), states, repeats);
     auto want = [&](const std::string& name) {
-      return std::find(chosen.begin(), chosen.end(), name) != chosen.end();
+      const bool yes = std::find(chosen.begin(), chosen.end(), name) != chosen.end();
+      if (yes) std::fprintf(stderr, "gapstiff-speed-vs-error: section %s...\n", name.c_str());
+      return yes;
+    };
+    const auto t_start = std::chrono::steady_clock::now();
+    auto done = [&](const char* name) {
+      std::fprintf(
+          stderr, "gapstiff-speed-vs-error: section %s done, %.1f s since the start\n", name,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     };
     if (want("model")) {
       speed_vs_error::run_model_rows(rows, states, repeats);
       speed_vs_error::print_markdown(rows, "model", "Model evaluation (ns per state)");
+      done("model");
     }
     if (want("calibration")) {
       speed_vs_error::calibration_rows(rows, cal, repeats);
       speed_vs_error::print_markdown(
           rows, "calibration",
           "Calibration (dem-spherical truth; time per full fit, error against the truth)");
+      done("calibration");
     }
     if (want("dem")) {
       speed_vs_error::run_dem_rows(rows, dem, repeats);
       speed_vs_error::print_markdown(rows, "dem", "DEM probes (fines at 100 kPa, one core)");
       speed_vs_error::print_markdown(rows, "dem-rev",
                                      "DEM REV size (static probe, fines at 100 kPa)");
+      done("dem");
     }
     if (!csv.empty()) speed_vs_error::write_csv(rows, csv);
     if (!plot.empty()) {
