@@ -8,8 +8,8 @@ find_package(Ceres 2.1 REQUIRED)
 # free() (see vectorised_rows.hpp).
 set(GAPSTIFF_BENCHMARK_FLAGS "" CACHE STRING
     "Extra compile flags for the model and DEM rows of the speed-vs-error program")
-set(_vector_flags ${GAPSTIFF_BENCHMARK_FLAGS})
-if(_vector_flags STREQUAL "" AND EXISTS /proc/cpuinfo)
+set(_vector_flags "${GAPSTIFF_BENCHMARK_FLAGS}")
+if("${_vector_flags}" STREQUAL "" AND EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo cpuinfo)
   if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma ")
     set(_vector_flags "-mavx2;-mfma")
