@@ -1,3 +1,8 @@
+# Needs the calibration component (Ceres) and the DEM kernel.
+if(NOT TARGET gapstiff::calibration OR NOT TARGET gapstiff::dem)
+  message(STATUS "gapstiff-speed-vs-error not built (needs GAPSTIFF_BUILD_CALIBRATION and the DEM)")
+  return()
+endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
