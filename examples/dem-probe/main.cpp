@@ -143,8 +143,10 @@ int main(int argc, char** argv) {
       for (const auto& n : rep.notes) o.notes.push_back(n);
     }
     if (sim.bodies.clumps && !export_stem.empty())
-      throw lammps::data_error(lammps::DataErrorKind::unsupported,
-                               "clump scenes cannot be exported to LAMMPS yet");
+      throw lammps::data_error(
+          lammps::DataErrorKind::unsupported,
+          "clump scenes are refused: the LAMMPS export writes atom_style sphere "
+          "scenes only (no fix rigid/small molecules)");
   } catch (const lammps::data_error& e) {
     std::cerr << "gapstiff-dem-probe: " << e.what() << "\n";
     return exit_bad_input;

@@ -499,7 +499,8 @@ inline std::string data_text(const Simulation& sim, const std::string& title = "
   if (sim.bodies.clumps)
     throw data_error(
         DataErrorKind::unsupported,
-        "export of clumps (rigid bodies) to LAMMPS is not implemented; export sphere scenes");
+        "clumps (rigid bodies) are refused: this exporter writes atom_style sphere scenes only "
+        "(no fix rigid/small molecules)");
   const auto& B = sim.bodies;
   std::ostringstream os;
   os << std::setprecision(17);
