@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gapstiff/dem/clump.hpp"
+#include "gapstiff/dem/integrator.hpp"
 
 using namespace gapstiff::dem;
 
@@ -85,4 +86,50 @@ TEST_CASE(
   const ClumpShape s2 = natural_aggregate(2024), s3 = natural_aggregate(7);
   CHECK(s2.x == s.x);
   CHECK(s3.x != s.x);
+}
+
+TEST_CASE(
+    "A clump under a constant torque about a principal axis spins up as T/I and turns its "
+    "spheres by the integrated angle") {
+  // Torque T about the clump's second principal axis (body y = world y at the start), no damping,
+  // no contacts: w = (T / I_y) t exactly (w stays along a principal axis, so the gyroscopic term
+  // w x I w vanishes), the leapfrog angle after N steps is alpha h^2 N (N + 1) / 2, and every
+  // sphere's world offset is its body offset turned by that angle about y (closed form below).
+  const double r = 1e-3, rho = 2650.0;
+  Simulation sim;
+  sim.cell.length = {0.1, 0.1, 0.1};
+  enable_clumps(sim.bodies, sim.spheres);
+  const ClumpShape shape = make_clump_shape({0, 3 * r}, {0, 0}, {0, 0}, {r, 0.5 * r}, 128);
+  add_clump(sim.bodies, sim.spheres, Phase::coarse, shape, 0.05, 0.05, 0.05, rho);
+  sim.local_damping = 0.0;
+  sim.dt = 1e-5;
+  const double Iy = rho * shape.inertia_per_density[1];
+  CHECK(sim.bodies.inv_inertia_principal[1] == Approx(1.0 / Iy).epsilon(1e-14));
+  const double T = 1e-9, alpha = T / Iy, h = sim.dt;
+  const int N = static_cast<int>(std::sqrt(2.0 * 1.0 / alpha) / h);  // about one radian
+  for (int n = 0; n < N; ++n) {
+    sim.bodies.fx[0] = sim.bodies.fy[0] = sim.bodies.fz[0] = 0.0;
+    sim.bodies.tx[0] = sim.bodies.tz[0] = 0.0;
+    sim.bodies.ty[0] = T;
+    sim.integrate();
+  }
+  const auto& B = sim.bodies;
+  CHECK(B.wy[0] == Approx(alpha * N * h).epsilon(1e-12));
+  CHECK(std::abs(B.wx[0]) + std::abs(B.wz[0]) < 1e-12 * B.wy[0]);
+  const double theta = alpha * h * h * N * (N + 1.0) / 2.0;
+  REQUIRE(theta > 0.5);
+  const double qv = std::sqrt(B.qx[0] * B.qx[0] + B.qy[0] * B.qy[0] + B.qz[0] * B.qz[0]);
+  CHECK(2.0 * std::atan2(qv, B.qw[0]) == Approx(theta).epsilon(1e-6));
+  CHECK(std::abs(B.qx[0]) + std::abs(B.qz[0]) < 1e-12);
+  // rotation about y by theta: (x, y, z) -> (x cos + z sin, y, -x sin + z cos)
+  const double c = std::cos(theta), s = std::sin(theta);
+  const auto& S = sim.spheres;
+  for (std::size_t k = 0; k < S.size(); ++k) {
+    CHECK(S.ox[k] == Approx(S.lx[k] * c + S.lz[k] * s).margin(1e-6 * r));
+    CHECK(S.oy[k] == Approx(S.ly[k]).margin(1e-6 * r));
+    CHECK(S.oz[k] == Approx(-S.lx[k] * s + S.lz[k] * c).margin(1e-6 * r));
+  }
+  // the centre of mass does not move
+  CHECK(B.x[0] == 0.05);
+  CHECK(B.z[0] == 0.05);
 }

@@ -2,6 +2,8 @@
 // periodic boundary, plus the robustness checks (critical step, NaN, blow-up).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "gapstiff/dem/measure.hpp"
 #include "helpers.hpp"
@@ -259,4 +261,28 @@ TEST_CASE(
   CHECK(g.kn == Approx(hm.normal_stiffness(Rs, delta)).epsilon(1e-6));
   CHECK(g.kt == Approx(hm.tangential_stiffness(Rs, delta)).epsilon(1e-6));
   CHECK(g.fn == Approx(hm.normal_force(Rs, delta)).epsilon(1e-6));
+}
+
+TEST_CASE("Invalid materials are refused with the quantity, its value and the allowed range") {
+  auto message = [](const Material& m) {
+    try {
+      m.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  Material m;
+  CHECK(message(m) == "accepted");
+  m.shear_modulus = -1.0;
+  CHECK(message(m).find("shear modulus M must be > 0, got -1") != std::string::npos);
+  m = Material{};
+  m.poisson = 0.5;
+  CHECK(message(m).find("Poisson ratio must be in (-1, 0.5), got 0.5") != std::string::npos);
+  m = Material{};
+  m.density = 0.0;
+  CHECK(message(m).find("density must be > 0, got 0") != std::string::npos);
+  m = Material{};
+  m.friction = std::nan("");
+  CHECK(message(m).find("friction must be >= 0, got nan") != std::string::npos);
 }
