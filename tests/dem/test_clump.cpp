@@ -133,3 +133,64 @@ TEST_CASE(
   CHECK(B.x[0] == 0.05);
   CHECK(B.z[0] == 0.05);
 }
+
+TEST_CASE(
+    "A torque-free asymmetric clump keeps its angular momentum and kinetic energy (Euler's "
+    "equations with the gyroscopic term)") {
+  // Three unequal spheres: three distinct principal moments. Spun about an axis 10 % off the
+  // major one, with no torque and no damping the world angular momentum L = R I R^T w and the
+  // energy w . I w / 2 are invariants while w itself precesses (a world-frame update without the
+  // gyroscopic term keeps w fixed instead, and L then turns with the body).
+  const double r = 1e-3, rho = 2650.0;
+  Simulation sim;
+  sim.cell.length = {0.1, 0.1, 0.1};
+  enable_clumps(sim.bodies, sim.spheres);
+  const ClumpShape shape =
+      make_clump_shape({0, 3 * r, 0}, {0, 0, 2 * r}, {0, 0, 0}, {r, 0.5 * r, 0.7 * r}, 128);
+  add_clump(sim.bodies, sim.spheres, Phase::coarse, shape, 0.05, 0.05, 0.05, rho);
+  const double I[3] = {rho * shape.inertia_per_density[0], rho * shape.inertia_per_density[1],
+                       rho * shape.inertia_per_density[2]};
+  REQUIRE(I[1] > 1.05 * I[0]);
+  REQUIRE(I[2] > 1.05 * I[1]);
+  sim.local_damping = 0.0;
+  sim.dt = 1e-5;
+  const double w0 = 100.0;  // rad/s: 1e-3 rad per step
+  auto& B = sim.bodies;
+  B.wx[0] = 0.1 * w0;
+  B.wy[0] = 0.1 * w0;
+  B.wz[0] = w0;
+  auto invariants = [&](double L[3]) {
+    const double w = B.qw[0], x = B.qx[0], y = B.qy[0], z = B.qz[0];
+    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                         2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                         2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+    const double ww[3] = {B.wx[0], B.wy[0], B.wz[0]};
+    double wb[3], E = 0;
+    for (int k = 0; k < 3; ++k) {
+      wb[k] = R[k] * ww[0] + R[3 + k] * ww[1] + R[6 + k] * ww[2];
+      E += 0.5 * I[k] * wb[k] * wb[k];
+    }
+    for (int a = 0; a < 3; ++a)
+      L[a] = R[3 * a] * I[0] * wb[0] + R[3 * a + 1] * I[1] * wb[1] + R[3 * a + 2] * I[2] * wb[2];
+    return E;
+  };
+  double L0[3], L[3];
+  const double E0 = invariants(L0);
+  const double Lnorm = std::sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
+  double worst_L = 0, worst_E = 0, w_turn = 0;
+  for (int n = 0; n < 20000; ++n) {  // 200 ms: about 3 turns
+    B.fx[0] = B.fy[0] = B.fz[0] = B.tx[0] = B.ty[0] = B.tz[0] = 0.0;
+    sim.integrate();
+    const double E = invariants(L);
+    worst_E = std::max(worst_E, std::abs(E / E0 - 1.0));
+    const double dL = std::sqrt((L[0] - L0[0]) * (L[0] - L0[0]) + (L[1] - L0[1]) * (L[1] - L0[1]) +
+                                (L[2] - L0[2]) * (L[2] - L0[2]));
+    worst_L = std::max(worst_L, dL / Lnorm);
+    w_turn = std::max(w_turn, std::abs(B.wx[0] - 0.1 * w0) / w0);
+  }
+  INFO("max |L - L0| / |L0| = " << worst_L << ", max |E / E0 - 1| = " << worst_E
+                                << ", max change of w_x / |w| = " << w_turn);
+  CHECK(worst_L < 2e-3);
+  CHECK(worst_E < 2e-3);
+  CHECK(w_turn > 0.02);  // w precesses (it is not an invariant)
+}

@@ -3,8 +3,9 @@
 /// and torques per body through the body->contact incidence list, local (non-viscous) damping
 /// F_k - alpha |F_k| sign(v_k), leapfrog integration, the cell deformed by the servo.
 /// Positions follow X += (v + edot (.) X) dt: v is the fluctuation about the affine field.
-/// Rotations of clumps use the world-frame inverse inertia and neglect the gyroscopic term
-/// (quasi-static runs; the term is second order in the tiny angular velocities).
+/// Rotations of clumps follow Euler's equations in the body (principal) frame,
+/// I dw/dt = T - w x (I w), the gyroscopic term taken at the previous half step (explicit);
+/// the orientation is a unit quaternion advanced by the new angular velocity.
 ///
 /// Robustness: run_error stops the run at once naming the step, the body and the cause (a
 /// non-finite velocity, a body moving more than 5 % of the smallest radius in one step, an overlap
@@ -439,8 +440,16 @@ class Simulation {
     const double tb[3] = {Rm[0] * tx + Rm[3] * ty + Rm[6] * tz,
                           Rm[1] * tx + Rm[4] * ty + Rm[7] * tz,
                           Rm[2] * tx + Rm[5] * ty + Rm[8] * tz};
+    // Euler's equations in the body frame: I dw_b/dt = T_b - w_b x (I w_b)
+    const double wb[3] = {Rm[0] * B.wx[i] + Rm[3] * B.wy[i] + Rm[6] * B.wz[i],
+                          Rm[1] * B.wx[i] + Rm[4] * B.wy[i] + Rm[7] * B.wz[i],
+                          Rm[2] * B.wx[i] + Rm[5] * B.wy[i] + Rm[8] * B.wz[i]};
+    const double* inv_I = &B.inv_inertia_principal[3 * i];
+    const double Lb[3] = {wb[0] / inv_I[0], wb[1] / inv_I[1], wb[2] / inv_I[2]};
+    const double gyro[3] = {wb[1] * Lb[2] - wb[2] * Lb[1], wb[2] * Lb[0] - wb[0] * Lb[2],
+                            wb[0] * Lb[1] - wb[1] * Lb[0]};
     double ab[3];
-    for (int k = 0; k < 3; ++k) ab[k] = tb[k] * B.inv_inertia_principal[3 * i + k];
+    for (int k = 0; k < 3; ++k) ab[k] = (tb[k] - gyro[k]) * inv_I[k];
     B.wx[i] += (Rm[0] * ab[0] + Rm[1] * ab[1] + Rm[2] * ab[2]) * h;
     B.wy[i] += (Rm[3] * ab[0] + Rm[4] * ab[1] + Rm[5] * ab[2]) * h;
     B.wz[i] += (Rm[6] * ab[0] + Rm[7] * ab[1] + Rm[8] * ab[2]) * h;
