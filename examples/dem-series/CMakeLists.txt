@@ -20,6 +20,7 @@ gapstiff_use_cholmod(gapstiff-dem-series)
 add_executable(gapstiff-dem-benchmark benchmark.cpp)
 target_link_libraries(gapstiff-dem-benchmark PRIVATE gapstiff::dem CLI11::CLI11)
 gapstiff_set_warnings(gapstiff-dem-benchmark)
+gapstiff_use_cholmod(gapstiff-dem-benchmark)
 
 if(GAPSTIFF_INSTALL)
   install(TARGETS gapstiff-dem-series gapstiff-dem-benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,6 +10,7 @@
 
 #include "gapstiff/dem/checkpoint.hpp"
 #include "gapstiff/dem/series.hpp"
+#include "gapstiff/dem/static_probe.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -95,6 +96,34 @@ void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
               static_cast<unsigned long long>(sim.neighbors.builds - b0 - 1), bytes_now,
               memory_bytes(sim) / sim.bodies.size());
 }
+/// Static probe against dynamic probes of 1,000 and 4,000 steps (eps_a = 1e-5), one thread, on
+/// each packing at 100 kPa with the probe friction: time and G difference.
+void probe_table(const Simulation& quick, const Simulation& big, const ProtocolSettings& ps) {
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+  std::printf(
+      "\n| packing | bodies | static G (MPa) | static s | solver | dynamic steps | dynamic G - "
+      "static | dynamic s | static / dynamic time |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Simulation* base : {&quick, &big}) {
+    Simulation s = *base;
+    equilibrate_isotropic(s, 100e3, ps.material.friction, ps, 1e-4, ps.max_equilibration_steps);
+    const auto t0 = clk::now();
+    const StaticProbeResult st = static_probe(s);
+    const double ts = secs(t0);
+    for (std::uint64_t steps : {1000, 4000}) {
+      Simulation d = s;
+      const auto t1 = clk::now();
+      const double G = dynamic_probe(d, 100e3, 1e-5, steps, ps.probe_samples, ps).G;
+      const double td = secs(t1);
+      std::printf("| %s | %zu | %.4f | %.3g | %s | %llu | %+.3f %% | %.3g | %.3g |\n",
+                  base == &quick ? "quick" : "tiled", s.bodies.size(), st.G_triaxial / 1e6, ts,
+                  st.solver.c_str(), static_cast<unsigned long long>(steps),
+                  100.0 * (G / st.G_triaxial - 1.0), td, ts / td);
+    }
+  }
+  std::fflush(stdout);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,7 +131,7 @@ int main(int argc, char** argv) {
   std::size_t fines = 2000;
   int tiles = 2, max_threads = 2;
   std::uint64_t steps = 2000;
-  bool no_case = false;
+  bool no_case = false, probes = false;
   std::string packing;
   app.add_option("--fines", fines, "fines of the quick packing")
       ->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
@@ -113,6 +142,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", max_threads, "largest thread count measured")
       ->check(CLI::Range(1, 256));
   app.add_flag("--no-case", no_case, "skip the per-stage timing of one case");
+  app.add_flag("--probes", probes,
+               "also time the static probe against 1,000- and 4,000-step dynamic probes on both "
+               "packings (re-equilibrated at 100 kPa with the probe friction)");
   app.add_option("--packing", packing,
                  "start from a matrix checkpoint (e.g. from gapstiff-dem-series' parts folder) "
                  "instead of preparing one")
@@ -145,6 +177,7 @@ int main(int argc, char** argv) {
     for (int th = 1; th <= max_threads; th *= 2)
       rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
     std::printf("\npeak resident memory: %.1f MiB\n", peak_rss_kib() / 1024.0);
+    if (probes) probe_table(quick, big, ps);
     if (!no_case) {
 #ifdef _OPENMP
       omp_set_num_threads(max_threads);

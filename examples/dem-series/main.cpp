@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   bool merge_only = false, list = false, target_e = false, force = false;
   int threads = 0;
   ProtocolSettings ps;
-  std::string probe = "static";
+  std::string probe = "auto";
   app.add_option("--scale", scale, "quick (2,000 fines) or paper (20,000 fines)")
       ->check(CLI::IsMember({"quick", "paper"}));
   app.add_option("--fines", fines, "number of initial fines (overrides --scale)")
@@ -110,9 +110,11 @@ int main(int argc, char** argv) {
   app.add_option("--density-scale", ps.density_scale, "density scaling factor (reported)")
       ->check(CLI::PositiveNumber);
   app.add_option("--probe", probe,
-                 "stiffness probe: static (contact network, default), dynamic (Eq. 7 strain "
-                 "probe) or both; G_MPa is the static G unless --probe dynamic")
-      ->check(CLI::IsMember({"static", "dynamic", "both"}));
+                 "stiffness probe: static (contact network), dynamic (Eq. 7 strain probe), both, "
+                 "or auto (default: static up to 5,000 fines, dynamic above, where the sparse "
+                 "factorisation costs more than the probe run); G_MPa is the static G unless "
+                 "the probe is dynamic")
+      ->check(CLI::IsMember({"auto", "static", "dynamic", "both"}));
   std::string static_solver = "auto";
   app.add_option("--static-solver", static_solver,
                  "static probe solver: auto (CHOLMOD when built in, else LDLT), ldlt, cholmod, cg")
@@ -127,6 +129,10 @@ int main(int argc, char** argv) {
     const int nthreads = 1;
 #endif
     if (fines == 0) fines = (scale == "paper") ? 20000 : 2000;
+    // measured (examples/dem-series/README.md): the static probe takes 0.064 s against 0.16 s for
+    // a 1,000-step dynamic probe at 500 fines, 1.3 s against 1.0 s at 2,000, and 184 s against
+    // 11 s at 20,000 (the factorisation of a 3-D contact network grows about as n^2)
+    if (probe == "auto") probe = fines <= 5000 ? "static" : "dynamic";
     if (out.empty()) out = "dem-" + scale + ".csv";
     const fs::path parts = parts_opt.empty() ? fs::path(out + ".parts") : fs::path(parts_opt);
 
