@@ -41,6 +41,16 @@ MassProperties brute_voxels(const ClumpShape& s, int n) {
   m.inertia = Eigen::Matrix3d::Identity() * C.trace() - C;
   return m;
 }
+/// One clump at the centre of a 0.1 m cell, no damping, dt = 1e-5 s: free rigid-body motion.
+Simulation free_clump(const ClumpShape& shape, double rho) {
+  Simulation sim;
+  sim.cell.length = {0.1, 0.1, 0.1};
+  enable_clumps(sim.bodies, sim.spheres);
+  add_clump(sim.bodies, sim.spheres, Phase::coarse, shape, 0.05, 0.05, 0.05, rho);
+  sim.local_damping = 0.0;
+  sim.dt = 1e-5;
+  return sim;
+}
 }  // namespace
 
 TEST_CASE("Clump of one sphere and of two disjoint spheres: exact volume and centre and inertia") {
@@ -96,13 +106,8 @@ TEST_CASE(
   // w x I w vanishes), the leapfrog angle after N steps is alpha h^2 N (N + 1) / 2, and every
   // sphere's world offset is its body offset turned by that angle about y (closed form below).
   const double r = 1e-3, rho = 2650.0;
-  Simulation sim;
-  sim.cell.length = {0.1, 0.1, 0.1};
-  enable_clumps(sim.bodies, sim.spheres);
   const ClumpShape shape = make_clump_shape({0, 3 * r}, {0, 0}, {0, 0}, {r, 0.5 * r}, 128);
-  add_clump(sim.bodies, sim.spheres, Phase::coarse, shape, 0.05, 0.05, 0.05, rho);
-  sim.local_damping = 0.0;
-  sim.dt = 1e-5;
+  Simulation sim = free_clump(shape, rho);
   const double Iy = rho * shape.inertia_per_density[1];
   CHECK(sim.bodies.inv_inertia_principal[1] == Approx(1.0 / Iy).epsilon(1e-14));
   const double T = 1e-9, alpha = T / Iy, h = sim.dt;
@@ -142,18 +147,13 @@ TEST_CASE(
   // energy w . I w / 2 are invariants while w itself precesses (a world-frame update without the
   // gyroscopic term keeps w fixed instead, and L then turns with the body).
   const double r = 1e-3, rho = 2650.0;
-  Simulation sim;
-  sim.cell.length = {0.1, 0.1, 0.1};
-  enable_clumps(sim.bodies, sim.spheres);
   const ClumpShape shape =
       make_clump_shape({0, 3 * r, 0}, {0, 0, 2 * r}, {0, 0, 0}, {r, 0.5 * r, 0.7 * r}, 128);
-  add_clump(sim.bodies, sim.spheres, Phase::coarse, shape, 0.05, 0.05, 0.05, rho);
+  Simulation sim = free_clump(shape, rho);
   const double I[3] = {rho * shape.inertia_per_density[0], rho * shape.inertia_per_density[1],
                        rho * shape.inertia_per_density[2]};
   REQUIRE(I[1] > 1.05 * I[0]);
   REQUIRE(I[2] > 1.05 * I[1]);
-  sim.local_damping = 0.0;
-  sim.dt = 1e-5;
   const double w0 = 100.0;  // rad/s: 1e-3 rad per step
   auto& B = sim.bodies;
   B.wx[0] = 0.1 * w0;
