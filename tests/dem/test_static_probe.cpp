@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 
@@ -43,6 +44,27 @@ const Simulation& fines_packing() {
     ps.max_equilibration_steps = 200000;
     FinesSpecimen f = prepare_fines(300, 0.05, ps, 7);
     Simulation spec = f.sim;
+    set_stage_time_step(spec, ps, 100e3);
+    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance,
+                          ps.max_equilibration_steps);
+    equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
+    return spec;
+  }();
+  return s;
+}
+
+/// 300 fines and one natural aggregate (a clump of 123 spheres: many contacts per body) at
+/// 100 kPa with the probe friction.
+const Simulation& clump_mixture() {
+  static const Simulation s = [] {
+    ProtocolSettings ps;
+    ps.max_equilibration_steps = 200000;
+    FinesSpecimen f = prepare_fines(300, 0.05, ps, 11);
+    Simulation spec = f.sim;
+    const ClumpShape shape = natural_aggregate(3, ps.d_coarse);
+    const auto centres = place_aggregates(1, spec.cell, ps, 5);
+    set_stage_time_step(spec, ps, 5.0 * ps.preparation_stress);
+    insert_aggregates(spec, centres, 0.05, ps, &shape, 5);
     set_stage_time_step(spec, ps, 100e3);
     equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance,
                           ps.max_equilibration_steps);
@@ -166,6 +188,7 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   const Simulation& sim = fines_packing();
   StaticProbeSettings st;
   st.measure_geometric = true;
+  st.solver = StaticSolver::ldlt;  // exact: its asymmetry is a check (pcg's tensor is symmetric)
   const auto r = static_probe(sim, st);
   INFO("C [MPa] =\n"
        << r.C / 1e6 << "\nG_tri = " << r.G_triaxial << " G_iso = " << r.G_iso
@@ -183,10 +206,11 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   // the non-affine relaxation is large for shear: the affine number is not G
   CHECK(r.G_affine_triaxial > 1.2 * r.G_triaxial);
   // every solver gives the same tensor
-  for (auto sv : {StaticSolver::ldlt, StaticSolver::cholmod, StaticSolver::cg}) {
+  for (auto sv : {StaticSolver::ldlt, StaticSolver::cholmod, StaticSolver::cg, StaticSolver::pcg}) {
     StaticProbeSettings s2;
     s2.solver = sv;
     s2.check_regularisation = false;
+    s2.pcg_tolerance = 1e-9;  // energy error 1e-9: entries within ~1e-8 of the exact ones
     const auto r2 = static_probe(sim, s2);
     INFO("solver " << r2.solver);
     CHECK((r2.C - r.C).cwiseAbs().maxCoeff() < 1e-6 * r.C.cwiseAbs().maxCoeff());
@@ -227,4 +251,56 @@ TEST_CASE("Static probe agrees with a slow dynamic probe within 1 %") {
   INFO("static G = " << st.G_triaxial << " dynamic G = " << dyn.G << " relative " << rel
                      << " sliding % " << dyn.end.sliding_percent);
   CHECK(std::abs(rel) < 0.01);
+}
+
+TEST_CASE("Static probe: the PCG tensor exceeds the exact one by a small semi-definite matrix") {
+  // Galerkin property (static_network.hpp): C(X) - C = E^T K E / V >= 0 for any approximate
+  // solution X, second order in its error; the diagonal excess is the energy-norm error the
+  // solver estimates. Checked against a direct factorisation on fines and on a clump mixture.
+  for (const Simulation* sim : {&fines_packing(), &clump_mixture()}) {
+    StaticProbeSettings exact, iterative;
+    exact.solver = StaticSolver::ldlt;
+    iterative.solver = StaticSolver::pcg;
+    const auto re = static_probe(*sim, exact);
+    for (double tol : {1e-3, 1e-6}) {
+      iterative.pcg_tolerance = tol;
+      const auto rp = static_probe(*sim, iterative);
+      REQUIRE(rp.solver == "pcg");
+      const Matrix6 D = rp.C - re.C;
+      const double cmax = re.C.cwiseAbs().maxCoeff();
+      INFO("bodies " << sim->bodies.size() << " tol " << tol << " iterations "
+                     << rp.solver_iterations << " estimate " << rp.solver_error_estimate
+                     << "\nC_pcg - C_exact [Pa] =\n"
+                     << D);
+      CHECK(rp.solver_iterations > 0);
+      CHECK(rp.solver_error_estimate < tol);
+      // semi-definite up to the round-off of the direct solve
+      const double lmin = Eigen::SelfAdjointEigenSolver<Matrix6>(static_detail::to_mandel(D))
+                              .eigenvalues()
+                              .minCoeff();
+      CHECK(lmin > -1e-9 * cmax);
+      // per column, the excess is what the estimate says, within a factor of a few
+      for (int i = 0; i < 6; ++i) CHECK(D(i, i) / re.C(i, i) < 5.0 * tol + 1e-9);
+      // Cauchy-Schwarz for the off-diagonal entries
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          CHECK(std::abs(D(i, j)) <=
+                std::sqrt(std::max(D(i, i), 0.0) * std::max(D(j, j), 0.0)) + 1e-9 * cmax);
+      CHECK(std::abs(rp.G_triaxial / re.G_triaxial - 1.0) < 20.0 * tol);
+    }
+  }
+}
+
+TEST_CASE("Static probe: a PCG solve that does not converge falls back to a direct one") {
+  const Simulation& sim = fines_packing();
+  StaticProbeSettings st;
+  st.pcg_max_iterations = 3;
+  const auto r = static_probe(sim, st);
+  INFO("solver " << r.solver);
+  CHECK(r.solver.find("did not converge") != std::string::npos);
+  CHECK(r.solver_iterations == 0);
+  StaticProbeSettings exact;
+  exact.solver = StaticSolver::ldlt;
+  const auto re = static_probe(sim, exact);
+  CHECK((r.C - re.C).cwiseAbs().maxCoeff() < 1e-8 * re.C.cwiseAbs().maxCoeff());
 }

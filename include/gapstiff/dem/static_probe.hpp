@@ -35,10 +35,13 @@
 /// fn / (kt l) ~ delta / d, i.e. 1e-4 - 1e-3 of G at 10-200 kPa; the probe reports it measured
 /// (StaticProbeResult::geometric_effect when settings.measure_geometric is on).
 ///
-/// Solvers: Eigen's SimplicialLDLT always; CHOLMOD (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is
-/// defined and <Eigen/CholmodSupport> is available, with the LDLT fallback if it fails; on request
-/// conjugate gradients with an incomplete-Cholesky preconditioner (falls back to LDLT if it does
-/// not converge).
+/// Solvers: by default block-Jacobi preconditioned CG on the six strain columns at once, stopped
+/// when the estimated energy-norm error of every column is below pcg_tolerance (1e-6) of its
+/// energy; its tensor is the Galerkin form, above the exact one by a positive semi-definite matrix
+/// of second order in the solution error (static_network.hpp). Direct: Eigen's SimplicialLDLT
+/// always; CHOLMOD (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is defined and
+/// <Eigen/CholmodSupport> is available, with the LDLT fallback if it fails; they are also the
+/// fallback of an iterative solve that does not converge (the solver string says so).
 #pragma once
 
 #include <Eigen/Dense>
@@ -48,6 +51,7 @@
 
 #include "gapstiff/dem/integrator.hpp"
 #include "gapstiff/dem/measure.hpp"
+#include "gapstiff/dem/static_network.hpp"
 
 #if defined(GAPSTIFF_HAVE_CHOLMOD) && __has_include(<Eigen/CholmodSupport>)
 #include <Eigen/CholmodSupport>
@@ -67,9 +71,11 @@ namespace gapstiff::dem {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
-/// automatic: CHOLMOD when built in, else LDLT. cg: conjugate gradients with an incomplete
-/// Cholesky preconditioner (memory O(nnz): for packings whose factor does not fit).
-enum class StaticSolver { automatic, ldlt, cholmod, cg };
+/// automatic = pcg: block-Jacobi PCG with the energy-norm stopping rule (static_network.hpp), a
+/// direct solve (CHOLMOD when built in, else LDLT) if it does not converge. ldlt, cholmod: direct.
+/// cg: Eigen's conjugate gradients with an incomplete-Cholesky preconditioner and a residual test
+/// (cg_tolerance), kept for comparison: it needs ~30x the iterations of pcg for the same tensor.
+enum class StaticSolver { automatic, ldlt, cholmod, cg, pcg };
 
 struct StaticProbeSettings {
   bool geometric = false;            ///< add the -fn/l (I - nn) term to every contact
@@ -79,6 +85,8 @@ struct StaticProbeSettings {
   StaticSolver solver = StaticSolver::automatic;
   int triaxial_axis = 2;       ///< the axial (strain-given) axis, z as in the dynamic probe
   double cg_tolerance = 1e-8;  ///< relative residual of each CG solve (solver cg)
+  double pcg_tolerance = 1e-6;  ///< pcg: relative energy-norm error of each strain column
+  int pcg_max_iterations = 5000;
 };
 
 struct StaticProbeResult {
@@ -98,17 +106,12 @@ struct StaticProbeResult {
   std::size_t clusters_removed = 0, cluster_bodies_removed = 0;  ///< non-wrapping groups
   std::size_t contacts = 0, contacts_active = 0, sliding_contacts = 0;
   std::string solver;
+  int solver_iterations = 0;         ///< pcg iterations (0: a direct solve)
+  double solver_error_estimate = 0;  ///< pcg: max_i (C(X)_ii - C_ii) / C_ii, estimated; 0: direct
   double seconds_assemble = 0, seconds_solve = 0, seconds_total = 0;
 };
 
 namespace static_detail {
-
-/// S(v) theta = v x theta.
-inline Eigen::Matrix3d cross_matrix(const double* v) {
-  Eigen::Matrix3d S;
-  S << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-  return S;
-}
 
 /// The triaxial G with `axial` strain-given, the two lateral normal stresses held, no shear
 /// strain (the orthorhombic cell of the dynamic probe cannot shear): G = q / (3 eps_s).
@@ -132,12 +135,6 @@ inline Matrix6 to_mandel(const Matrix6& C) {
     for (int c = 0; c < 6; ++c) M(r, c) *= (r >= 3 ? s2 : 1.0) * (c >= 3 ? s2 : 1.0);
   return M;
 }
-
-struct Assembly {
-  std::vector<Eigen::Triplet<double>> kbb;
-  Eigen::MatrixXd kbe;  // (6 m) x 6
-  Matrix6 kee = Matrix6::Zero();
-};
 
 }  // namespace static_detail
 
@@ -224,112 +221,106 @@ inline std::vector<char> static_probe_active_bodies(const Simulation& sim, Stati
 
 namespace static_detail {
 
-inline Assembly assemble(const Simulation& sim, const std::vector<char>& active,
-                         const std::vector<std::int64_t>& index, std::size_t m, bool geometric,
-                         StaticProbeResult* res) {
-  Assembly A;
-  A.kbe = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(6 * m), 6);
-  const auto& SB = sim.spheres.body;
-  const auto& R = sim.spheres.radius;
-  std::size_t nc = 0, ns = 0, nall = 0;
-  for (const auto& c : sim.neighbors.pairs) {
-    if (c.delta <= 0.0) continue;
-    const auto a = SB[c.a], b = SB[c.b];
-    if (a == b) continue;
-    ++nall;
-    if (!active[a] || !active[b]) continue;
-    ++nc;
-    ns += c.sliding;
-    const ContactGeometry g = contact_geometry(sim, c);
-    const Eigen::Vector3d n(g.n[0], g.n[1], g.n[2]);
-    const Eigen::Matrix3d nn = n * n.transpose();
-    const Eigen::Matrix3d Pt = Eigen::Matrix3d::Identity() - nn;
-    Eigen::Matrix3d Kc = g.kn * nn + g.kt * Pt;
-    if (geometric) Kc -= g.fn / (R[c.a] + R[c.b] - c.delta) * Pt;
-    // B (3 x 18): [u_a, theta_a, u_b, theta_b, E]
-    Eigen::Matrix<double, 3, 18> Bm = Eigen::Matrix<double, 3, 18>::Zero();
-    Bm.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
-    Bm.block<3, 3>(0, 3) = cross_matrix(g.arm_a);
-    Bm.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
-    Bm.block<3, 3>(0, 9) = -cross_matrix(g.arm_b);
-    const double* D = g.branch;
-    Bm(0, 12) = D[0];
-    Bm(1, 13) = D[1];
-    Bm(2, 14) = D[2];
-    Bm(1, 15) = 0.5 * D[2];
-    Bm(2, 15) = 0.5 * D[1];
-    Bm(0, 16) = 0.5 * D[2];
-    Bm(2, 16) = 0.5 * D[0];
-    Bm(0, 17) = 0.5 * D[1];
-    Bm(1, 17) = 0.5 * D[0];
-    const Eigen::Matrix<double, 18, 18> Ke = Bm.transpose() * Kc * Bm;
-    const std::int64_t base[2] = {6 * index[a], 6 * index[b]};
-    for (int p = 0; p < 2; ++p) {
-      for (int q = 0; q < 2; ++q)
-        for (int r = 0; r < 6; ++r)
-          for (int s = 0; s < 6; ++s) {
-            const double v = Ke(6 * p + r, 6 * q + s);
-            if (v != 0.0)
-              A.kbb.emplace_back(static_cast<int>(base[p] + r), static_cast<int>(base[q] + s), v);
-          }
-      A.kbe.block(base[p], 0, 6, 6) += Ke.block<6, 6>(6 * p, 12);
-    }
-    A.kee += Ke.block<6, 6>(12, 12);
-  }
-  if (res) {
-    res->contacts = nall;
-    res->contacts_active = nc;
-    res->sliding_contacts = ns;
-  }
-  return A;
-}
-
 /// C = (K_ee - K_eb (K_bb + eps S)^-1 K_be) / V and its derivative dC/deps = X^T S X / V, with
 /// X = (K_bb + eps S)^-1 K_be and S the diagonal scales (mean translational / rotational diagonal
-/// of K_bb), from one factorisation.
+/// of K_bb), from one factorisation (or one set of PCG solves).
 struct Condensed {
   Matrix6 C = Matrix6::Zero();        ///< raw: the caller measures its asymmetry, then symmetrises
   Matrix6 dC_deps = Matrix6::Zero();  ///< per unit of the relative regularisation eps
+  int iterations = 0;                 ///< PCG iterations (0 for a direct solve)
+  double error_estimate = 0;          ///< PCG: max relative energy-norm error of a column
 };
 
-inline Condensed condense(const Assembly& A, std::size_t m, double V, double reg,
-                          StaticSolver solver, std::string* solver_used, double cg_tol = 1e-8) {
+/// K_bb as an Eigen sparse matrix (both triangles) and K_be as a dense (6 m) x 6 matrix.
+inline Eigen::SparseMatrix<double> to_sparse(const BlockNetwork& N) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(36 * (N.diag.size() + 2 * N.off.size()));
+  auto put = [&t](std::size_t rb, std::size_t cb, const Matrix6& M, bool transpose) {
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) {
+        const double v = transpose ? M(c, r) : M(r, c);
+        if (v != 0.0)
+          t.emplace_back(static_cast<int>(6 * rb + r), static_cast<int>(6 * cb + c), v);
+      }
+  };
+  for (std::size_t b = 0; b < N.bodies; ++b) put(b, b, N.diag[b], false);
+  for (std::size_t c = 0; c < N.off.size(); ++c) {
+    put(N.pair[c][0], N.pair[c][1], N.off[c], false);
+    put(N.pair[c][1], N.pair[c][0], N.off[c], true);
+  }
+  const auto n = static_cast<Eigen::Index>(6 * N.bodies);
+  Eigen::SparseMatrix<double> K(n, n);
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
+inline Condensed condense(BlockNetwork N, double V, const StaticProbeSettings& st,
+                          std::string* solver_used) {
+  const std::size_t m = N.bodies;
   const auto n = static_cast<Eigen::Index>(6 * m);
+  const double reg = st.regularisation;
   Condensed out;
   if (m == 0) {
-    out.C = A.kee / V;
+    out.C = N.kee / V;
     return out;
   }
-  Eigen::SparseMatrix<double> K(n, n);
-  K.setFromTriplets(A.kbb.begin(), A.kbb.end());
-  double dt = 0, dr = 0;
-  for (Eigen::Index i = 0; i < n; ++i) ((i % 6) < 3 ? dt : dr) += K.coeff(i, i);
-  dt /= 3.0 * static_cast<double>(m);
-  dr /= 3.0 * static_cast<double>(m);
-  auto scale = [&](Eigen::Index i) { return (i % 6) < 3 ? dt : dr; };
-  for (Eigen::Index i = 0; i < n; ++i) K.coeffRef(i, i) += reg * scale(i);
+  const auto [dt, dr] = N.mean_diagonal();
+  N.add_to_diagonal(reg * dt, reg * dr);
+  auto scale = [dt = dt, dr = dr](Eigen::Index i) { return (i % 6) < 3 ? dt : dr; };
+  const StaticSolver solver = st.solver;
+  std::string fallback_reason;
+  if (solver == StaticSolver::automatic || solver == StaticSolver::pcg) {
+    NetworkPcgSettings ps;
+    ps.tolerance = st.pcg_tolerance;
+    ps.max_iterations = st.pcg_max_iterations;
+    const double shift = std::max(reg, 1e-6);
+    const NetworkPcgResult r = solve_network_pcg(N, {shift * dt, shift * dr}, ps);
+    bool finite = r.C_times_V.allFinite();
+    for (const auto& x : r.X) finite = finite && x.allFinite();
+    if (r.converged && finite) {
+      out.C = r.C_times_V / V;
+      for (const auto& x : r.X) {
+        Matrix6 SX = x;
+        SX.topRows<3>() *= dt;
+        SX.bottomRows<3>() *= dr;
+        out.dC_deps.noalias() += x.transpose() * SX;
+      }
+      out.dC_deps /= V;
+      out.iterations = r.iterations;
+      out.error_estimate = r.error_estimate;
+      if (solver_used) *solver_used = "pcg";
+      return out;
+    }
+    fallback_reason = "pcg did not converge in " + std::to_string(r.iterations) +
+                      " iterations (estimate " + std::to_string(r.error_estimate) + "); ";
+  }
+  const Eigen::SparseMatrix<double> K = to_sparse(N);
+  Eigen::MatrixXd B(n, 6);
+  for (std::size_t b = 0; b < m; ++b) B.middleRows<6>(static_cast<Eigen::Index>(6 * b)) = N.kbe[b];
   Eigen::MatrixXd X;
   bool done = false;
   if (solver == StaticSolver::cg) {
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
                              Eigen::IncompleteCholesky<double>>
         cg;
-    cg.setTolerance(cg_tol);
+    cg.setTolerance(st.cg_tolerance);
     cg.setMaxIterations(static_cast<Eigen::Index>(std::max<std::size_t>(1000, 6 * m)));
     cg.compute(K);
     X.resize(n, 6);
     bool ok = cg.info() == Eigen::Success;
     for (int k = 0; k < 6 && ok; ++k) {
-      X.col(k) = cg.solve(A.kbe.col(k));
+      X.col(k) = cg.solve(B.col(k));
       ok = cg.info() == Eigen::Success && X.col(k).allFinite();
     }
     if (ok) {
       done = true;
       if (solver_used) *solver_used = "cg+ichol";
+    } else {
+      fallback_reason = "cg+ichol did not converge; ";
     }
   }
 #ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
-  if (!done && solver != StaticSolver::ldlt && solver != StaticSolver::cg) {
+  if (!done && solver != StaticSolver::ldlt) {
     // nested dissection (METIS) first: on a 3-D contact network it fills less than AMD
     // (2,000 fines: factorisation 0.63 s against 0.66 s; 500 fines: 51 against 77 ms)
     Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ch;
@@ -341,27 +332,27 @@ inline Condensed condense(const Assembly& A, std::size_t m, double V, double reg
       ch.compute(K);
     }
     if (ch.info() == Eigen::Success) {
-      X = ch.solve(A.kbe);
+      X = ch.solve(B);
       if (ch.info() == Eigen::Success && X.allFinite()) {
         done = true;
-        if (solver_used) *solver_used = "cholmod";
+        if (solver_used) *solver_used = fallback_reason + "cholmod";
       }
     }
   }
 #else
-  if (solver == StaticSolver::cholmod && solver_used) *solver_used = "ldlt (cholmod not built in)";
+  if (solver == StaticSolver::cholmod) fallback_reason = "cholmod not built in; ";
 #endif
   if (!done) {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ld(K);
     if (ld.info() != Eigen::Success)
       throw std::runtime_error(
           "dem::static_probe: LDLT factorisation of the body stiffness failed");
-    X = ld.solve(A.kbe);
+    X = ld.solve(B);
     if (!X.allFinite())
       throw std::runtime_error("dem::static_probe: non-finite solution of the body stiffness");
-    if (solver_used && (solver_used->empty() || solver == StaticSolver::cg)) *solver_used = "ldlt";
+    if (solver_used) *solver_used = fallback_reason + "ldlt";
   }
-  out.C = (A.kee - A.kbe.transpose() * X) / V;
+  out.C = (N.kee - B.transpose() * X) / V;
   Eigen::VectorXd s(n);
   for (Eigen::Index i = 0; i < n; ++i) s[i] = scale(i);
   out.dC_deps = X.transpose() * s.asDiagonal() * X / V;
@@ -384,10 +375,14 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
     if (active[i]) index[i] = static_cast<std::int64_t>(m++);
   r.bodies_active = m;
   const double V = sim.cell.volume();
-  auto A = static_detail::assemble(sim, active, index, m, st.geometric, &r);
+  const BlockNetwork A = assemble_block_network(sim, active, index, m, st.geometric);
+  r.contacts = A.contacts;
+  r.contacts_active = A.contacts_active;
+  r.sliding_contacts = A.sliding_contacts;
   const auto t1 = clock::now();
-  const auto cond =
-      static_detail::condense(A, m, V, st.regularisation, st.solver, &r.solver, st.cg_tolerance);
+  const auto cond = static_detail::condense(A, V, st, &r.solver);
+  r.solver_iterations = cond.iterations;
+  r.solver_error_estimate = cond.error_estimate;
   {
     const double cm = cond.C.cwiseAbs().maxCoeff();
     r.symmetry_error = cm > 0 ? (cond.C - cond.C.transpose()).cwiseAbs().maxCoeff() / cm : 0.0;
@@ -418,10 +413,9 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   r.anisotropy = nrm > 0 ? (Mm - static_detail::to_mandel(Ciso)).norm() / nrm : 0.0;
   r.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix6>(Mm).eigenvalues().minCoeff();
   if (st.measure_geometric) {
-    auto Ag = static_detail::assemble(sim, active, index, m, !st.geometric, nullptr);
+    const BlockNetwork Ag = assemble_block_network(sim, active, index, m, !st.geometric);
     std::string dummy;
-    const auto Cg =
-        static_detail::condense(Ag, m, V, st.regularisation, st.solver, &dummy, st.cg_tolerance);
+    const auto Cg = static_detail::condense(Ag, V, st, &dummy);
     const double Gg = static_detail::triaxial_G(Cg.C, st.triaxial_axis);
     const double Gwith = st.geometric ? r.G_triaxial : Gg;
     const double Gwithout = st.geometric ? Gg : r.G_triaxial;
