@@ -56,6 +56,9 @@ void print_table(const Outcome& o, const std::string& input, const std::string& 
     const StaticProbeResult& s = o.st;
     std::printf("  %-28s static (contact network, %s), %zu of %zu bodies active\n", "probe",
                 s.solver.c_str(), s.bodies_active, s.bodies);
+    if (s.solver_iterations > 0)
+      std::printf("  %-28s %d iterations, estimated energy-norm error %.2g\n", "solver",
+                  s.solver_iterations, s.solver_error_estimate);
     std::printf("  %-28s %zu rattlers, %zu floating clusters (%zu bodies)\n", "removed",
                 s.rattlers_removed, s.clusters_removed, s.cluster_bodies_removed);
     std::printf("  %-28s %.6g Pa (z axial; x %.6g, y %.6g)\n", "G (triaxial)", s.G_triaxial,
@@ -256,6 +259,8 @@ int main(int argc, char** argv) {
         j["rattlers_removed"] = s.rattlers_removed;
         j["clusters_removed"] = s.clusters_removed;
         j["solver"] = s.solver;
+        j["solver_iterations"] = s.solver_iterations;          // 0: a direct solve
+        j["solver_error_estimate"] = s.solver_error_estimate;  // pcg; 0: a direct solve
         j["probe_seconds"] = s.seconds_total;
       } else {
         j["probe_strain"] = o.probe_strain;

@@ -96,33 +96,44 @@ void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
               static_cast<unsigned long long>(sim.neighbors.builds - b0 - 1), bytes_now,
               memory_bytes(sim) / sim.bodies.size());
 }
-/// Static probe against dynamic probes of 1,000 and 4,000 steps (eps_a = 1e-5), one thread, on
-/// each packing at 100 kPa with the probe friction: time and G difference.
-void probe_table(const Simulation& quick, const Simulation& big, const ProtocolSettings& ps) {
+/// Static probe (default PCG; with `direct` also CHOLMOD / LDLT) against dynamic probes of 1,000
+/// and 4,000 steps (eps_a = 1e-5), one thread, on each packing at 100 kPa with the probe friction:
+/// time and G difference.
+void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& packings,
+                 const ProtocolSettings& ps, bool direct) {
 #ifdef _OPENMP
   omp_set_num_threads(1);
 #endif
   std::printf(
-      "\n| packing | bodies | static G (MPa) | static s | solver | dynamic steps | dynamic G - "
-      "static | dynamic s | static / dynamic time |\n|---|---|---|---|---|---|---|---|---|\n");
-  for (const Simulation* base : {&quick, &big}) {
+      "\n| packing | bodies | static solver | iterations | static G (MPa) | static s | dynamic "
+      "steps | dynamic G - static | dynamic s | dynamic / static time |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [label, base] : packings) {
     Simulation s = *base;
     equilibrate_isotropic(s, 100e3, ps.material.friction, ps, 1e-4, ps.max_equilibration_steps);
-    const auto t0 = clk::now();
-    const StaticProbeResult st = static_probe(s);
-    const double ts = secs(t0);
+    std::vector<StaticProbeResult> st;
+    std::vector<double> ts;
+    for (StaticSolver sv : {StaticSolver::automatic, StaticSolver::cholmod}) {
+      if (sv != StaticSolver::automatic && !direct) break;
+      StaticProbeSettings set;
+      set.solver = sv;
+      const auto t0 = clk::now();
+      st.push_back(static_probe(s, set));
+      ts.push_back(secs(t0));
+    }
     for (std::uint64_t steps : {1000, 4000}) {
       Simulation d = s;
       const auto t1 = clk::now();
       const double G = dynamic_probe(d, 100e3, 1e-5, steps, ps.probe_samples, ps).G;
       const double td = secs(t1);
-      std::printf("| %s | %zu | %.4f | %.3g | %s | %llu | %+.3f %% | %.3g | %.3g |\n",
-                  base == &quick ? "quick" : "tiled", s.bodies.size(), st.G_triaxial / 1e6, ts,
-                  st.solver.c_str(), static_cast<unsigned long long>(steps),
-                  100.0 * (G / st.G_triaxial - 1.0), td, ts / td);
+      for (std::size_t k = 0; k < st.size(); ++k)
+        std::printf("| %s | %zu | %s | %d | %.4f | %.3g | %llu | %+.3f %% | %.3g | %.3g |\n", label,
+                    s.bodies.size(), st[k].solver.c_str(), st[k].solver_iterations,
+                    st[k].G_triaxial / 1e6, ts[k], static_cast<unsigned long long>(steps),
+                    100.0 * (G / st[k].G_triaxial - 1.0), td, td / ts[k]);
+      std::fflush(stdout);
     }
   }
-  std::fflush(stdout);
 }
 }  // namespace
 
@@ -145,6 +156,9 @@ int main(int argc, char** argv) {
   app.add_flag("--probes", probes,
                "also time the static probe against 1,000- and 4,000-step dynamic probes on both "
                "packings (re-equilibrated at 100 kPa with the probe friction)");
+  bool direct = false;
+  app.add_flag("--direct", direct,
+               "with --probes, also time the static probe with a direct (CHOLMOD) solve");
   app.add_option("--packing", packing,
                  "start from a matrix checkpoint (e.g. from gapstiff-dem-series' parts folder) "
                  "instead of preparing one")
@@ -177,7 +191,12 @@ int main(int argc, char** argv) {
     for (int th = 1; th <= max_threads; th *= 2)
       rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
     std::printf("\npeak resident memory: %.1f MiB\n", peak_rss_kib() / 1024.0);
-    if (probes) probe_table(quick, big, ps);
+    if (probes) {
+      std::vector<std::pair<const char*, const Simulation*>> packings{
+          {packing.empty() ? "quick" : "loaded", &quick}};
+      if (tiles > 1) packings.emplace_back("tiled", &big);
+      probe_table(packings, ps, direct);
+    }
     if (!no_case) {
 #ifdef _OPENMP
       omp_set_num_threads(max_threads);

@@ -111,14 +111,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--probe", probe,
                  "stiffness probe: static (contact network), dynamic (Eq. 7 strain probe), both, "
-                 "or auto (default: static up to 5,000 fines, dynamic above, where the sparse "
-                 "factorisation costs more than the probe run); G_MPa is the static G unless "
-                 "the probe is dynamic")
+                 "or auto (default: static; with --static-solver ldlt/cholmod only up to 5,000 "
+                 "fines, dynamic above, where a sparse factorisation costs more than the probe "
+                 "run); G_MPa is the static G with static, the dynamic G with dynamic or "
+                 "both")
       ->check(CLI::IsMember({"auto", "static", "dynamic", "both"}));
   std::string static_solver = "auto";
   app.add_option("--static-solver", static_solver,
-                 "static probe solver: auto (CHOLMOD when built in, else LDLT), ldlt, cholmod, cg")
-      ->check(CLI::IsMember({"auto", "ldlt", "cholmod", "cg"}));
+                 "static probe solver: auto (= pcg: block-Jacobi conjugate gradients stopped "
+                 "on the energy-norm error, a direct solve if it does not converge), pcg, ldlt, "
+                 "cholmod (direct), cg (incomplete-Cholesky CG, residual test)")
+      ->check(CLI::IsMember({"auto", "pcg", "ldlt", "cholmod", "cg"}));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -129,10 +132,11 @@ int main(int argc, char** argv) {
     const int nthreads = 1;
 #endif
     if (fines == 0) fines = (scale == "paper") ? 20000 : 2000;
-    // measured (examples/dem-series/README.md): the static probe takes 0.064 s against 0.16 s for
-    // a 1,000-step dynamic probe at 500 fines, 1.3 s against 1.0 s at 2,000, and 184 s against
-    // 11 s at 20,000 (the factorisation of a 3-D contact network grows about as n^2)
-    if (probe == "auto") probe = fines <= 5000 ? "static" : "dynamic";
+    // measured (examples/dem-series/README.md): with a direct solve the static probe takes 184 s
+    // against 11 s for a 1,000-step dynamic probe at 20,000 bodies (the factorisation of a 3-D
+    // contact network grows about as n^2); the default PCG grows as n (0.9 s there)
+    const bool direct = static_solver == "ldlt" || static_solver == "cholmod";
+    if (probe == "auto") probe = !direct || fines <= 5000 ? "static" : "dynamic";
     if (out.empty()) out = "dem-" + scale + ".csv";
     const fs::path parts = parts_opt.empty() ? fs::path(out + ".parts") : fs::path(parts_opt);
 
@@ -340,6 +344,7 @@ int main(int argc, char** argv) {
             st.solver = static_solver == "ldlt"      ? StaticSolver::ldlt
                         : static_solver == "cholmod" ? StaticSolver::cholmod
                         : static_solver == "cg"      ? StaticSolver::cg
+                        : static_solver == "pcg"     ? StaticSolver::pcg
                                                      : StaticSolver::automatic;
             statics.push_back(static_probe(sim, st));
           }

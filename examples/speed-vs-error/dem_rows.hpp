@@ -1,7 +1,7 @@
 // DEM rows of the speed-against-error report (issue 5): the dynamic probe at several step counts
-// and the static (contact-network) probe, timed on one packing and compared with the static probe
-// at a tight regularisation; and the REV size: the spread of the static G across seeds against
-// the time per state.
+// and the static (contact-network) probe with each solver, timed on one packing and compared with a
+// direct static solve at a tight regularisation; and the REV size: the spread of the static G
+// across seeds against the time per state.
 #pragma once
 
 #include <algorithm>
@@ -40,6 +40,7 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     StaticProbeSettings tight;
     tight.regularisation = 1e-13;
     tight.check_regularisation = false;
+    tight.solver = StaticSolver::ldlt;  // the reference is a direct solve
     const double G_ref = static_probe(sim, tight).G_triaxial;
     const std::string n = std::to_string(sim.bodies.size()) + " bodies";
     StaticProbeSettings st;
@@ -55,6 +56,20 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     rows.push_back(Row{"dem", "static probe (CHOLMOD supernodal)", n + ", reg 1e-10", t, "probe",
                        std::abs(G / G_ref - 1.0), kind});
 #endif
+    for (double tol : {1e-3, 1e-6}) {
+      st.solver = StaticSolver::pcg;
+      st.pcg_tolerance = tol;
+      int its = 0;
+      t = median_seconds(repeats, [&] {
+        const auto r = static_probe(sim, st);
+        G = r.G_triaxial;
+        its = r.solver_iterations;
+      });
+      char set[96];
+      std::snprintf(set, sizeof set, ", energy tol %.0e, %d iterations", tol, its);
+      rows.push_back(Row{"dem", "static probe (block-Jacobi PCG, default)", n + set, t, "probe",
+                         std::abs(G / G_ref - 1.0), kind});
+    }
     ProtocolSettings ps;
     for (std::uint64_t steps : ds.probe_steps) {
       const int rep = std::max(1, std::min(repeats, 3));

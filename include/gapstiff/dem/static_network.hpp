@@ -14,13 +14,13 @@
 /// solver sums that decrease over the last `window` iterations (about the error `window`
 /// iterations ago, so an upper estimate of the present one; larger if the ratio of the last two
 /// window sums says the decay is slow), and stops when that estimate is below `tolerance` x
-/// V C(X)_ii for every column. Measured on 2,500 fines, the true error was 2-40x below the estimate. A residual test would demand ||r|| / ||b|| far
-/// below what the tensor needs: on 2,500 fines a relative residual of 1e-8 took ~1,500 iterations
-/// of incomplete-Cholesky CG, the energy test ~45 block-Jacobi iterations for a 1e-6 tensor.
+/// V C(X)_ii for every column (measured on 2,500 fines: the true error 2-40x below the estimate).
+/// A residual test would demand ||r|| / ||b|| far below what the tensor needs: at 2,000 fines a
+/// relative residual of 1e-8 took 1,300-1,700 iterations of incomplete-Cholesky CG; the energy
+/// test takes 30-50 block-Jacobi iterations for a tensor to 1e-4 - 1e-6.
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -43,34 +43,44 @@ inline Eigen::Matrix3d cross_matrix(const double* v) {
   return S;
 }
 
-/// The 18 x 18 stiffness of one contact in the unknowns [u_a, theta_a, u_b, theta_b, E] (E the
-/// Voigt macro strain, engineering shear): Delta = u_b + theta_b x r_b - u_a - theta_a x r_a + E D,
-/// f = K_c Delta with K_c = kn n n^T + kt (I - n n^T) (Eq. 6 tangents), optionally minus the
-/// geometric term fn / l (I - n n^T).
-inline Eigen::Matrix<double, 18, 18> contact_element(const ContactGeometry& g, double l,
-                                                     bool geometric) {
+/// The stiffness of one contact in the unknowns [u_a, theta_a], [u_b, theta_b] and E (the Voigt
+/// macro strain, engineering shear): Delta = B_a q_a + B_b q_b + B_e E with
+/// B_a = [-I, S(r_a)], B_b = [I, -S(r_b)], (B_e E) = E D; f = K_c Delta with
+/// K_c = kn n n^T + kt (I - n n^T) (Eq. 6 tangents), optionally minus the geometric term
+/// fn / l (I - n n^T). The blocks are B_p^T K_c B_q (6x6 each).
+struct ContactElement {
+  Matrix6 aa, ab, bb, ae, be, ee;
+};
+
+inline ContactElement contact_element(const ContactGeometry& g, double l, bool geometric) {
   const Eigen::Vector3d n(g.n[0], g.n[1], g.n[2]);
   const Eigen::Matrix3d nn = n * n.transpose();
   const Eigen::Matrix3d Pt = Eigen::Matrix3d::Identity() - nn;
   Eigen::Matrix3d Kc = g.kn * nn + g.kt * Pt;
   if (geometric) Kc -= g.fn / l * Pt;
-  Eigen::Matrix<double, 3, 18> Bm = Eigen::Matrix<double, 3, 18>::Zero();
-  Bm.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
-  Bm.block<3, 3>(0, 3) = cross_matrix(g.arm_a);
-  Bm.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
-  Bm.block<3, 3>(0, 9) = -cross_matrix(g.arm_b);
+  using M36 = Eigen::Matrix<double, 3, 6>;
+  M36 Ba, Bb, Be = M36::Zero();
+  Ba << -Eigen::Matrix3d::Identity(), cross_matrix(g.arm_a);
+  Bb << Eigen::Matrix3d::Identity(), -cross_matrix(g.arm_b);
   const double* D = g.branch;
-  Bm(0, 12) = D[0];
-  Bm(1, 13) = D[1];
-  Bm(2, 14) = D[2];
-  Bm(1, 15) = 0.5 * D[2];
-  Bm(2, 15) = 0.5 * D[1];
-  Bm(0, 16) = 0.5 * D[2];
-  Bm(2, 16) = 0.5 * D[0];
-  Bm(0, 17) = 0.5 * D[1];
-  Bm(1, 17) = 0.5 * D[0];
-  const Eigen::Matrix<double, 3, 18> KB = Kc * Bm;
-  return Bm.transpose() * KB;
+  Be(0, 0) = D[0];
+  Be(1, 1) = D[1];
+  Be(2, 2) = D[2];
+  Be(1, 3) = 0.5 * D[2];
+  Be(2, 3) = 0.5 * D[1];
+  Be(0, 4) = 0.5 * D[2];
+  Be(2, 4) = 0.5 * D[0];
+  Be(0, 5) = 0.5 * D[1];
+  Be(1, 5) = 0.5 * D[0];
+  const M36 KBa = Kc * Ba, KBb = Kc * Bb, KBe = Kc * Be;
+  ContactElement e;
+  e.aa.noalias() = Ba.transpose() * KBa;
+  e.ab.noalias() = Ba.transpose() * KBb;
+  e.bb.noalias() = Bb.transpose() * KBb;
+  e.ae.noalias() = Ba.transpose() * KBe;
+  e.be.noalias() = Bb.transpose() * KBe;
+  e.ee.noalias() = Be.transpose() * KBe;
+  return e;
 }
 
 }  // namespace static_detail
@@ -78,18 +88,17 @@ inline Eigen::Matrix<double, 18, 18> contact_element(const ContactGeometry& g, d
 /// K_bb in 6x6 blocks (one diagonal block per active body, one off-diagonal block per contact
 /// between two bodies), K_be per body, K_ee. Rows and columns of a body block: u (3), theta (3).
 struct BlockNetwork {
-  std::size_t bodies = 0;                         ///< active bodies m
-  std::vector<Matrix6> diag;                      ///< K_aa
+  std::size_t bodies = 0;                          ///< active bodies m
+  std::vector<Matrix6> diag;                       ///< K_aa
   std::vector<std::array<std::uint32_t, 2>> pair;  ///< (a, b) of each off-diagonal block
-  std::vector<Matrix6> off;                       ///< K_ab (K_ba = K_ab^T)
-  std::vector<Matrix6> kbe;                       ///< K_ae, per body
+  std::vector<Matrix6> off;                        ///< K_ab (K_ba = K_ab^T)
+  std::vector<Matrix6> kbe;                        ///< K_ae, per body
   Matrix6 kee = Matrix6::Zero();
   std::size_t contacts = 0, contacts_active = 0, sliding_contacts = 0;
-
-  /// Adds eps * (scale_t, scale_t, scale_t, scale_r, scale_r, scale_r) to every diagonal block.
-  void add_to_diagonal(double scale_t, double scale_r) {
+  /// Adds (shift_t, shift_t, shift_t, shift_r, shift_r, shift_r) to every diagonal block.
+  void add_to_diagonal(double shift_t, double shift_r) {
     for (auto& D : diag)
-      for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? scale_t : scale_r;
+      for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? shift_t : shift_r;
   }
   /// Mean translational and rotational diagonal entries of K_bb.
   std::array<double, 2> mean_diagonal() const {
@@ -103,6 +112,8 @@ struct BlockNetwork {
     return {t / m, r / m};
   }
   /// Y = K_bb X for six columns at once (X, Y per body: rows the body's DOFs, columns the RHS).
+  /// (A matrix-free product from n, the arms and kn, kt per contact was measured as fast: the
+  /// product is bound by the random access to X, not by the flops.)
   void multiply(const std::vector<Matrix6>& X, std::vector<Matrix6>& Y) const {
     Y.resize(bodies);
     for (std::size_t b = 0; b < bodies; ++b) Y[b].noalias() = diag[b] * X[b];
@@ -124,6 +135,10 @@ inline BlockNetwork assemble_block_network(const Simulation& sim, const std::vec
   N.kbe.assign(m, Matrix6::Zero());
   const auto& SB = sim.spheres.body;
   const auto& R = sim.spheres.radius;
+  std::size_t touching = 0;
+  for (const auto& c : sim.neighbors.pairs) touching += c.delta > 0.0;
+  N.pair.reserve(touching);
+  N.off.reserve(touching);
   for (const auto& c : sim.neighbors.pairs) {
     if (c.delta <= 0.0) continue;
     const auto a = SB[c.a], b = SB[c.b];
@@ -133,27 +148,27 @@ inline BlockNetwork assemble_block_network(const Simulation& sim, const std::vec
     ++N.contacts_active;
     N.sliding_contacts += c.sliding;
     const ContactGeometry g = contact_geometry(sim, c);
-    const auto Ke = static_detail::contact_element(g, R[c.a] + R[c.b] - c.delta, geometric);
+    const auto e = static_detail::contact_element(g, R[c.a] + R[c.b] - c.delta, geometric);
     const auto ia = static_cast<std::uint32_t>(index[a]), ib = static_cast<std::uint32_t>(index[b]);
-    N.diag[ia] += Ke.block<6, 6>(0, 0);
-    N.diag[ib] += Ke.block<6, 6>(6, 6);
+    N.diag[ia] += e.aa;
+    N.diag[ib] += e.bb;
     N.pair.push_back({ia, ib});
-    N.off.push_back(Ke.block<6, 6>(0, 6));
-    N.kbe[ia] += Ke.block<6, 6>(0, 12);
-    N.kbe[ib] += Ke.block<6, 6>(6, 12);
-    N.kee += Ke.block<6, 6>(12, 12);
+    N.off.push_back(e.ab);
+    N.kbe[ia] += e.ae;
+    N.kbe[ib] += e.be;
+    N.kee += e.ee;
   }
   return N;
 }
 
 struct NetworkPcgSettings {
-  double tolerance = 1e-6;   ///< relative energy-norm error of every column (see the file comment)
+  double tolerance = 1e-4;  ///< relative energy-norm error of every column (see the file comment)
   int max_iterations = 5000;
-  int window = 10;           ///< iterations summed by the delayed error estimate
+  int window = 10;  ///< iterations summed by the delayed error estimate
 };
 
 struct NetworkPcgResult {
-  std::vector<Matrix6> X;        ///< K_bb^-1 K_be, per body
+  std::vector<Matrix6> X;               ///< K_bb^-1 K_be, per body
   Matrix6 C_times_V = Matrix6::Zero();  ///< the Galerkin form V C(X) (symmetric)
   int iterations = 0;
   double error_estimate = std::numeric_limits<double>::infinity();  ///< max_i ||e_i||^2 / (V C_ii)
@@ -164,7 +179,8 @@ struct NetworkPcgResult {
 /// regularisation). The preconditioner inverts each body's diagonal block shifted by
 /// `precond_shift` (t, r) so that a block singular on its own (a sphere with two contacts has a
 /// free spin) stays invertible.
-inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N, std::array<double, 2> precond_shift,
+inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
+                                          std::array<double, 2> precond_shift,
                                           const NetworkPcgSettings& st = {}) {
   const std::size_t m = N.bodies;
   NetworkPcgResult out;
@@ -176,7 +192,8 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N, std::array<doub
     for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? precond_shift[0] : precond_shift[1];
     Eigen::LDLT<Matrix6> ldlt(D);
     Minv[b] = ldlt.solve(Matrix6::Identity());
-    if (!Minv[b].allFinite()) Minv[b] = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
+    if (!Minv[b].allFinite())
+      Minv[b] = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
   }
   auto column_dot = [m](const std::vector<Matrix6>& A, const std::vector<Matrix6>& B) {
     Row6 s = Row6::Zero();
@@ -190,6 +207,7 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N, std::array<doub
   const Row6 kee_diag = N.kee.diagonal().transpose();
   const int w = std::max(2, st.window);
   std::vector<Row6> decrease;  // alpha_j rho_j per iteration
+  Row6 solved = Row6::Zero();  // their sum
   decrease.reserve(256);
   constexpr double inf = std::numeric_limits<double>::infinity();
   Row6 active = Row6::Ones();  // columns still iterating (a zero right-hand side never does)
@@ -204,21 +222,24 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N, std::array<doub
     const Row6 pq = column_dot(P, Q);
     Row6 alpha, beta;
     for (int i = 0; i < 6; ++i) alpha[i] = active[i] && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
-    for (std::size_t b = 0; b < m; ++b) {
+    Row6 rho_new = Row6::Zero();
+    for (std::size_t b = 0; b < m; ++b) {  // one pass: the vectors are memory-bound at scale
       out.X[b].noalias() += P[b] * alpha.asDiagonal();
       R[b].noalias() -= Q[b] * alpha.asDiagonal();
       Z[b].noalias() = Minv[b] * R[b];
+      rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
     }
     decrease.push_back(alpha.cwiseProduct(rho));
-    const Row6 rho_new = column_dot(R, Z);
+    solved += decrease.back();
     for (int i = 0; i < 6; ++i) beta[i] = active[i] && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
     for (std::size_t b = 0; b < m; ++b) P[b] = Z[b] + P[b] * beta.asDiagonal();
     rho = rho_new;
     out.iterations = it + 1;
     const int k = static_cast<int>(decrease.size());
     if (k < 2 * w) continue;
-    // the column energies V C(X)_ii = K_ee,ii - b_i^T x_i (Galerkin: x^T K x = b^T x)
-    const Row6 energy = kee_diag - column_dot(N.kbe, out.X);
+    // the column energies V C(X)_ii = K_ee,ii - b_i^T x_i (Galerkin: x^T K x = b^T x, and
+    // b^T x_k = sum_j alpha_j rho_j for CG started from zero)
+    const Row6 energy = kee_diag - solved;
     const double emax = energy.maxCoeff();
     Row6 last = Row6::Zero(), before = Row6::Zero();
     for (int j = k - w; j < k; ++j) last += decrease[static_cast<std::size_t>(j)];
@@ -227,7 +248,8 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N, std::array<doub
       if (!active[i]) continue;
       // ||e_{k-w}||^2 = last + ||e_k||^2 >= ||e_k||^2, so `last` is about an upper bound once
       // the decrease is itself decreasing (q < 0.9: not a plateau); a geometric decay q per
-      // window would leave last q / (1 - q), which exceeds `last` for q > 1/2: the larger of the two
+      // window would leave last q / (1 - q), which exceeds `last` for q > 1/2: the larger of the
+      // two
       const double q = before[i] > 0 ? last[i] / before[i] : 1.0;
       const double left = q < 0.9 ? last[i] * std::max(1.0, q / (1.0 - q)) : inf;
       column_error[i] = left / std::max(energy[i], 1e-12 * emax);

@@ -36,7 +36,7 @@
 /// (StaticProbeResult::geometric_effect when settings.measure_geometric is on).
 ///
 /// Solvers: by default block-Jacobi preconditioned CG on the six strain columns at once, stopped
-/// when the estimated energy-norm error of every column is below pcg_tolerance (1e-6) of its
+/// when the estimated energy-norm error of every column is below pcg_tolerance (1e-4) of its
 /// energy; its tensor is the Galerkin form, above the exact one by a positive semi-definite matrix
 /// of second order in the solution error (static_network.hpp). Direct: Eigen's SimplicialLDLT
 /// always; CHOLMOD (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is defined and
@@ -85,7 +85,9 @@ struct StaticProbeSettings {
   StaticSolver solver = StaticSolver::automatic;
   int triaxial_axis = 2;       ///< the axial (strain-given) axis, z as in the dynamic probe
   double cg_tolerance = 1e-8;  ///< relative residual of each CG solve (solver cg)
-  double pcg_tolerance = 1e-6;  ///< pcg: relative energy-norm error of each strain column
+  /// pcg: relative energy-norm error of each strain column; the entries of C then differ from
+  /// the exact ones by less than this relative to the diagonal, G by ~1e-5 (measured)
+  double pcg_tolerance = 1e-4;
   int pcg_max_iterations = 5000;
 };
 
@@ -239,8 +241,7 @@ inline Eigen::SparseMatrix<double> to_sparse(const BlockNetwork& N) {
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c) {
         const double v = transpose ? M(c, r) : M(r, c);
-        if (v != 0.0)
-          t.emplace_back(static_cast<int>(6 * rb + r), static_cast<int>(6 * cb + c), v);
+        if (v != 0.0) t.emplace_back(static_cast<int>(6 * rb + r), static_cast<int>(6 * cb + c), v);
       }
   };
   for (std::size_t b = 0; b < N.bodies; ++b) put(b, b, N.diag[b], false);
