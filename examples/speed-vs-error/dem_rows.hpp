@@ -16,6 +16,10 @@
 #include "report.hpp"
 #include "vectorised_rows.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace speed_vs_error {
 
 /// A fines packing at sigma3 with the probe friction, equilibrated tightly (unbalanced < 1e-4).
@@ -33,6 +37,10 @@ inline gapstiff::dem::Simulation dem_packing(std::size_t n, std::uint64_t seed, 
 
 inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repeats) {
   using namespace gapstiff::dem;
+#ifdef _OPENMP
+  omp_set_num_threads(1);  // the DEM rows are one-core figures (a busy second core would stall
+                           // a two-thread step loop, and the probes compare per core)
+#endif
   const char* kind = "|G / G_static(reg 1e-13) - 1|";
   // probe rows on one packing
   {
@@ -56,7 +64,7 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     rows.push_back(Row{"dem", "static probe (CHOLMOD supernodal)", n + ", reg 1e-10", t, "probe",
                        std::abs(G / G_ref - 1.0), kind});
 #endif
-    for (double tol : {1e-3, 1e-6}) {
+    for (double tol : {1e-3, 1e-4, 1e-6}) {
       st.solver = StaticSolver::pcg;
       st.pcg_tolerance = tol;
       int its = 0;
@@ -67,8 +75,11 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
       });
       char set[96];
       std::snprintf(set, sizeof set, ", energy tol %.0e, %d iterations", tol, its);
-      rows.push_back(Row{"dem", "static probe (block-Jacobi PCG, default)", n + set, t, "probe",
-                         std::abs(G / G_ref - 1.0), kind});
+      rows.push_back(Row{"dem",
+                         tol == StaticProbeSettings{}.pcg_tolerance
+                             ? "static probe (block-Jacobi PCG, the default)"
+                             : "static probe (block-Jacobi PCG)",
+                         n + set, t, "probe", std::abs(G / G_ref - 1.0), kind});
     }
     ProtocolSettings ps;
     for (std::uint64_t steps : ds.probe_steps) {
