@@ -101,7 +101,7 @@ struct BlockNetwork {
       for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? shift_t : shift_r;
   }
   /// Mean translational and rotational diagonal entries of K_bb.
-  std::array<double, 2> mean_diagonal() const {
+  [[nodiscard]] std::array<double, 2> mean_diagonal() const {
     double t = 0, r = 0;
     for (const auto& D : diag)
       for (int i = 0; i < 3; ++i) {
@@ -152,7 +152,7 @@ inline BlockNetwork assemble_block_network(const Simulation& sim, const std::vec
     const auto ia = static_cast<std::uint32_t>(index[a]), ib = static_cast<std::uint32_t>(index[b]);
     N.diag[ia] += e.aa;
     N.diag[ib] += e.bb;
-    N.pair.push_back({ia, ib});
+    N.pair.push_back(std::array<std::uint32_t, 2>{ia, ib});
     N.off.push_back(e.ab);
     N.kbe[ia] += e.ae;
     N.kbe[ib] += e.be;
@@ -210,18 +210,23 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
   Row6 solved = Row6::Zero();  // their sum
   decrease.reserve(256);
   constexpr double inf = std::numeric_limits<double>::infinity();
-  Row6 active = Row6::Ones();  // columns still iterating (a zero right-hand side never does)
+  // columns still iterating (a zero right-hand side never does)
+  std::array<bool, 6> active{true, true, true, true, true, true};
+  auto any_active = [&active] {
+    return std::any_of(active.begin(), active.end(), [](bool a) { return a; });
+  };
   Row6 column_error = Row6::Constant(inf);
   for (int i = 0; i < 6; ++i)
     if (!(rho[i] > 0)) {
-      active[i] = 0;
+      active[static_cast<std::size_t>(i)] = false;
       column_error[i] = 0;
     }
-  for (int it = 0; it < st.max_iterations && active.sum() > 0; ++it) {
+  for (int it = 0; it < st.max_iterations && any_active(); ++it) {
     N.multiply(P, Q);
     const Row6 pq = column_dot(P, Q);
     Row6 alpha, beta;
-    for (int i = 0; i < 6; ++i) alpha[i] = active[i] && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
+    for (int i = 0; i < 6; ++i)
+      alpha[i] = active[static_cast<std::size_t>(i)] && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
     Row6 rho_new = Row6::Zero();
     for (std::size_t b = 0; b < m; ++b) {  // one pass: the vectors are memory-bound at scale
       out.X[b].noalias() += P[b] * alpha.asDiagonal();
@@ -229,9 +234,10 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
       Z[b].noalias() = Minv[b] * R[b];
       rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
     }
-    decrease.push_back(alpha.cwiseProduct(rho));
+    decrease.emplace_back(alpha.cwiseProduct(rho));
     solved += decrease.back();
-    for (int i = 0; i < 6; ++i) beta[i] = active[i] && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
+    for (int i = 0; i < 6; ++i)
+      beta[i] = active[static_cast<std::size_t>(i)] && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
     for (std::size_t b = 0; b < m; ++b) P[b] = Z[b] + P[b] * beta.asDiagonal();
     rho = rho_new;
     out.iterations = it + 1;
@@ -245,7 +251,7 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
     for (int j = k - w; j < k; ++j) last += decrease[static_cast<std::size_t>(j)];
     for (int j = k - 2 * w; j < k - w; ++j) before += decrease[static_cast<std::size_t>(j)];
     for (int i = 0; i < 6; ++i) {
-      if (!active[i]) continue;
+      if (!active[static_cast<std::size_t>(i)]) continue;
       // ||e_{k-w}||^2 = last + ||e_k||^2 >= ||e_k||^2, so `last` is about an upper bound once
       // the decrease is itself decreasing (q < 0.9: not a plateau); a geometric decay q per
       // window would leave last q / (1 - q), which exceeds `last` for q > 1/2: the larger of the
@@ -253,10 +259,10 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
       const double q = before[i] > 0 ? last[i] / before[i] : 1.0;
       const double left = q < 0.9 ? last[i] * std::max(1.0, q / (1.0 - q)) : inf;
       column_error[i] = left / std::max(energy[i], 1e-12 * emax);
-      if (column_error[i] < st.tolerance) active[i] = 0;
+      if (column_error[i] < st.tolerance) active[static_cast<std::size_t>(i)] = false;
     }
   }
-  out.converged = active.sum() == 0;
+  out.converged = !any_active();
   out.error_estimate = column_error.maxCoeff();
   // the Galerkin (variational) tensor: K_ee - B^T X - X^T B + X^T K X
   N.multiply(out.X, Q);
