@@ -37,17 +37,21 @@ void update_contacts(Simulation& sim) {
   sim.compute_forces();
 }
 
+/// Servo to 100 kPa with the preparation friction 0.05, then settle with the probe friction 0.3
+/// tightly (unbalanced < 1e-4).
+void settle_at_100_kPa(Simulation& spec, const ProtocolSettings& ps) {
+  set_stage_time_step(spec, ps, 100e3);
+  equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
+}
+
 const Simulation& fines_packing() {
-  // 300 fines at 100 kPa with the probe friction, equilibrated tightly (unbalanced < 1e-4)
+  // 300 fines at 100 kPa with the probe friction
   static const Simulation s = [] {
     ProtocolSettings ps;
     ps.max_equilibration_steps = 200000;
-    FinesSpecimen f = prepare_fines(300, 0.05, ps, 7);
-    Simulation spec = f.sim;
-    set_stage_time_step(spec, ps, 100e3);
-    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance,
-                          ps.max_equilibration_steps);
-    equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
+    Simulation spec = prepare_fines(300, 0.05, ps, 7).sim;
+    settle_at_100_kPa(spec, ps);
     return spec;
   }();
   return s;
@@ -59,16 +63,12 @@ const Simulation& clump_mixture() {
   static const Simulation s = [] {
     ProtocolSettings ps;
     ps.max_equilibration_steps = 200000;
-    FinesSpecimen f = prepare_fines(300, 0.05, ps, 11);
-    Simulation spec = f.sim;
+    Simulation spec = prepare_fines(300, 0.05, ps, 11).sim;
     const ClumpShape shape = natural_aggregate(3, ps.d_coarse);
     const auto centres = place_aggregates(1, spec.cell, ps, 5);
     set_stage_time_step(spec, ps, 5.0 * ps.preparation_stress);
     insert_aggregates(spec, centres, 0.05, ps, &shape, 5);
-    set_stage_time_step(spec, ps, 100e3);
-    equilibrate_isotropic(spec, 100e3, 0.05, ps, ps.unbalanced_tolerance,
-                          ps.max_equilibration_steps);
-    equilibrate_isotropic(spec, 100e3, 0.3, ps, 1e-4, ps.max_equilibration_steps);
+    settle_at_100_kPa(spec, ps);
     return spec;
   }();
   return s;
