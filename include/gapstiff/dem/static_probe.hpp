@@ -69,12 +69,11 @@
 
 namespace gapstiff::dem {
 
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-
 /// automatic = pcg: block-Jacobi PCG with the energy-norm stopping rule (static_network.hpp), a
 /// direct solve (CHOLMOD when built in, else LDLT) if it does not converge. ldlt, cholmod: direct.
 /// cg: Eigen's conjugate gradients with an incomplete-Cholesky preconditioner and a residual test
-/// (cg_tolerance), kept for comparison: it needs ~30x the iterations of pcg for the same tensor.
+/// (cg_tolerance), kept for comparison: at 2,000 fines it takes 1,300-1,700 iterations for a
+/// relative residual of 1e-8, where pcg takes 30-50 for a tensor to 1e-4 - 1e-6.
 enum class StaticSolver { automatic, ldlt, cholmod, cg, pcg };
 
 struct StaticProbeSettings {
@@ -85,8 +84,8 @@ struct StaticProbeSettings {
   StaticSolver solver = StaticSolver::automatic;
   int triaxial_axis = 2;       ///< the axial (strain-given) axis, z as in the dynamic probe
   double cg_tolerance = 1e-8;  ///< relative residual of each CG solve (solver cg)
-  /// pcg: relative energy-norm error of each strain column; the entries of C then differ from
-  /// the exact ones by less than this relative to the diagonal, G by ~1e-5 (measured)
+  /// pcg: relative energy-norm error of each strain column (estimated); the entries of C then
+  /// differ from the exact ones by about this relative to the diagonal, G by 1-3e-5 (measured)
   double pcg_tolerance = 1e-4;
   int pcg_max_iterations = 5000;
 };
@@ -233,7 +232,7 @@ struct Condensed {
   double error_estimate = 0;          ///< PCG: max relative energy-norm error of a column
 };
 
-/// K_bb as an Eigen sparse matrix (both triangles) and K_be as a dense (6 m) x 6 matrix.
+/// K_bb as an Eigen sparse matrix (both triangles), for the direct solvers.
 inline Eigen::SparseMatrix<double> to_sparse(const BlockNetwork& N) {
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(36 * (N.diag.size() + 2 * N.off.size()));
