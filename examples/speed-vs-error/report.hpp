@@ -23,6 +23,9 @@ struct Row {
 /// Median wall time in seconds of `repeats` runs of f().
 template <class F>
 double median_seconds(int repeats, F&& f) {
+  // one untimed warm-up run: the first runs of an array row page-fault their freshly allocated
+  // result (measured: the first of the vectorised rows took 37 ns per state cold, 12 ns warm)
+  f();
   std::vector<double> t;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
