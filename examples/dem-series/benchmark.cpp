@@ -96,7 +96,7 @@ void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
               static_cast<unsigned long long>(sim.neighbors.builds - b0 - 1), bytes_now,
               memory_bytes(sim) / sim.bodies.size());
 }
-/// Static probe (default PCG; with `direct` also CHOLMOD / LDLT) against dynamic probes of 1,000
+/// Static probe (default PCG; with `direct` also CHOLMOD) against dynamic probes of 1,000
 /// and 4,000 steps (eps_a = 1e-5), one thread, on each packing at 100 kPa with the probe friction:
 /// time and G difference.
 void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& packings,
@@ -113,8 +113,9 @@ void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& p
     equilibrate_isotropic(s, 100e3, ps.material.friction, ps, 1e-4, ps.max_equilibration_steps);
     std::vector<StaticProbeResult> st;
     std::vector<double> ts;
-    for (StaticSolver sv : {StaticSolver::automatic, StaticSolver::cholmod}) {
-      if (sv != StaticSolver::automatic && !direct) break;
+    std::vector<StaticSolver> solvers{StaticSolver::automatic};
+    if (direct) solvers.push_back(StaticSolver::cholmod);
+    for (StaticSolver sv : solvers) {
       StaticProbeSettings set;
       set.solver = sv;
       const auto t0 = clk::now();

@@ -91,7 +91,7 @@ double adaptive_median_seconds(int repeats, double budget, int& used, F&& f) {
   if (one * n > budget) n = std::max(1, static_cast<int>(budget / one));
   used = n;
   if (n == 1) return one;
-  return median_seconds(n, f);
+  return median_seconds(n, f, /*warm_up=*/false);  // warmed up above
 }
 
 inline void calibration_rows(std::vector<Row>& rows, const CalibrationRowSettings& cs,

@@ -51,40 +51,38 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     tight.solver = StaticSolver::ldlt;  // the reference is a direct solve
     const double G_ref = static_probe(sim, tight).G_triaxial;
     const std::string n = std::to_string(sim.bodies.size()) + " bodies";
-    StaticProbeSettings st;
-    st.check_regularisation = false;
-    st.solver = StaticSolver::ldlt;
-    double G = 0;
-    double t = median_seconds(repeats, [&] { G = static_probe(sim, st).G_triaxial; });
-    rows.push_back(Row{"dem", "static probe (SimplicialLDLT)", n + ", reg 1e-10", t, "probe",
-                       std::abs(G / G_ref - 1.0), kind});
+    // one row per static solver: median time, and G against the tight direct reference
+    auto static_row = [&](StaticSolver solver, double tol, const char* method,
+                          std::string setting) {
+      StaticProbeSettings st;
+      st.check_regularisation = false;
+      st.solver = solver;
+      st.pcg_tolerance = tol;
+      StaticProbeResult r;
+      const double t = median_seconds(repeats, [&] { r = static_probe(sim, st); });
+      if (r.solver_iterations > 0)
+        setting += ", " + std::to_string(r.solver_iterations) + " iterations";
+      rows.push_back(
+          Row{"dem", method, n + setting, t, "probe", std::abs(r.G_triaxial / G_ref - 1.0), kind});
+    };
+    const double tol0 = StaticProbeSettings{}.pcg_tolerance;
+    static_row(StaticSolver::ldlt, tol0, "static probe (SimplicialLDLT)", ", reg 1e-10");
 #ifdef GAPSTIFF_STATIC_PROBE_CHOLMOD
-    st.solver = StaticSolver::cholmod;
-    t = median_seconds(repeats, [&] { G = static_probe(sim, st).G_triaxial; });
-    rows.push_back(Row{"dem", "static probe (CHOLMOD supernodal)", n + ", reg 1e-10", t, "probe",
-                       std::abs(G / G_ref - 1.0), kind});
+    static_row(StaticSolver::cholmod, tol0, "static probe (CHOLMOD supernodal)", ", reg 1e-10");
 #endif
     for (double tol : {1e-3, 1e-4, 1e-6}) {
-      st.solver = StaticSolver::pcg;
-      st.pcg_tolerance = tol;
-      int its = 0;
-      t = median_seconds(repeats, [&] {
-        const auto r = static_probe(sim, st);
-        G = r.G_triaxial;
-        its = r.solver_iterations;
-      });
-      char set[96];
-      std::snprintf(set, sizeof set, ", energy tol %.0e, %d iterations", tol, its);
-      rows.push_back(Row{"dem",
-                         tol == StaticProbeSettings{}.pcg_tolerance
-                             ? "static probe (block-Jacobi PCG, the default)"
+      char set[64];
+      std::snprintf(set, sizeof set, ", energy tol %.0e", tol);
+      static_row(StaticSolver::pcg, tol,
+                 tol == tol0 ? "static probe (block-Jacobi PCG, the default)"
                              : "static probe (block-Jacobi PCG)",
-                         n + set, t, "probe", std::abs(G / G_ref - 1.0), kind});
+                 set);
     }
     ProtocolSettings ps;
     for (std::uint64_t steps : ds.probe_steps) {
       const int rep = std::max(1, std::min(repeats, 3));
-      t = median_seconds(rep, [&] {
+      double G = 0;
+      const double t = median_seconds(rep, [&] {
         Simulation s = sim;
         G = dynamic_probe(s, ds.sigma3, 1e-5, steps, 20, ps).G;
       });

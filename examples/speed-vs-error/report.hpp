@@ -20,12 +20,13 @@ struct Row {
   std::string error_kind;
 };
 
-/// Median wall time in seconds of `repeats` runs of f().
+/// Median wall time in seconds of `repeats` runs of f(), after one untimed warm-up run unless
+/// the caller has warmed f up itself: the first runs of an array row page-fault their freshly
+/// allocated result (measured: the first of the vectorised rows took 37 ns per state cold, 12 ns
+/// warm).
 template <class F>
-double median_seconds(int repeats, F&& f) {
-  // one untimed warm-up run: the first runs of an array row page-fault their freshly allocated
-  // result (measured: the first of the vectorised rows took 37 ns per state cold, 12 ns warm)
-  f();
+double median_seconds(int repeats, F&& f, bool warm_up = true) {
+  if (warm_up) f();
   std::vector<double> t;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
