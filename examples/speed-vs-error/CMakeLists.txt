@@ -7,10 +7,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
 # The model and DEM rows: a shared library with hidden symbols, built with the machine's vector
-# units (AVX2 + FMA where the CPU has them; AVX-512 is left out: Eigen 3.4 has no AVX-512 double
-# log and falls back). It cannot share a binary with libceres (built for SSE2): Eigen's AVX
-# build allocates 32-byte-aligned storage with its own allocator and libceres frees with plain
-# free() (see vectorised_rows.hpp).
+# units: AVX-512 (F, DQ, VL, BW: Eigen 3.4's 8-wide double log and exp need all four; with F alone
+# its log is slower than AVX2's) where the CPU has them, else AVX2 + FMA. It cannot share a
+# binary with libceres (built for SSE2): Eigen's AVX builds allocate 32- or 64-byte-aligned
+# storage with its own allocator and libceres frees with plain free() (see vectorised_rows.hpp).
 set(GAPSTIFF_BENCHMARK_FLAGS "" CACHE STRING
     "Extra compile flags for the model and DEM rows of the speed-vs-error program")
 set(_vector_flags "${GAPSTIFF_BENCHMARK_FLAGS}")
@@ -18,6 +18,10 @@ if("${_vector_flags}" STREQUAL "" AND EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo cpuinfo)
   if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma ")
     set(_vector_flags "-mavx2;-mfma")
+    if(cpuinfo MATCHES " avx512f " AND cpuinfo MATCHES " avx512dq " AND
+       cpuinfo MATCHES " avx512vl " AND cpuinfo MATCHES " avx512bw ")
+      list(APPEND _vector_flags -mavx512f -mavx512dq -mavx512vl -mavx512bw)
+    endif()
   endif()
 endif()
 add_library(gapstiff_speed_vs_error_rows SHARED vectorised_rows.cpp)

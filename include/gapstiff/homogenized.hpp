@@ -129,9 +129,12 @@ T shear_modulus_kernel(const Parameters<S>& p, const Mixture& m, const State<T>&
   const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
   // ln(1 - phi_a/phi_tilde) rather than log1p: the absolute error (what G's relative error
   // sees) is the same ulp, and Eigen vectorises log but not log1p (3x the cost for arrays).
-  const T exponent = T(-p.alpha * log(e_m) + p.n * log(T(s.mu_sigma * s.sigma3 / p.sigma_r)) -
-                       p.eta * log(T(W(1) - phi_a / p.phi_tilde)));  // Eqs. (10)-(12), (16)
-  return T((p.A * p.sigma_r) * exp(exponent));                       // Eq. (17)
+  // One term per statement: for arrays a single fused expression of three logarithms holds too
+  // many live vector registers and spills (measured 15-20 % slower); the sums are the same.
+  T exponent = T(-p.alpha * log(e_m));                          // Eqs. (10)-(12)
+  exponent += p.n * log(T(s.mu_sigma * s.sigma3 / p.sigma_r));  // Eq. (11)
+  exponent -= p.eta * log(T(W(1) - phi_a / p.phi_tilde));       // Eq. (16)
+  return T((p.A * p.sigma_r) * exp(exponent));                  // Eq. (17)
 }
 }  // namespace detail
 
