@@ -3,6 +3,7 @@
 // quick packing and a paper-sized one (the quick packing tiled periodically: same state), and the
 // time per stage of one Series-1 case at quick scale.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -105,22 +106,34 @@ void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& p
   omp_set_num_threads(1);
 #endif
   std::printf(
-      "\n| packing | bodies | static solver | iterations | static G (MPa) | static s | dynamic "
-      "steps | dynamic G - static | dynamic s | dynamic / static time |\n"
+      "\n| packing | bodies | static solver | iterations | static G (MPa) | static s (first call) "
+      "| "
+      "dynamic steps | dynamic G - static | dynamic s | dynamic / static time |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [label, base] : packings) {
     Simulation s = *base;
     equilibrate_isotropic(s, 100e3, ps.material.friction, ps, 1e-4, ps.max_equilibration_steps);
     std::vector<StaticProbeResult> st;
-    std::vector<double> ts;
+    std::vector<double> ts, t_first;
     std::vector<StaticSolver> solvers{StaticSolver::automatic};
     if (direct) solvers.push_back(StaticSolver::cholmod);
     for (StaticSolver sv : solvers) {
       StaticProbeSettings set;
       set.solver = sv;
-      const auto t0 = clk::now();
+      // the first call in a process pays for the first touch of its ~3 KB per body of work
+      // space (on a VM that can be a quarter of the PCG time); a series probes again and again,
+      // so the figure is the median of three further calls, the first shown beside it
+      auto t0 = clk::now();
       st.push_back(static_probe(s, set));
-      ts.push_back(secs(t0));
+      t_first.push_back(secs(t0));
+      std::vector<double> again;
+      for (int k = 0; k < (sv == StaticSolver::cholmod ? 0 : 3); ++k) {
+        t0 = clk::now();
+        static_probe(s, set);
+        again.push_back(secs(t0));
+      }
+      std::sort(again.begin(), again.end());
+      ts.push_back(again.empty() ? t_first.back() : again[again.size() / 2]);
     }
     for (std::uint64_t steps : {1000, 4000}) {
       Simulation d = s;
@@ -128,10 +141,11 @@ void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& p
       const double G = dynamic_probe(d, 100e3, 1e-5, steps, ps.probe_samples, ps).G;
       const double td = secs(t1);
       for (std::size_t k = 0; k < st.size(); ++k)
-        std::printf("| %s | %zu | %s | %d | %.4f | %.3g | %llu | %+.3f %% | %.3g | %.3g |\n", label,
-                    s.bodies.size(), st[k].solver.c_str(), st[k].solver_iterations,
-                    st[k].G_triaxial / 1e6, ts[k], static_cast<unsigned long long>(steps),
-                    100.0 * (G / st[k].G_triaxial - 1.0), td, td / ts[k]);
+        std::printf("| %s | %zu | %s | %d | %.4f | %.3g (%.3g) | %llu | %+.3f %% | %.3g | %.3g |\n",
+                    label, s.bodies.size(), st[k].solver.c_str(), st[k].solver_iterations,
+                    st[k].G_triaxial / 1e6, ts[k], t_first[k],
+                    static_cast<unsigned long long>(steps), 100.0 * (G / st[k].G_triaxial - 1.0),
+                    td, td / ts[k]);
       std::fflush(stdout);
     }
   }

@@ -117,11 +117,21 @@ struct BlockNetwork {
   void multiply(const std::vector<Matrix6>& X, std::vector<Matrix6>& Y) const {
     Y.resize(bodies);
     for (std::size_t b = 0; b < bodies; ++b) Y[b].noalias() = diag[b] * X[b];
+    add_off_diagonal(X, Y);
+  }
+  /// Y += (K_bb - diagonal blocks) X; returns the column sums of X .* that product, i.e. the
+  /// off-diagonal part of diag(X^T K_bb X) (each contact block counted for both of its bodies).
+  Eigen::Matrix<double, 1, 6> add_off_diagonal(const std::vector<Matrix6>& X,
+                                               std::vector<Matrix6>& Y) const {
+    Eigen::Matrix<double, 1, 6> xkx = Eigen::Matrix<double, 1, 6>::Zero();
     for (std::size_t c = 0; c < off.size(); ++c) {
       const auto a = pair[c][0], b = pair[c][1];
-      Y[a].noalias() += off[c] * X[b];
+      const Matrix6 KX = off[c] * X[b];
+      Y[a] += KX;
       Y[b].noalias() += off[c].transpose() * X[a];
+      xkx += X[a].cwiseProduct(KX).colwise().sum();  // x_a^T K_ab x_b = x_b^T K_ba x_a
     }
+    return 2.0 * xkx;
   }
 };
 
@@ -200,10 +210,10 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
     for (std::size_t b = 0; b < m; ++b) s += A[b].cwiseProduct(B[b]).colwise().sum();
     return s;
   };
-  std::vector<Matrix6> R = N.kbe, Z(m), P(m), Q(m);
+  std::vector<Matrix6> R = N.kbe, Z(m), P(m, Matrix6::Zero()), Q(m);
   for (std::size_t b = 0; b < m; ++b) Z[b].noalias() = Minv[b] * R[b];
-  P = Z;
   Row6 rho = column_dot(R, Z);
+  Row6 beta = Row6::Zero();  // P = Z + P beta, applied in the first pass of the next iteration
   const Row6 kee_diag = N.kee.diagonal().transpose();
   const int w = std::max(2, st.window);
   std::vector<Row6> decrease;  // alpha_j rho_j per iteration
@@ -222,9 +232,16 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
       column_error[i] = 0;
     }
   for (int it = 0; it < st.max_iterations && any_active(); ++it) {
-    N.multiply(P, Q);
-    const Row6 pq = column_dot(P, Q);
-    Row6 alpha, beta;
+    // Q = K_bb P and p^T K_bb p per column, the direction update fused into the first pass
+    // (the loops are memory-bound at scale: one pass fewer over P, Q per iteration)
+    Row6 pq = Row6::Zero();
+    for (std::size_t b = 0; b < m; ++b) {
+      P[b] = Z[b] + P[b] * beta.asDiagonal();
+      Q[b].noalias() = N.diag[b] * P[b];
+      pq += P[b].cwiseProduct(Q[b]).colwise().sum();
+    }
+    pq += N.add_off_diagonal(P, Q);
+    Row6 alpha;
     for (int i = 0; i < 6; ++i)
       alpha[i] = active[static_cast<std::size_t>(i)] && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
     Row6 rho_new = Row6::Zero();
@@ -238,7 +255,6 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
     solved += decrease.back();
     for (int i = 0; i < 6; ++i)
       beta[i] = active[static_cast<std::size_t>(i)] && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
-    for (std::size_t b = 0; b < m; ++b) P[b] = Z[b] + P[b] * beta.asDiagonal();
     rho = rho_new;
     out.iterations = it + 1;
     const int k = static_cast<int>(decrease.size());
