@@ -119,22 +119,28 @@ namespace detail {
 /// stays small and its rounding costs |L| ulps, not |ln G| ~ 20. Measured against quad precision:
 /// within 3 (1 + kappa + |L|) ulps, kappa the inputs' condition number and L = ln(G / (A sigma_r))
 /// (|L| < 10 for soils; it grows only for extreme e_m such as psi_a -> 1).
-template <class T, class S>
-T shear_modulus_kernel(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+template <class V, class S, class E, class Sigma, class Mu>
+V shear_modulus_terms(const Parameters<S>& p, const Mixture& m, const E& e, const Sigma& sigma3,
+                      const Mu& mu_sigma) {
   using std::exp;
   using std::log;
-  using W = detail::mixture_real_t<T>;
+  using W = detail::mixture_real_t<V>;
   const detail::MixtureTerms<W> mix(m);
-  const T e_m = T(s.e * mix.one_plus_r);        // Eq. (3)
-  const T phi_a = T(mix.share / (W(1) + s.e));  // Eq. (2)
+  const V e_m = V(e * mix.one_plus_r);        // Eq. (3)
+  const V phi_a = V(mix.share / (W(1) + e));  // Eq. (2)
   // ln(1 - phi_a/phi_tilde) rather than log1p: the absolute error (what G's relative error
   // sees) is the same ulp, and Eigen vectorises log but not log1p (3x the cost for arrays).
-  // One term per statement: for arrays a single fused expression of three logarithms holds too
-  // many live vector registers and spills (measured 15-20 % slower); the sums are the same.
-  T exponent = T(-p.alpha * log(e_m));                          // Eqs. (10)-(12)
-  exponent += p.n * log(T(s.mu_sigma * s.sigma3 / p.sigma_r));  // Eq. (11)
-  exponent -= p.eta * log(T(W(1) - phi_a / p.phi_tilde));       // Eq. (16)
-  return T((p.A * p.sigma_r) * exp(exponent));                  // Eq. (17)
+  // One term per statement: for arrays a single fused expression of the three logarithms holds
+  // too many live vector registers and spills (measured 15-20 % slower); the sums are the same.
+  V exponent = V(-p.alpha * log(e_m));                      // Eqs. (10)-(12)
+  exponent += p.n * log(V(mu_sigma * sigma3 / p.sigma_r));  // Eq. (11)
+  exponent -= p.eta * log(V(W(1) - phi_a / p.phi_tilde));   // Eq. (16)
+  return V((p.A * p.sigma_r) * exp(exponent));              // Eq. (17)
+}
+
+template <class T, class S>
+T shear_modulus_kernel(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
+  return shear_modulus_terms<T>(p, m, s.e, s.sigma3, s.mu_sigma);
 }
 }  // namespace detail
 
@@ -168,8 +174,15 @@ namespace detail {
 /// stay in L1 cache instead of streaming whole-array temporaries through memory.
 inline constexpr Eigen::Index array_block = 256;
 
-/// Applies kernel(State<Block>) -> Block over a dynamic-size Eigen array of states in blocks of
-/// fixed size (no allocation per block), then the remainder.
+/// Applies kernel(e, sigma3, mu_sigma) -> Block, the three inputs maps of one block of the
+/// states (read in place: copying them cost 13 % of the G kernel), over a dynamic-size Eigen
+/// array of states in blocks of fixed size (no allocation per block), then the remainder. The
+/// kernel's first argument names its value type: type_tag<Block>, then type_tag<Tail>.
+template <class V>
+struct type_tag {
+  using type = V;
+};
+
 template <class T, class Kernel>
 T blockwise(const State<T>& s, Kernel&& kernel) {
   using Scalar = typename T::Scalar;
@@ -183,17 +196,14 @@ T blockwise(const State<T>& s, Kernel&& kernel) {
   Scalar* o = out.data();
   Eigen::Index i = 0;
   for (; i + array_block <= n; i += array_block) {
-    const State<Block> b{Block(Eigen::Map<const Block>(e + i)),
-                         Block(Eigen::Map<const Block>(s3 + i)),
-                         Block(Eigen::Map<const Block>(mu + i))};
-    Eigen::Map<Block>(o + i) = kernel(b);
+    using Map = Eigen::Map<const Block>;
+    Eigen::Map<Block>(o + i) = kernel(type_tag<Block>{}, Map(e + i), Map(s3 + i), Map(mu + i));
   }
   if (i < n) {
     const Eigen::Index r = n - i;
-    using TailMap = Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
-    const State<Tail> b{Tail(TailMap(e + i, r)), Tail(TailMap(s3 + i, r)),
-                        Tail(TailMap(mu + i, r))};
-    Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(o + i, r) = kernel(b);
+    using Map = Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
+    Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(o + i, r) =
+        kernel(type_tag<Tail>{}, Map(e + i, r), Map(s3 + i, r), Map(mu + i, r));
   }
   return out;
 }
@@ -213,8 +223,9 @@ inline constexpr bool is_dynamic_array_v = [] {
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   if constexpr (detail::is_dynamic_array_v<T>) {
-    return detail::blockwise(s,
-                             [&](const auto& b) { return detail::shear_modulus_kernel(p, m, b); });
+    return detail::blockwise(s, [&](auto tag, const auto& e, const auto& s3, const auto& mu) {
+      return detail::shear_modulus_terms<typename decltype(tag)::type>(p, m, e, s3, mu);
+    });
   } else {
     return detail::shear_modulus_kernel(p, m, s);
   }
@@ -224,8 +235,10 @@ T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<
 template <class T, class S>
 T log_shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   if constexpr (detail::is_dynamic_array_v<T>) {
-    return detail::blockwise(
-        s, [&](const auto& b) { return detail::log_shear_modulus_kernel(p, m, b); });
+    return detail::blockwise(s, [&](auto tag, const auto& e, const auto& s3, const auto& mu) {
+      using V = typename decltype(tag)::type;
+      return detail::log_shear_modulus_kernel(p, m, State<V>{V(e), V(s3), V(mu)});
+    });
   } else {
     return detail::log_shear_modulus_kernel(p, m, s);
   }
