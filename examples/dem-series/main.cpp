@@ -117,10 +117,11 @@ int main(int argc, char** argv) {
                  "both")
       ->check(CLI::IsMember({"auto", "static", "dynamic", "both"}));
   std::string static_solver = "auto";
-  app.add_option("--static-solver", static_solver,
-                 "static probe solver: auto (= pcg: block-Jacobi conjugate gradients stopped "
-                 "on the energy-norm error, a direct solve if it does not converge), pcg, ldlt, "
-                 "cholmod (direct), cg (incomplete-Cholesky CG, residual test)")
+  app.add_option(
+         "--static-solver", static_solver,
+         "static probe solver: auto (= pcg: SSOR-preconditioned conjugate gradients stopped "
+         "on the energy-norm error, a direct solve if it does not converge), pcg, ldlt, "
+         "cholmod (direct), cg (incomplete-Cholesky CG, residual test)")
       ->check(CLI::IsMember({"auto", "pcg", "ldlt", "cholmod", "cg"}));
   CLI11_PARSE(app, argc, argv);
 

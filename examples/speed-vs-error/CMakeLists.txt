@@ -21,6 +21,12 @@ if("${_vector_flags}" STREQUAL "" AND EXISTS /proc/cpuinfo)
     if(cpuinfo MATCHES " avx512f " AND cpuinfo MATCHES " avx512dq " AND
        cpuinfo MATCHES " avx512vl " AND cpuinfo MATCHES " avx512bw ")
       list(APPEND _vector_flags -mavx512f -mavx512dq -mavx512vl -mavx512bw)
+      if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+        # GCC 12 warns inside its own avx512fintrin.h (the deliberately undefined __Y of
+        # _mm512_undefined_pd "is used uninitialized", GCC bug 105593, fixed in 13). Only this
+        # benchmark library is built so; the tests build the same headers with every warning on.
+        list(APPEND _vector_flags -Wno-uninitialized -Wno-maybe-uninitialized)
+      endif()
     endif()
   endif()
 endif()

@@ -52,12 +52,13 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     const double G_ref = static_probe(sim, tight).G_triaxial;
     const std::string n = std::to_string(sim.bodies.size()) + " bodies";
     // one row per static solver: median time, and G against the tight direct reference
-    auto static_row = [&](StaticSolver solver, double tol, const char* method,
-                          std::string setting) {
+    auto static_row = [&](StaticSolver solver, double tol, const char* method, std::string setting,
+                          NetworkPreconditioner pc = NetworkPreconditioner::ssor) {
       StaticProbeSettings st;
       st.check_regularisation = false;
       st.solver = solver;
       st.pcg_tolerance = tol;
+      st.pcg_preconditioner = pc;
       StaticProbeResult r;
       const double t = median_seconds(repeats, [&] { r = static_probe(sim, st); });
       if (r.solver_iterations > 0)
@@ -74,9 +75,14 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
       char set[64];
       std::snprintf(set, sizeof set, ", energy tol %.0e", tol);
       static_row(StaticSolver::pcg, tol,
-                 tol == tol0 ? "static probe (block-Jacobi PCG, the default)"
-                             : "static probe (block-Jacobi PCG)",
+                 tol == tol0 ? "static probe (SSOR PCG, the default)" : "static probe (SSOR PCG)",
                  set);
+    }
+    {
+      char set[64];
+      std::snprintf(set, sizeof set, ", energy tol %.0e", tol0);
+      static_row(StaticSolver::pcg, tol0, "static probe (block-Jacobi PCG)", set,
+                 NetworkPreconditioner::block_jacobi);
     }
     ProtocolSettings ps;
     for (std::uint64_t steps : ds.probe_steps) {

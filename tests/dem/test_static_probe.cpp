@@ -1,6 +1,8 @@
 // The static (contact-network) probe of issue 5: closed-form lattice moduli, symmetry and positive
 // definiteness, isotropy of a fines packing, agreement with the dynamic probe, rattlers and a
 // floating cluster.
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -258,20 +260,26 @@ TEST_CASE("Static probe: the PCG tensor exceeds the exact one by a small semi-de
   // solution X, second order in its error; the diagonal excess is the energy-norm error the
   // solver estimates. Checked against a direct factorisation on fines and on a clump mixture.
   for (const Simulation* sim : {&fines_packing(), &clump_mixture()}) {
-    StaticProbeSettings exact, iterative;
+    StaticProbeSettings exact;
     exact.solver = StaticSolver::ldlt;
-    iterative.solver = StaticSolver::pcg;
     const auto re = static_probe(*sim, exact);
-    for (double tol : {1e-3, 1e-6}) {
+    for (auto [pc, tol] : {std::pair{NetworkPreconditioner::ssor, 1e-3},
+                           std::pair{NetworkPreconditioner::ssor, 1e-6},
+                           std::pair{NetworkPreconditioner::block_jacobi, 1e-3},
+                           std::pair{NetworkPreconditioner::block_jacobi, 1e-6}}) {
+      StaticProbeSettings iterative;
+      iterative.solver = StaticSolver::pcg;
+      iterative.pcg_preconditioner = pc;
       iterative.pcg_tolerance = tol;
       const auto rp = static_probe(*sim, iterative);
       REQUIRE(rp.solver == "pcg");
       const Matrix6 D = rp.C - re.C;
       const double cmax = re.C.cwiseAbs().maxCoeff();
-      INFO("bodies " << sim->bodies.size() << " tol " << tol << " iterations "
-                     << rp.solver_iterations << " estimate " << rp.solver_error_estimate
-                     << "\nC_pcg - C_exact [Pa] =\n"
-                     << D);
+      INFO((pc == NetworkPreconditioner::ssor ? "SSOR" : "block Jacobi")
+           << ", bodies " << sim->bodies.size() << " tol " << tol << " iterations "
+           << rp.solver_iterations << " estimate " << rp.solver_error_estimate
+           << "\nC_pcg - C_exact [Pa] =\n"
+           << D);
       CHECK(rp.solver_iterations > 0);
       CHECK(rp.solver_error_estimate < tol);
       // semi-definite up to the round-off of the direct solve
@@ -303,4 +311,46 @@ TEST_CASE("Static probe: a PCG solve that does not converge falls back to a dire
   exact.solver = StaticSolver::ldlt;
   const auto re = static_probe(sim, exact);
   CHECK((r.C - re.C).cwiseAbs().maxCoeff() < 1e-8 * re.C.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("Reverse Cuthill-McKee numbers a shuffled chain and a grid with a narrow band") {
+  // a chain of 50 bodies numbered at random: the order is a permutation, and in it neighbours
+  // are adjacent (bandwidth 1); a 10 x 10 grid: bandwidth at most its side (10)
+  auto bandwidth = [](const std::vector<std::array<std::uint32_t, 2>>& edges,
+                      const std::vector<std::uint32_t>& order) {
+    std::vector<std::int64_t> position(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      position[order[k]] = static_cast<std::int64_t>(k);
+    std::int64_t band = 0;
+    for (const auto& e : edges) band = std::max(band, std::abs(position[e[0]] - position[e[1]]));
+    return band;
+  };
+  auto is_permutation = [](std::vector<std::uint32_t> order) {
+    std::sort(order.begin(), order.end());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      if (order[k] != k) return false;
+    return true;
+  };
+  std::vector<std::uint32_t> label(50);
+  for (std::uint32_t k = 0; k < 50; ++k) label[k] = (k * 37 + 11) % 50;  // 37 coprime to 50
+  std::vector<std::array<std::uint32_t, 2>> chain;
+  for (std::uint32_t k = 0; k + 1 < 50; ++k) chain.push_back({label[k], label[k + 1]});
+  const auto order = reverse_cuthill_mckee(50, chain);
+  REQUIRE(order.size() == 50);
+  CHECK(is_permutation(order));
+  CHECK(bandwidth(chain, order) == 1);
+  std::vector<std::array<std::uint32_t, 2>> grid;
+  for (std::uint32_t i = 0; i < 10; ++i)
+    for (std::uint32_t j = 0; j < 10; ++j) {
+      const std::uint32_t v = label[(i * 10 + j) % 50] + 50 * ((i * 10 + j) / 50);
+      if (j + 1 < 10)
+        grid.push_back({v, label[(i * 10 + j + 1) % 50] + 50 * ((i * 10 + j + 1) / 50)});
+      if (i + 1 < 10)
+        grid.push_back({v, label[(i * 10 + j + 10) % 50] + 50 * ((i * 10 + j + 10) / 50)});
+    }
+  const auto grid_order = reverse_cuthill_mckee(100, grid);
+  CHECK(is_permutation(grid_order));
+  CHECK(bandwidth(grid, grid_order) <= 10);
+  // isolated bodies are numbered too
+  CHECK(is_permutation(reverse_cuthill_mckee(5, std::vector<std::array<std::uint32_t, 2>>{})));
 }

@@ -1,7 +1,7 @@
 /// @file
 /// The contact network of the static probe (issue 5) in 6x6 body blocks, and the solver that makes
-/// the probe cheap: block-Jacobi preconditioned conjugate gradients on all six strain columns at
-/// once, stopped by an estimate of the energy-norm error instead of the residual.
+/// the probe cheap: SSOR (or block-Jacobi) preconditioned conjugate gradients on all six strain
+/// columns at once, stopped by an estimate of the energy-norm error instead of the residual.
 ///
 /// Why energy: the probe needs C = (K_ee - K_eb K_bb^-1 K_be) / V, a quadratic quantity. For any
 /// approximation X of X* = K_bb^-1 K_be the Galerkin form
@@ -28,11 +28,14 @@
 #include <limits>
 #include <vector>
 
+#include "gapstiff/dem/large_pages.hpp"
 #include "gapstiff/dem/measure.hpp"
 
 namespace gapstiff::dem {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
+/// Per-body (or per-contact) 6x6 blocks, in large pages (see large_pages.hpp).
+using BlockVector = LargeVector<Matrix6>;
 
 namespace static_detail {
 
@@ -89,10 +92,10 @@ inline ContactElement contact_element(const ContactGeometry& g, double l, bool g
 /// between two bodies), K_be per body, K_ee. Rows and columns of a body block: u (3), theta (3).
 struct BlockNetwork {
   std::size_t bodies = 0;                          ///< active bodies m
-  std::vector<Matrix6> diag;                       ///< K_aa
-  std::vector<std::array<std::uint32_t, 2>> pair;  ///< (a, b) of each off-diagonal block
-  std::vector<Matrix6> off;                        ///< K_ab (K_ba = K_ab^T)
-  std::vector<Matrix6> kbe;                        ///< K_ae, per body
+  BlockVector diag;                                ///< K_aa
+  LargeVector<std::array<std::uint32_t, 2>> pair;  ///< (a, b) of each off-diagonal block
+  BlockVector off;                                 ///< K_ab (K_ba = K_ab^T)
+  BlockVector kbe;                                 ///< K_ae, per body
   Matrix6 kee = Matrix6::Zero();
   std::size_t contacts = 0, contacts_active = 0, sliding_contacts = 0;
   /// Adds (shift_t, shift_t, shift_t, shift_r, shift_r, shift_r) to every diagonal block.
@@ -114,15 +117,14 @@ struct BlockNetwork {
   /// Y = K_bb X for six columns at once (X, Y per body: rows the body's DOFs, columns the RHS).
   /// (A matrix-free product from n, the arms and kn, kt per contact, half the flops, took the
   /// same 9-10 ms per product at 20,000 bodies on this project's machine, so the blocks stay.)
-  void multiply(const std::vector<Matrix6>& X, std::vector<Matrix6>& Y) const {
+  void multiply(const BlockVector& X, BlockVector& Y) const {
     Y.resize(bodies);
     for (std::size_t b = 0; b < bodies; ++b) Y[b].noalias() = diag[b] * X[b];
     add_off_diagonal(X, Y);
   }
   /// Y += (K_bb - diagonal blocks) X; returns the column sums of X .* that product, i.e. the
   /// off-diagonal part of diag(X^T K_bb X) (each contact block counted for both of its bodies).
-  Eigen::Matrix<double, 1, 6> add_off_diagonal(const std::vector<Matrix6>& X,
-                                               std::vector<Matrix6>& Y) const {
+  Eigen::Matrix<double, 1, 6> add_off_diagonal(const BlockVector& X, BlockVector& Y) const {
     Eigen::Matrix<double, 1, 6> xkx = Eigen::Matrix<double, 1, 6>::Zero();
     for (std::size_t c = 0; c < off.size(); ++c) {
       const auto a = pair[c][0], b = pair[c][1];
@@ -171,67 +173,206 @@ inline BlockNetwork assemble_block_network(const Simulation& sim, const std::vec
   return N;
 }
 
+enum class NetworkPreconditioner {
+  ssor,         ///< symmetric block SOR in reverse Cuthill-McKee order (Eisenstat form)
+  block_jacobi  ///< each body's 6x6 diagonal block
+};
+
 struct NetworkPcgSettings {
   double tolerance = 1e-4;  ///< relative energy-norm error of every column (see the file comment)
   int max_iterations = 5000;
-  int window = 10;  ///< iterations summed by the delayed error estimate
+  /// iterations summed by the delayed error estimate; 0: 5 for SSOR, 10 for block Jacobi. Against
+  /// exact solves (2,500 and 20,000 fines, tolerances 1e-3 - 1e-6) the estimate exceeded the true
+  /// error 3.4-35x for SSOR with 5 and 3-13x for block Jacobi with 10, while block Jacobi with 4
+  /// or fewer and SSOR with 2 stopped above the tolerance.
+  int window = 0;
+  NetworkPreconditioner preconditioner = NetworkPreconditioner::ssor;
+  double omega = 1.2;  ///< SSOR relaxation (1.0-1.2 measured best; 1.4 and 1.6 slower)
 };
 
 struct NetworkPcgResult {
-  std::vector<Matrix6> X;               ///< K_bb^-1 K_be, per body
+  BlockVector X;                        ///< K_bb^-1 K_be, per body
   Matrix6 C_times_V = Matrix6::Zero();  ///< the Galerkin form V C(X) (symmetric)
   int iterations = 0;
   double error_estimate = std::numeric_limits<double>::infinity();  ///< max_i ||e_i||^2 / (V C_ii)
   bool converged = false;
 };
 
+namespace static_detail {
+
+using Row6 = Eigen::Matrix<double, 1, 6>;
+
+/// The stopping rule of both preconditioned solvers (see the file comment): per column the CG
+/// energy decrease alpha_j rho_j summed over the last `window` iterations, raised when the ratio
+/// of the last two window sums says the decay is slow, against tolerance x V C(X)_ii.
+class EnergyStopping {
+ public:
+  EnergyStopping(const Row6& rho0, const Matrix6& kee, int window, double tolerance)
+      : kee_diag_(kee.diagonal().transpose()), window_(std::max(2, window)), tol_(tolerance) {
+    decrease_.reserve(256);
+    for (int i = 0; i < 6; ++i)
+      if (!(rho0[i] > 0)) {  // a zero right-hand side never iterates
+        active_[static_cast<std::size_t>(i)] = false;
+        column_error_[i] = 0;
+      }
+  }
+  [[nodiscard]] bool active(int i) const { return active_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] bool any_active() const {
+    return std::any_of(active_.begin(), active_.end(), [](bool a) { return a; });
+  }
+  [[nodiscard]] double error_estimate() const { return column_error_.maxCoeff(); }
+  /// alpha per column of the new iterate (0 for stopped columns) and pq = p^T K p
+  [[nodiscard]] Row6 step(const Row6& rho, const Row6& pq) const {
+    Row6 alpha;
+    for (int i = 0; i < 6; ++i) alpha[i] = active(i) && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
+    return alpha;
+  }
+  /// beta per column for the next direction
+  [[nodiscard]] Row6 beta(const Row6& rho, const Row6& rho_new) const {
+    Row6 b;
+    for (int i = 0; i < 6; ++i) b[i] = active(i) && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
+    return b;
+  }
+  /// Records an iteration's decrease alpha_j rho_j and stops the columns that have converged.
+  void record(const Row6& alpha, const Row6& rho) {
+    decrease_.emplace_back(alpha.cwiseProduct(rho));
+    solved_ += decrease_.back();
+    const int k = static_cast<int>(decrease_.size()), w = window_;
+    if (k < 2 * w) return;
+    // the column energies V C(X)_ii = K_ee,ii - b_i^T x_i (Galerkin: x^T K x = b^T x, and
+    // b^T x_k = sum_j alpha_j rho_j for CG started from zero)
+    const Row6 energy = kee_diag_ - solved_;
+    const double emax = energy.maxCoeff();
+    Row6 last = Row6::Zero(), before = Row6::Zero();
+    for (int j = k - w; j < k; ++j) last += decrease_[static_cast<std::size_t>(j)];
+    for (int j = k - 2 * w; j < k - w; ++j) before += decrease_[static_cast<std::size_t>(j)];
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 6; ++i) {
+      if (!active(i)) continue;
+      // ||e_{k-w}||^2 = last + ||e_k||^2 >= ||e_k||^2, so `last` is about an upper bound once
+      // the decrease is itself decreasing (q < 0.9: not a plateau); a geometric decay q per
+      // window would leave last q / (1 - q), which exceeds `last` for q > 1/2: the larger of the
+      // two
+      const double q = before[i] > 0 ? last[i] / before[i] : 1.0;
+      const double left = q < 0.9 ? last[i] * std::max(1.0, q / (1.0 - q)) : inf;
+      column_error_[i] = left / std::max(energy[i], 1e-12 * emax);
+      if (column_error_[i] < tol_) active_[static_cast<std::size_t>(i)] = false;
+    }
+  }
+
+ private:
+  Row6 kee_diag_;
+  int window_;
+  double tol_;
+  std::vector<Row6> decrease_;
+  Row6 solved_ = Row6::Zero();
+  std::array<bool, 6> active_{true, true, true, true, true, true};
+  Row6 column_error_ = Row6::Constant(std::numeric_limits<double>::infinity());
+};
+
+/// The Galerkin (variational) tensor V C(X) = K_ee - B^T X - X^T B + X^T K X (scratch: m blocks).
+inline Matrix6 galerkin_times_volume(const BlockNetwork& N, const BlockVector& X,
+                                     BlockVector& scratch) {
+  N.multiply(X, scratch);
+  Matrix6 BX = Matrix6::Zero(), XKX = Matrix6::Zero();
+  for (std::size_t b = 0; b < N.bodies; ++b) {
+    BX.noalias() += N.kbe[b].transpose() * X[b];
+    XKX.noalias() += X[b].transpose() * scratch[b];
+  }
+  const Matrix6 C = N.kee - BX - BX.transpose() + XKX;
+  return 0.5 * (C + C.transpose());
+}
+
+/// (diag + shift)^-1 per body, LDLT (a block singular on its own, a sphere with two contacts has
+/// a free spin, is kept invertible by the shift; a failed one becomes a scaled identity).
+inline Matrix6 shifted_block_inverse(Matrix6 D, std::array<double, 2> shift, double scale = 1.0) {
+  for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? shift[0] : shift[1];
+  D *= scale;
+  Matrix6 inv = Eigen::LDLT<Matrix6>(D).solve(Matrix6::Identity());
+  if (!inv.allFinite()) inv = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
+  return 0.5 * (inv + inv.transpose());
+}
+
+inline void prefetch_block(const Matrix6* x) {
+#if defined(__GNUC__) || defined(__clang__)
+  const char* c = reinterpret_cast<const char*>(x);
+  for (std::size_t o = 0; o < sizeof(Matrix6); o += 64) __builtin_prefetch(c + o);
+  __builtin_prefetch(c + sizeof(Matrix6) - 1);
+#else
+  (void)x;
+#endif
+}
+
+}  // namespace static_detail
+
+/// Reverse Cuthill-McKee order of a contact graph of m bodies (`order[new] = old`): neighbours
+/// get near numbers, so the SSOR sweeps read the blocks they have just written from cache.
+template <class Pairs>
+std::vector<std::uint32_t> reverse_cuthill_mckee(std::size_t m, const Pairs& pairs) {
+  std::vector<std::uint32_t> ptr(m + 1, 0), adj(2 * pairs.size());
+  for (const auto& p : pairs) {
+    ++ptr[p[0] + 1];
+    ++ptr[p[1] + 1];
+  }
+  for (std::size_t i = 0; i < m; ++i) ptr[i + 1] += ptr[i];
+  std::vector<std::uint32_t> fill(ptr.begin(), ptr.end() - 1);
+  for (const auto& p : pairs) {
+    adj[fill[p[0]]++] = p[1];
+    adj[fill[p[1]]++] = p[0];
+  }
+  auto degree = [&ptr](std::uint32_t i) { return ptr[i + 1] - ptr[i]; };
+  // bodies by degree: each component starts from its unnumbered body of least degree
+  std::vector<std::uint32_t> by_degree(m);
+  for (std::size_t i = 0; i < m; ++i) by_degree[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(by_degree.begin(), by_degree.end(),
+                   [&degree](std::uint32_t a, std::uint32_t b) { return degree(a) < degree(b); });
+  std::vector<char> seen(m, 0);
+  std::vector<std::uint32_t> order, next;
+  order.reserve(m);
+  for (const std::uint32_t start : by_degree) {
+    if (seen[start]) continue;
+    std::size_t head = order.size();
+    order.push_back(start);
+    seen[start] = 1;
+    while (head < order.size()) {
+      const std::uint32_t v = order[head++];
+      next.clear();
+      for (auto k = ptr[v]; k < ptr[v + 1]; ++k)
+        if (!seen[adj[k]]) {
+          seen[adj[k]] = 1;
+          next.push_back(adj[k]);
+        }
+      std::sort(next.begin(), next.end(),
+                [&degree](std::uint32_t a, std::uint32_t b) { return degree(a) < degree(b); });
+      order.insert(order.end(), next.begin(), next.end());
+    }
+  }
+  std::reverse(order.begin(), order.end());
+  return order;
+}
+
 /// Six simultaneous block-Jacobi PCG solves of K_bb X = K_be (N's diagonal already holding any
 /// regularisation). The preconditioner inverts each body's diagonal block shifted by
-/// `precond_shift` (t, r) so that a block singular on its own (a sphere with two contacts has a
-/// free spin) stays invertible.
-inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
-                                          std::array<double, 2> precond_shift,
-                                          const NetworkPcgSettings& st = {}) {
+/// `precond_shift` (t, r).
+inline NetworkPcgResult solve_network_jacobi_pcg(const BlockNetwork& N,
+                                                 std::array<double, 2> precond_shift,
+                                                 const NetworkPcgSettings& st) {
+  using static_detail::Row6;
   const std::size_t m = N.bodies;
   NetworkPcgResult out;
   out.X.assign(m, Matrix6::Zero());
-  using Row6 = Eigen::Matrix<double, 1, 6>;
-  std::vector<Matrix6> Minv(m);
+  BlockVector Minv(m);
+  for (std::size_t b = 0; b < m; ++b)
+    Minv[b] = static_detail::shifted_block_inverse(N.diag[b], precond_shift);
+  BlockVector R = N.kbe, Z(m), P(m, Matrix6::Zero()), Q(m);
+  Row6 rho = Row6::Zero();
   for (std::size_t b = 0; b < m; ++b) {
-    Matrix6 D = N.diag[b];
-    for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? precond_shift[0] : precond_shift[1];
-    Eigen::LDLT<Matrix6> ldlt(D);
-    Minv[b] = ldlt.solve(Matrix6::Identity());
-    if (!Minv[b].allFinite())
-      Minv[b] = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
+    Z[b].noalias() = Minv[b] * R[b];
+    rho += R[b].cwiseProduct(Z[b]).colwise().sum();
   }
-  auto column_dot = [m](const std::vector<Matrix6>& A, const std::vector<Matrix6>& B) {
-    Row6 s = Row6::Zero();
-    for (std::size_t b = 0; b < m; ++b) s += A[b].cwiseProduct(B[b]).colwise().sum();
-    return s;
-  };
-  std::vector<Matrix6> R = N.kbe, Z(m), P(m, Matrix6::Zero()), Q(m);
-  for (std::size_t b = 0; b < m; ++b) Z[b].noalias() = Minv[b] * R[b];
-  Row6 rho = column_dot(R, Z);
+  static_detail::EnergyStopping stop(rho, N.kee, st.window > 0 ? st.window : 10, st.tolerance);
   Row6 beta = Row6::Zero();  // P = Z + P beta, applied in the first pass of the next iteration
-  const Row6 kee_diag = N.kee.diagonal().transpose();
-  const int w = std::max(2, st.window);
-  std::vector<Row6> decrease;  // alpha_j rho_j per iteration
-  Row6 solved = Row6::Zero();  // their sum
-  decrease.reserve(256);
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  // columns still iterating (a zero right-hand side never does)
-  std::array<bool, 6> active{true, true, true, true, true, true};
-  auto any_active = [&active] {
-    return std::any_of(active.begin(), active.end(), [](bool a) { return a; });
-  };
-  Row6 column_error = Row6::Constant(inf);
-  for (int i = 0; i < 6; ++i)
-    if (!(rho[i] > 0)) {
-      active[static_cast<std::size_t>(i)] = false;
-      column_error[i] = 0;
-    }
-  for (int it = 0; it < st.max_iterations && any_active(); ++it) {
+  for (int it = 0; it < st.max_iterations && stop.any_active(); ++it) {
     // Q = K_bb P and p^T K_bb p per column, the direction update fused into the first pass
     // (the loops are memory-bound at scale: one pass fewer over P, Q per iteration)
     Row6 pq = Row6::Zero();
@@ -241,9 +382,7 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
       pq += P[b].cwiseProduct(Q[b]).colwise().sum();
     }
     pq += N.add_off_diagonal(P, Q);
-    Row6 alpha;
-    for (int i = 0; i < 6; ++i)
-      alpha[i] = active[static_cast<std::size_t>(i)] && pq[i] > 0 ? rho[i] / pq[i] : 0.0;
+    const Row6 alpha = stop.step(rho, pq);
     Row6 rho_new = Row6::Zero();
     for (std::size_t b = 0; b < m; ++b) {  // one pass: the vectors are memory-bound at scale
       out.X[b].noalias() += P[b] * alpha.asDiagonal();
@@ -251,45 +390,146 @@ inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
       Z[b].noalias() = Minv[b] * R[b];
       rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
     }
-    decrease.emplace_back(alpha.cwiseProduct(rho));
-    solved += decrease.back();
-    for (int i = 0; i < 6; ++i)
-      beta[i] = active[static_cast<std::size_t>(i)] && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
+    stop.record(alpha, rho);
+    beta = stop.beta(rho, rho_new);
     rho = rho_new;
     out.iterations = it + 1;
-    const int k = static_cast<int>(decrease.size());
-    if (k < 2 * w) continue;
-    // the column energies V C(X)_ii = K_ee,ii - b_i^T x_i (Galerkin: x^T K x = b^T x, and
-    // b^T x_k = sum_j alpha_j rho_j for CG started from zero)
-    const Row6 energy = kee_diag - solved;
-    const double emax = energy.maxCoeff();
-    Row6 last = Row6::Zero(), before = Row6::Zero();
-    for (int j = k - w; j < k; ++j) last += decrease[static_cast<std::size_t>(j)];
-    for (int j = k - 2 * w; j < k - w; ++j) before += decrease[static_cast<std::size_t>(j)];
-    for (int i = 0; i < 6; ++i) {
-      if (!active[static_cast<std::size_t>(i)]) continue;
-      // ||e_{k-w}||^2 = last + ||e_k||^2 >= ||e_k||^2, so `last` is about an upper bound once
-      // the decrease is itself decreasing (q < 0.9: not a plateau); a geometric decay q per
-      // window would leave last q / (1 - q), which exceeds `last` for q > 1/2: the larger of the
-      // two
-      const double q = before[i] > 0 ? last[i] / before[i] : 1.0;
-      const double left = q < 0.9 ? last[i] * std::max(1.0, q / (1.0 - q)) : inf;
-      column_error[i] = left / std::max(energy[i], 1e-12 * emax);
-      if (column_error[i] < st.tolerance) active[static_cast<std::size_t>(i)] = false;
+  }
+  out.converged = !stop.any_active();
+  out.error_estimate = stop.error_estimate();
+  out.C_times_V = static_detail::galerkin_times_volume(N, out.X, Q);
+  return out;
+}
+
+/// Six simultaneous SSOR-preconditioned CG solves of K_bb X = K_be with Eisenstat's trick, so
+/// that an iteration costs one backward and one forward block sweep instead of a product and two
+/// sweeps. With D~ = (D + shift)/omega (D the diagonal blocks), U / L the blocks above / below
+/// the diagonal (K = D + L + U) and W = D~ + U, the preconditioner is M = W^T D~^-1 W (SPD when
+/// D~ is); CG runs on K^ = W^-T K W^-1 with the block-diagonal preconditioner D~, and
+/// K^ v = t + W^-T (v - (2 D~ - D) t) with t = W^-1 v. The energy norm of the transformed error
+/// equals that of X, and b^T y = b^T x, so the energy decrease and the stopping rule are those of
+/// block Jacobi; X is updated directly with alpha t.
+/// Measured on one core against block Jacobi (tolerance 1e-4, each with its window): 2,500 fines
+/// 14 against 32 iterations, 0.65-0.9x the time; 20,000 fines 17 against 38 iterations, 0.7x the
+/// time (0.22-0.24 s against 0.32-0.34 s; of SSOR's, about 0.085 s is setup: the row-ordered copy
+/// of the blocks, the inverses, the first sweep, the Galerkin product). The bodies should be
+/// numbered in reverse Cuthill-McKee order (the static probe does): 1-2 iterations fewer and about
+/// 15 % cheaper sweeps.
+inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
+                                               std::array<double, 2> precond_shift,
+                                               const NetworkPcgSettings& st) {
+  using static_detail::Row6;
+  const std::size_t m = N.bodies, nc = N.pair.size();
+  const double omega = st.omega;
+  // the off-diagonal blocks row by row, copied in sweep order: above the diagonal (j > i) for
+  // the backward sweep, below (j < i) for the forward one
+  std::vector<std::uint32_t> up_ptr(m + 1, 0), lo_ptr(m + 1, 0), up_col(nc), lo_col(nc);
+  BlockVector up(nc), lo(nc);
+  for (const auto& p : N.pair) {
+    ++up_ptr[std::min(p[0], p[1]) + 1];
+    ++lo_ptr[std::max(p[0], p[1]) + 1];
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    up_ptr[i + 1] += up_ptr[i];
+    lo_ptr[i + 1] += lo_ptr[i];
+  }
+  {
+    std::vector<std::uint32_t> fu(up_ptr.begin(), up_ptr.end() - 1),
+        fl(lo_ptr.begin(), lo_ptr.end() - 1);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const auto a = N.pair[c][0], b = N.pair[c][1];  // K_ab = off, K_ba = off^T
+      const auto i = std::min(a, b), j = std::max(a, b);
+      up_col[fu[i]] = j;
+      up[fu[i]++] = a < b ? N.off[c] : N.off[c].transpose();
+      lo_col[fl[j]] = i;
+      lo[fl[j]++] = a < b ? N.off[c].transpose() : N.off[c];
     }
   }
-  out.converged = !any_active();
-  out.error_estimate = column_error.maxCoeff();
-  // the Galerkin (variational) tensor: K_ee - B^T X - X^T B + X^T K X
-  N.multiply(out.X, Q);
-  Matrix6 BX = Matrix6::Zero(), XKX = Matrix6::Zero();
+  // D~^-1 and D~ per body; 2 D~ - D = (2 - omega) D~ + shift (saves a block per body)
+  BlockVector Dinv(m), Dt(m);
   for (std::size_t b = 0; b < m; ++b) {
-    BX.noalias() += N.kbe[b].transpose() * out.X[b];
-    XKX.noalias() += out.X[b].transpose() * Q[b];
+    Dinv[b] = static_detail::shifted_block_inverse(N.diag[b], precond_shift, 1.0 / omega);
+    Dt[b] = N.diag[b];
+    for (int i = 0; i < 6; ++i) Dt[b](i, i) += i < 3 ? precond_shift[0] : precond_shift[1];
+    Dt[b] /= omega;
   }
-  out.C_times_V = N.kee - BX - BX.transpose() + XKX;
-  out.C_times_V = 0.5 * (out.C_times_V + out.C_times_V.transpose());
+  const double two_minus_omega = 2.0 - omega;
+  NetworkPcgResult out;
+  out.X.assign(m, Matrix6::Zero());
+  BlockVector R(m), Z(m), P(m, Matrix6::Zero()), T(m), U(m);
+  // r^ = W^-T b (forward sweep), z^ = D~ r^
+  Row6 rho = Row6::Zero();
+  for (std::size_t i = 0; i < m; ++i) {
+    Matrix6 acc = N.kbe[i];
+    for (auto k = lo_ptr[i]; k < lo_ptr[i + 1]; ++k) acc.noalias() -= lo[k] * R[lo_col[k]];
+    R[i].noalias() = Dinv[i] * acc;
+    Z[i].noalias() = Dt[i] * R[i];
+    rho += R[i].cwiseProduct(Z[i]).colwise().sum();
+  }
+  static_detail::EnergyStopping stop(rho, N.kee, st.window > 0 ? st.window : 5, st.tolerance);
+  Row6 beta = Row6::Zero();
+  // the sweeps prefetch a few rows ahead: without it the backward (descending) sweep ran 2-3x
+  // slower than the forward one on this project's machine
+  constexpr std::size_t ahead = 4;
+  using static_detail::prefetch_block;
+  for (int it = 0; it < st.max_iterations && stop.any_active(); ++it) {
+    // backward sweep: p^ = z^ + p^ beta; t = W^-1 p^; u = p^ - (2 D~ - D) t
+    for (std::size_t n = 0; n < m; ++n) {
+      const std::size_t i = m - 1 - n;
+      if (n + ahead < m) {
+        const std::size_t f = i - ahead;
+        for (const BlockVector* v : {&Z, &P, &Dinv, &T, &U}) prefetch_block(&(*v)[f]);
+        for (auto k = up_ptr[f]; k < up_ptr[f + 1]; ++k) prefetch_block(&up[k]);
+      }
+      P[i] = Z[i] + P[i] * beta.asDiagonal();
+      Matrix6 acc = P[i];
+      for (auto k = up_ptr[i]; k < up_ptr[i + 1]; ++k) acc.noalias() -= up[k] * T[up_col[k]];
+      T[i].noalias() = Dinv[i] * acc;  // acc = D~ t
+      U[i] = P[i] - two_minus_omega * acc;
+      U[i].topRows<3>() -= precond_shift[0] * T[i].topRows<3>();
+      U[i].bottomRows<3>() -= precond_shift[1] * T[i].bottomRows<3>();
+    }
+    // forward sweep: u = W^-T u; q^ = t + u; p^T q^
+    Row6 pq = Row6::Zero();
+    for (std::size_t i = 0; i < m; ++i) {
+      if (i + ahead < m) {
+        const std::size_t f = i + ahead;
+        for (const BlockVector* v : {&U, &P, &Dinv, &T}) prefetch_block(&(*v)[f]);
+        for (auto k = lo_ptr[f]; k < lo_ptr[f + 1]; ++k) prefetch_block(&lo[k]);
+      }
+      Matrix6 acc = U[i];
+      for (auto k = lo_ptr[i]; k < lo_ptr[i + 1]; ++k) acc.noalias() -= lo[k] * U[lo_col[k]];
+      U[i].noalias() = Dinv[i] * acc;
+      pq += P[i].cwiseProduct(T[i] + U[i]).colwise().sum();
+    }
+    const Row6 alpha = stop.step(rho, pq);
+    Row6 rho_new = Row6::Zero();
+    for (std::size_t b = 0; b < m; ++b) {
+      out.X[b].noalias() += T[b] * alpha.asDiagonal();
+      R[b].noalias() -= (T[b] + U[b]) * alpha.asDiagonal();
+      Z[b].noalias() = Dt[b] * R[b];
+      rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
+    }
+    stop.record(alpha, rho);
+    beta = stop.beta(rho, rho_new);
+    rho = rho_new;
+    out.iterations = it + 1;
+  }
+  out.converged = !stop.any_active();
+  out.error_estimate = stop.error_estimate();
+  out.C_times_V = static_detail::galerkin_times_volume(N, out.X, T);
   return out;
+}
+
+/// Six simultaneous preconditioned CG solves of K_bb X = K_be (N's diagonal already holding any
+/// regularisation), the preconditioner as `st` says; `precond_shift` (t, r) is added to the
+/// diagonal blocks the preconditioner inverts.
+inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
+                                          std::array<double, 2> precond_shift,
+                                          const NetworkPcgSettings& st = {}) {
+  return st.preconditioner == NetworkPreconditioner::ssor
+             ? solve_network_ssor_pcg(N, precond_shift, st)
+             : solve_network_jacobi_pcg(N, precond_shift, st);
 }
 
 }  // namespace gapstiff::dem

@@ -35,7 +35,8 @@
 /// fn / (kt l) ~ delta / d, i.e. 1e-4 - 1e-3 of G at 10-200 kPa; the probe reports it measured
 /// (StaticProbeResult::geometric_effect when settings.measure_geometric is on).
 ///
-/// Solvers: by default block-Jacobi preconditioned CG on the six strain columns at once, stopped
+/// Solvers: by default SSOR-preconditioned CG (block Jacobi as an option; the bodies numbered in
+/// reverse Cuthill-McKee order for SSOR) on the six strain columns at once, stopped
 /// when the estimated energy-norm error of every column is below pcg_tolerance (1e-4) of its
 /// energy; its tensor is the Galerkin form, above the exact one by a positive semi-definite matrix
 /// of second order in the solution error (static_network.hpp). Direct: Eigen's SimplicialLDLT
@@ -69,7 +70,8 @@
 
 namespace gapstiff::dem {
 
-/// automatic = pcg: block-Jacobi PCG with the energy-norm stopping rule (static_network.hpp), a
+/// automatic = pcg: SSOR (or block-Jacobi) PCG with the energy-norm stopping rule
+/// (static_network.hpp), a
 /// direct solve (CHOLMOD when built in, else LDLT) if it does not converge. ldlt, cholmod: direct.
 /// cg: Eigen's conjugate gradients with an incomplete-Cholesky preconditioner and a residual test
 /// (cg_tolerance), kept for comparison: at 2,000 fines it takes 1,300-1,700 iterations for a
@@ -88,6 +90,9 @@ struct StaticProbeSettings {
   /// differ from the exact ones by about this relative to the diagonal, G by 1-3e-5 (measured)
   double pcg_tolerance = 1e-4;
   int pcg_max_iterations = 5000;
+  /// pcg: SSOR (default; at 20,000 fines 17 iterations against 38 and 0.7x the time of block
+  /// Jacobi, its setup included) or block Jacobi
+  NetworkPreconditioner pcg_preconditioner = NetworkPreconditioner::ssor;
 };
 
 struct StaticProbeResult {
@@ -254,7 +259,8 @@ inline Eigen::SparseMatrix<double> to_sparse(const BlockNetwork& N) {
   return K;
 }
 
-inline Condensed condense(BlockNetwork N, double V, const StaticProbeSettings& st,
+/// Adds the regularisation to N's diagonal blocks (N is not copied: tens of MB at paper scale).
+inline Condensed condense(BlockNetwork& N, double V, const StaticProbeSettings& st,
                           std::string* solver_used) {
   const std::size_t m = N.bodies;
   const auto n = static_cast<Eigen::Index>(6 * m);
@@ -273,6 +279,7 @@ inline Condensed condense(BlockNetwork N, double V, const StaticProbeSettings& s
     NetworkPcgSettings ps;
     ps.tolerance = st.pcg_tolerance;
     ps.max_iterations = st.pcg_max_iterations;
+    ps.preconditioner = st.pcg_preconditioner;
     const double shift = std::max(reg, 1e-6);
     const NetworkPcgResult r = solve_network_pcg(N, {shift * dt, shift * dr}, ps);
     bool finite = r.C_times_V.allFinite();
@@ -374,8 +381,27 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   for (std::size_t i = 0; i < r.bodies; ++i)
     if (active[i]) index[i] = static_cast<std::int64_t>(m++);
   r.bodies_active = m;
+  if (st.pcg_preconditioner == NetworkPreconditioner::ssor &&
+      (st.solver == StaticSolver::automatic || st.solver == StaticSolver::pcg)) {
+    // number the bodies in reverse Cuthill-McKee order of the contact graph (the tensor does not
+    // depend on the numbering; the SSOR sweeps run faster and converge in fewer iterations)
+    std::vector<std::array<std::uint32_t, 2>> edges;
+    edges.reserve(sim.neighbors.pairs.size());
+    const auto& SB = sim.spheres.body;
+    for (const auto& c : sim.neighbors.pairs) {
+      const auto a = SB[c.a], b = SB[c.b];
+      if (c.delta > 0.0 && a != b && active[a] && active[b])
+        edges.push_back(
+            {static_cast<std::uint32_t>(index[a]), static_cast<std::uint32_t>(index[b])});
+    }
+    const std::vector<std::uint32_t> order = reverse_cuthill_mckee(m, edges);
+    std::vector<std::int64_t> renumber(m);
+    for (std::size_t k = 0; k < m; ++k) renumber[order[k]] = static_cast<std::int64_t>(k);
+    for (auto& i : index)
+      if (i >= 0) i = renumber[static_cast<std::size_t>(i)];
+  }
   const double V = sim.cell.volume();
-  const BlockNetwork A = assemble_block_network(sim, active, index, m, st.geometric);
+  BlockNetwork A = assemble_block_network(sim, active, index, m, st.geometric);
   r.contacts = A.contacts;
   r.contacts_active = A.contacts_active;
   r.sliding_contacts = A.sliding_contacts;
@@ -413,7 +439,7 @@ inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSe
   r.anisotropy = nrm > 0 ? (Mm - static_detail::to_mandel(Ciso)).norm() / nrm : 0.0;
   r.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix6>(Mm).eigenvalues().minCoeff();
   if (st.measure_geometric) {
-    const BlockNetwork Ag = assemble_block_network(sim, active, index, m, !st.geometric);
+    BlockNetwork Ag = assemble_block_network(sim, active, index, m, !st.geometric);
     std::string dummy;
     const auto Cg = static_detail::condense(Ag, V, st, &dummy);
     const double Gg = static_detail::triaxial_G(Cg.C, st.triaxial_axis);
