@@ -233,6 +233,14 @@ class EnergyStopping {
     for (int i = 0; i < 6; ++i) b[i] = active(i) && rho[i] > 0 ? rho_new[i] / rho[i] : 0.0;
     return b;
   }
+  /// Ends an iteration: records it (see record), returns beta for the next direction and moves
+  /// rho to rho_new.
+  Row6 advance(const Row6& alpha, Row6& rho, const Row6& rho_new) {
+    record(alpha, rho);
+    const Row6 b = beta(rho, rho_new);
+    rho = rho_new;
+    return b;
+  }
   /// Records an iteration's decrease alpha_j rho_j and stops the columns that have converged.
   void record(const Row6& alpha, const Row6& rho) {
     decrease_.emplace_back(alpha.cwiseProduct(rho));
@@ -291,6 +299,14 @@ inline Matrix6 shifted_block_inverse(Matrix6 D, std::array<double, 2> shift, dou
   Matrix6 inv = Eigen::LDLT<Matrix6>(D).solve(Matrix6::Identity());
   if (!inv.allFinite()) inv = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
   return 0.5 * (inv + inv.transpose());
+}
+
+/// The end of a solve: convergence, the estimate and the Galerkin tensor (scratch: m blocks).
+inline void finish(NetworkPcgResult& out, const EnergyStopping& stop, const BlockNetwork& N,
+                   BlockVector& scratch) {
+  out.converged = !stop.any_active();
+  out.error_estimate = stop.error_estimate();
+  out.C_times_V = galerkin_times_volume(N, out.X, scratch);
 }
 
 inline void prefetch_block(const Matrix6* x) {
@@ -390,14 +406,10 @@ inline NetworkPcgResult solve_network_jacobi_pcg(const BlockNetwork& N,
       Z[b].noalias() = Minv[b] * R[b];
       rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
     }
-    stop.record(alpha, rho);
-    beta = stop.beta(rho, rho_new);
-    rho = rho_new;
+    beta = stop.advance(alpha, rho, rho_new);
     out.iterations = it + 1;
   }
-  out.converged = !stop.any_active();
-  out.error_estimate = stop.error_estimate();
-  out.C_times_V = static_detail::galerkin_times_volume(N, out.X, Q);
+  static_detail::finish(out, stop, N, Q);
   return out;
 }
 
@@ -510,14 +522,10 @@ inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
       Z[b].noalias() = Dt[b] * R[b];
       rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
     }
-    stop.record(alpha, rho);
-    beta = stop.beta(rho, rho_new);
-    rho = rho_new;
+    beta = stop.advance(alpha, rho, rho_new);
     out.iterations = it + 1;
   }
-  out.converged = !stop.any_active();
-  out.error_estimate = stop.error_estimate();
-  out.C_times_V = static_detail::galerkin_times_volume(N, out.X, T);
+  static_detail::finish(out, stop, N, T);
   return out;
 }
 
