@@ -354,3 +354,28 @@ TEST_CASE("Reverse Cuthill-McKee numbers a shuffled chain and a grid with a narr
   // isolated bodies are numbered too
   CHECK(is_permutation(reverse_cuthill_mckee(5, std::vector<std::array<std::uint32_t, 2>>{})));
 }
+
+TEST_CASE("Static probe settings out of range are refused by name") {
+  const Simulation& sim = fines_packing();
+  auto message = [&sim](const StaticProbeSettings& st) {
+    try {
+      (void)static_probe(sim, st);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  StaticProbeSettings axis, tol, iters, reg;
+  axis.triaxial_axis = 3;
+  tol.pcg_tolerance = 0.0;
+  iters.pcg_max_iterations = 0;
+  reg.regularisation = -1e-10;
+  CHECK_THAT(message(axis), Catch::Contains("triaxial_axis = 3"));
+  CHECK_THAT(message(tol), Catch::Contains("pcg_tolerance = 0"));
+  CHECK_THAT(message(iters), Catch::Contains("pcg_max_iterations = 0"));
+  CHECK_THAT(message(reg), Catch::Contains("regularisation = -1e-10"));
+  BlockNetwork empty;
+  NetworkPcgSettings ps;
+  ps.omega = 2.0;
+  CHECK_THROWS_WITH(solve_network_pcg(empty, {0.0, 0.0}, ps), Catch::Contains("omega = 2"));
+}

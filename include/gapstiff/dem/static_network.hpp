@@ -25,7 +25,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "gapstiff/dem/large_pages.hpp"
@@ -535,6 +538,15 @@ inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
 inline NetworkPcgResult solve_network_pcg(const BlockNetwork& N,
                                           std::array<double, 2> precond_shift,
                                           const NetworkPcgSettings& st = {}) {
+  auto fail = [](const char* name, double value, const char* allowed) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    throw std::invalid_argument("dem::solve_network_pcg: " + std::string(name) + " = " + text +
+                                "; allowed: " + allowed);
+  };
+  if (!(st.tolerance > 0.0 && st.tolerance < 1.0)) fail("tolerance", st.tolerance, "(0, 1)");
+  if (st.preconditioner == NetworkPreconditioner::ssor && !(st.omega > 0.0 && st.omega < 2.0))
+    fail("omega", st.omega, "(0, 2) (SSOR is positive definite only there)");
   return st.preconditioner == NetworkPreconditioner::ssor
              ? solve_network_ssor_pcg(N, precond_shift, st)
              : solve_network_jacobi_pcg(N, precond_shift, st);

@@ -64,6 +64,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -370,7 +371,28 @@ inline Condensed condense(BlockNetwork& N, double V, const StaticProbeSettings& 
 
 /// The static probe of the current contact state of `sim` (the last force update: overlaps,
 /// normals, normal forces). Does not modify the simulation.
+/// Throws std::invalid_argument naming the first setting out of range, its value and what is
+/// allowed.
+inline void check_static_probe_settings(const StaticProbeSettings& st) {
+  auto fail = [](const char* name, double value, const char* allowed) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    throw std::invalid_argument("dem::static_probe: " + std::string(name) + " = " + text +
+                                "; allowed: " + allowed);
+  };
+  if (st.triaxial_axis < 0 || st.triaxial_axis > 2)
+    fail("triaxial_axis", st.triaxial_axis, "0, 1 or 2 (x, y, z)");
+  if (!(st.regularisation >= 0.0 && std::isfinite(st.regularisation)))
+    fail("regularisation", st.regularisation, "finite and >= 0");
+  if (!(st.pcg_tolerance > 0.0 && st.pcg_tolerance < 1.0))
+    fail("pcg_tolerance", st.pcg_tolerance, "(0, 1)");
+  if (st.pcg_max_iterations < 1) fail("pcg_max_iterations", st.pcg_max_iterations, ">= 1");
+  if (!(st.cg_tolerance > 0.0 && st.cg_tolerance < 1.0))
+    fail("cg_tolerance", st.cg_tolerance, "(0, 1)");
+}
+
 inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSettings& st = {}) {
+  check_static_probe_settings(st);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   StaticProbeResult r;
