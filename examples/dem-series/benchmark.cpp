@@ -106,9 +106,9 @@ void probe_table(const std::vector<std::pair<const char*, const Simulation*>>& p
   omp_set_num_threads(1);
 #endif
   std::printf(
-      "\n| packing | bodies | static solver | iterations | static G (MPa) | static s (first call) "
-      "| "
-      "dynamic steps | dynamic G - static | dynamic s | dynamic / static time |\n"
+      "\n| packing | bodies | static solver | iterations | static G (MPa) | "
+      "static s (first call) | dynamic steps | dynamic G - static | dynamic s | "
+      "dynamic / static time |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [label, base] : packings) {
     Simulation s = *base;

@@ -36,13 +36,13 @@
 /// (StaticProbeResult::geometric_effect when settings.measure_geometric is on).
 ///
 /// Solvers: by default SSOR-preconditioned CG (block Jacobi as an option; the bodies numbered in
-/// reverse Cuthill-McKee order for SSOR) on the six strain columns at once, stopped
-/// when the estimated energy-norm error of every column is below pcg_tolerance (1e-4) of its
-/// energy; its tensor is the Galerkin form, above the exact one by a positive semi-definite matrix
-/// of second order in the solution error (static_network.hpp). Direct: Eigen's SimplicialLDLT
-/// always; CHOLMOD (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is defined and
-/// <Eigen/CholmodSupport> is available, with the LDLT fallback if it fails; they are also the
-/// fallback of an iterative solve that does not converge (the solver string says so).
+/// reverse Cuthill-McKee order for SSOR) on the six strain columns at once, stopped when the
+/// estimated energy-norm error of every column is below pcg_tolerance (1e-4) of its energy; its
+/// tensor is the Galerkin form, above the exact one by a positive semi-definite matrix of second
+/// order in the solution error (static_network.hpp). Direct: Eigen's SimplicialLDLT always; CHOLMOD
+/// (supernodal LLT) when GAPSTIFF_HAVE_CHOLMOD is defined and <Eigen/CholmodSupport> is available,
+/// with the LDLT fallback if it fails; they are also the fallback of an iterative solve that does
+/// not converge (the solver string says so).
 #pragma once
 
 #include <Eigen/Dense>
@@ -72,8 +72,8 @@
 namespace gapstiff::dem {
 
 /// automatic = pcg: SSOR (or block-Jacobi) PCG with the energy-norm stopping rule
-/// (static_network.hpp), a
-/// direct solve (CHOLMOD when built in, else LDLT) if it does not converge. ldlt, cholmod: direct.
+/// (static_network.hpp), a direct solve (CHOLMOD when built in, else LDLT) if it does not
+/// converge. ldlt, cholmod: direct.
 /// cg: Eigen's conjugate gradients with an incomplete-Cholesky preconditioner and a residual test
 /// (cg_tolerance), kept for comparison: at 2,000 fines it takes 1,300-1,700 iterations for a
 /// relative residual of 1e-8, where pcg takes 30-50 for a tensor to 1e-4 - 1e-6.
@@ -369,8 +369,6 @@ inline Condensed condense(BlockNetwork& N, double V, const StaticProbeSettings& 
 
 }  // namespace static_detail
 
-/// The static probe of the current contact state of `sim` (the last force update: overlaps,
-/// normals, normal forces). Does not modify the simulation.
 /// Throws std::invalid_argument naming the first setting out of range, its value and what is
 /// allowed.
 inline void check_static_probe_settings(const StaticProbeSettings& st) {
@@ -391,6 +389,9 @@ inline void check_static_probe_settings(const StaticProbeSettings& st) {
     fail("cg_tolerance", st.cg_tolerance, "(0, 1)");
 }
 
+/// The static probe of the current contact state of `sim` (the last force update: overlaps,
+/// normals, normal forces). Does not modify the simulation. Settings out of range throw
+/// std::invalid_argument (check_static_probe_settings).
 inline StaticProbeResult static_probe(const Simulation& sim, const StaticProbeSettings& st = {}) {
   check_static_probe_settings(st);
   using clock = std::chrono::steady_clock;
