@@ -294,11 +294,15 @@ inline Matrix6 galerkin_times_volume(const BlockNetwork& N, const BlockVector& X
   return 0.5 * (C + C.transpose());
 }
 
-/// (diag + shift)^-1 per body, LDLT (a block singular on its own, a sphere with two contacts has
-/// a free spin, is kept invertible by the shift; a failed one becomes a scaled identity).
-inline Matrix6 shifted_block_inverse(Matrix6 D, std::array<double, 2> shift, double scale = 1.0) {
+/// D + diag(shift_t x 3, shift_r x 3): a body's block as the preconditioners invert it (a block
+/// singular on its own, a sphere with two contacts has a free spin, stays invertible).
+inline Matrix6 shifted_block(Matrix6 D, std::array<double, 2> shift) {
   for (int i = 0; i < 6; ++i) D(i, i) += i < 3 ? shift[0] : shift[1];
-  D *= scale;
+  return D;
+}
+
+/// D^-1 of a symmetric block by LDLT, symmetrised; a failed one becomes a scaled identity.
+inline Matrix6 block_inverse(const Matrix6& D) {
   Matrix6 inv = Eigen::LDLT<Matrix6>(D).solve(Matrix6::Identity());
   if (!inv.allFinite()) inv = Matrix6::Identity() / std::max(D.diagonal().maxCoeff(), 1e-300);
   return 0.5 * (inv + inv.transpose());
@@ -382,7 +386,7 @@ inline NetworkPcgResult solve_network_jacobi_pcg(const BlockNetwork& N,
   out.X.assign(m, Matrix6::Zero());
   BlockVector Minv(m);
   for (std::size_t b = 0; b < m; ++b)
-    Minv[b] = static_detail::shifted_block_inverse(N.diag[b], precond_shift);
+    Minv[b] = static_detail::block_inverse(static_detail::shifted_block(N.diag[b], precond_shift));
   BlockVector R = N.kbe, Z(m), P(m, Matrix6::Zero()), Q(m);
   Row6 rho = Row6::Zero();
   for (std::size_t b = 0; b < m; ++b) {
@@ -463,10 +467,8 @@ inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
   // D~^-1 and D~ per body; 2 D~ - D = (2 - omega) D~ + shift (saves a block per body)
   BlockVector Dinv(m), Dt(m);
   for (std::size_t b = 0; b < m; ++b) {
-    Dinv[b] = static_detail::shifted_block_inverse(N.diag[b], precond_shift, 1.0 / omega);
-    Dt[b] = N.diag[b];
-    for (int i = 0; i < 6; ++i) Dt[b](i, i) += i < 3 ? precond_shift[0] : precond_shift[1];
-    Dt[b] /= omega;
+    Dt[b] = static_detail::shifted_block(N.diag[b], precond_shift) / omega;
+    Dinv[b] = static_detail::block_inverse(Dt[b]);
   }
   const double two_minus_omega = 2.0 - omega;
   NetworkPcgResult out;
