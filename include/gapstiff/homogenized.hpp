@@ -15,7 +15,10 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
+#include "gapstiff/detail/packet_log.hpp"
 #include "gapstiff/detail/scalar.hpp"
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/hardin.hpp"
@@ -208,6 +211,103 @@ T blockwise(const State<T>& s, Kernel&& kernel) {
   return out;
 }
 
+/// True where Eigen vectorises double (the packet kernel below needs it).
+inline constexpr bool double_packets_v = Eigen::internal::packet_traits<double>::Vectorizable &&
+                                         Eigen::internal::packet_traits<double>::size > 1;
+
+/// The array kernel for double states, the arithmetic of shear_modulus_terms with its three
+/// logarithms from packet::log3 (one division for the three) and no division by the constants
+/// sigma_r and phi_tilde (their reciprocals are taken once): 1.4x the speed of the Eigen array
+/// expression (measured by gapstiff-speed-vs-error with AVX-512; 1.2x with AVX2, 1.1x with SSE2),
+/// within the same bound. A state whose logarithm arguments e_m, mu_sigma sigma3 /
+/// sigma_r, 1 - phi_a / phi_tilde are not all positive and finite gives NaN (callers of the
+/// unchecked kernel validated them; the checked ones refuse such states before).
+/// (Templated on the scalar, double, not on the packet: a vector type as a template argument
+/// draws GCC's -Wignored-attributes.)
+template <class Scalar>
+class ShearModulusPackets {
+  static_assert(std::is_same_v<Scalar, double>, "the packet kernel's constants are for double");
+
+ public:
+  using Packet = typename Eigen::internal::packet_traits<Scalar>::type;
+  static constexpr Eigen::Index size = Eigen::internal::packet_traits<Scalar>::size;
+
+  ShearModulusPackets(const Parameters<Scalar>& p, const Mixture& m)
+      : one_plus_r_(MixtureTerms<double>(m).one_plus_r),
+        share_over_phi_tilde_(MixtureTerms<double>(m).share / p.phi_tilde),
+        inverse_sigma_r_(1.0 / p.sigma_r),
+        alpha_(p.alpha),
+        n_(p.n),
+        eta_(p.eta),
+        scale_(p.A * p.sigma_r) {}
+
+  /// False when a reciprocal of the parameters overflows (the caller then takes the general
+  /// path, which divides).
+  [[nodiscard]] bool usable() const noexcept {
+    return std::isfinite(share_over_phi_tilde_) && std::isfinite(inverse_sigma_r_) &&
+           std::isfinite(one_plus_r_);
+  }
+
+  /// out[i] = G(e[i], sigma3[i], mu_sigma[i]) for i < n; the last partial packet goes through a
+  /// padded copy, so that a state's G does not depend on its place in the array.
+  void operator()(const Scalar* e, const Scalar* sigma3, const Scalar* mu, Scalar* out,
+                  Eigen::Index n) const {
+    using Eigen::internal::ploadu;
+    using Eigen::internal::pstoreu;
+    Eigen::Index i = 0;
+    for (; i + size <= n; i += size) {
+      pstoreu(out + i,
+              evaluate(ploadu<Packet>(e + i), ploadu<Packet>(sigma3 + i), ploadu<Packet>(mu + i)));
+    }
+    if (i < n) {
+      double pad[3][size];
+      double result[size];
+      for (Eigen::Index j = 0; j < size; ++j) {
+        const bool in = i + j < n;
+        pad[0][j] = in ? e[i + j] : 1.0;
+        pad[1][j] = in ? sigma3[i + j] : 1.0;
+        pad[2][j] = in ? mu[i + j] : 1.0;
+      }
+      pstoreu(result,
+              evaluate(ploadu<Packet>(pad[0]), ploadu<Packet>(pad[1]), ploadu<Packet>(pad[2])));
+      for (Eigen::Index j = 0; i + j < n; ++j) out[i + j] = result[j];
+    }
+  }
+
+ private:
+  [[nodiscard]] Packet evaluate(const Packet& e, const Packet& sigma3, const Packet& mu) const {
+    using namespace Eigen::internal;
+    const Packet one = pset1<Packet>(1.0);
+    const Packet e_m = pmul(e, pset1<Packet>(one_plus_r_));                         // Eq. (3)
+    const Packet stress = pmul(pmul(mu, sigma3), pset1<Packet>(inverse_sigma_r_));  // Eq. (11)
+    // 1 - phi_a / phi_tilde with phi_a = share / (1 + e), Eqs. (2), (16)
+    const Packet pole = psub(one, pdiv(pset1<Packet>(share_over_phi_tilde_), padd(one, e)));
+    Packet ln_e_m;
+    Packet ln_stress;
+    Packet ln_pole;
+    packet::log3(e_m, stress, pole, ln_e_m, ln_stress, ln_pole);
+    Packet exponent = pmul(pset1<Packet>(-alpha_), ln_e_m);  // Eqs. (10)-(12)
+    exponent = pmadd(pset1<Packet>(n_), ln_stress, exponent);
+    exponent = pmadd(pset1<Packet>(-eta_), ln_pole, exponent);     // Eq. (16)
+    const Packet g = pmul(pset1<Packet>(scale_), pexp(exponent));  // Eq. (17)
+    const Packet zero = pzero(one);
+    const Packet infinity = pset1<Packet>(std::numeric_limits<double>::infinity());
+    const auto inside = [&](const Packet& x) {
+      return pand(pcmp_lt(zero, x), pcmp_lt(x, infinity));
+    };
+    const Packet valid = pand(pand(inside(e_m), inside(stress)), inside(pole));
+    return pselect(valid, g, pset1<Packet>(std::numeric_limits<double>::quiet_NaN()));
+  }
+
+  double one_plus_r_;
+  double share_over_phi_tilde_;
+  double inverse_sigma_r_;
+  double alpha_;
+  double n_;
+  double eta_;
+  double scale_;
+};
+
 template <class T>
 inline constexpr bool is_dynamic_array_v = [] {
   if constexpr (is_eigen_array_v<T>) {
@@ -223,6 +323,15 @@ inline constexpr bool is_dynamic_array_v = [] {
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   if constexpr (detail::is_dynamic_array_v<T>) {
+    if constexpr (detail::double_packets_v && std::is_same_v<typename T::Scalar, double> &&
+                  std::is_floating_point_v<S>) {
+      const detail::ShearModulusPackets<typename T::Scalar> kernel(p.template cast<double>(), m);
+      if (kernel.usable()) {
+        T out(s.e.rows(), s.e.cols());
+        kernel(s.e.data(), s.sigma3.data(), s.mu_sigma.data(), out.data(), s.e.size());
+        return out;
+      }
+    }
     return detail::blockwise(s, [&](auto tag, const auto& e, const auto& s3, const auto& mu) {
       return detail::shear_modulus_terms<typename decltype(tag)::type>(p, m, e, s3, mu);
     });

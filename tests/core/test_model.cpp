@@ -2,9 +2,12 @@
 // independent quad-precision evaluation, hard cases included.
 #include <catch2/catch.hpp>
 #include <cfloat>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <gapstiff/gapstiff.hpp>
 #include <random>
+#include <vector>
 
 #include "reference.hpp"
 
@@ -35,6 +38,13 @@ void check_accurate(const Preset& p, const ReferenceState& s, bool psi_exact = f
   const double g_powers = shear_modulus_from_powers_unchecked(
       p.parameters, Mixture{s.psi_a, s.rho_f, s.rho_a}, State<double>{s.e, s.sigma3, s.mu_sigma});
   REQUIRE(std::abs(relative_error(g_powers, ref)) <= 2.0 * cond * eps);
+  // The array kernel (packets of doubles, three logarithms from one division), same bound.
+  const auto one = [](double x) { return Eigen::ArrayXd::Constant(1, x); };
+  const Eigen::ArrayXd g_array =
+      shear_modulus(p.parameters, Mixture{s.psi_a, s.rho_f, s.rho_a},
+                    State<Eigen::ArrayXd>{one(s.e), one(s.sigma3), one(s.mu_sigma)});
+  CAPTURE(g_array(0));
+  REQUIRE(std::abs(relative_error(g_array(0), ref)) <= k * (cond + L) * eps);
 }
 }  // namespace
 
@@ -166,4 +176,79 @@ TEST_CASE("Regime: phi_a above phi_hat is flagged, not refused", "[model][struct
   CHECK(high.regime == Regime::transitional);
   CHECK(std::isfinite(high.G));
   CHECK(classify_structure(0.8, 0.4, 0.74) == Regime::aggregate_sustained);
+}
+
+TEST_CASE("Array kernel: every element within the bound, whatever the length and its place",
+          "[model][accuracy][eigen]") {
+  // Lengths around the packet sizes (2, 4, 8 doubles), so that full packets and the padded last
+  // one are both exercised; each element must not depend on where in the array it sits.
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (const Preset& p : presets::table2) {
+    const Parameters<double>& q = p.parameters;
+    const double psi = 0.6;
+    const Mixture m{psi, p.rho_f, p.rho_a};
+    const double share = psi * p.rho_f / (psi * p.rho_f + (1 - psi) * p.rho_a);
+    const double e_pole = share / q.phi_tilde - 1.0;  // phi_a = phi_tilde here
+    for (int n : {1, 2, 3, 5, 7, 8, 9, 15, 17, 64, 257}) {
+      Eigen::ArrayXd e(n), s3(n), mu(n);
+      for (int i = 0; i < n; ++i) {
+        // every third state within 1e-10..1e-2 of the pole, the others across the range
+        const double gap = i % 3 == 0 ? std::pow(10.0, -10.0 + 8.0 * U(rng)) : 0.05 + U(rng);
+        e(i) = std::max(e_pole, 0.2) * (1.0 + gap);
+        s3(i) = std::pow(10.0, 8.0 * U(rng));
+        mu(i) = 0.5 + 0.5 * U(rng);
+      }
+      const Eigen::ArrayXd g = shear_modulus_unchecked(q, m, State<Eigen::ArrayXd>{e, s3, mu});
+      const Eigen::ArrayXd g_reversed = shear_modulus_unchecked(
+          q, m, State<Eigen::ArrayXd>{e.reverse(), s3.reverse(), mu.reverse()});
+      for (int i = 0; i < n; ++i) {
+        const ReferenceState s{e(i), psi, p.rho_f, p.rho_a, s3(i), mu(i)};
+        const ref_real ref = ref_shear_modulus(q, s);
+        const double cond = condition_number(q, s);
+        const double L = std::abs(std::log(static_cast<double>(ref) / (q.A * q.sigma_r)));
+        CAPTURE(p.key, n, i, e(i), s3(i), g(i), static_cast<double>(ref), cond, L);
+        REQUIRE(std::abs(relative_error(g(i), ref)) <= 3.0 * (cond + L) * eps);
+        REQUIRE(g_reversed(n - 1 - i) == g(i));
+      }
+    }
+  }
+}
+
+TEST_CASE("Array kernel: states outside the domain give NaN unchecked, and a named error checked",
+          "[model][errors][eigen]") {
+  const Preset& p = presets::dem_natural;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Mixture m{0.6, p.rho_f, p.rho_a};
+  const double e_pole = 0.6 / p.parameters.phi_tilde - 1.0;  // equal densities: share = psi_a
+  REQUIRE(p.rho_f == p.rho_a);
+  // one bad value per element, in each of the three inputs, amid valid states
+  const std::vector<std::array<double, 3>> bad{
+      {-0.1, 1e5, 1.0}, {0.0, 1e5, 1.0}, {nan, 1e5, 1.0}, {inf, 1e5, 1.0},
+      {0.8, -1.0, 1.0}, {0.8, 0.0, 1.0}, {0.8, nan, 1.0}, {0.8, inf, 1.0},
+      {0.8, 1e5, -1.0}, {0.8, 1e5, nan}, {e_pole, 1e5, 1.0}, {0.5 * e_pole, 1e5, 1.0}};
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const int n = 11;
+    const int at = static_cast<int>(k) % n;
+    Eigen::ArrayXd e = Eigen::ArrayXd::Constant(n, 0.8), s3 = Eigen::ArrayXd::Constant(n, 1e5),
+                   mu = Eigen::ArrayXd::Ones(n);
+    e(at) = bad[k][0];
+    s3(at) = bad[k][1];
+    mu(at) = bad[k][2];
+    CAPTURE(k, bad[k][0], bad[k][1], bad[k][2]);
+    const State<Eigen::ArrayXd> states{e, s3, mu};
+    const Eigen::ArrayXd g = shear_modulus_unchecked(p.parameters, m, states);
+    const double good = shear_modulus(p.parameters, m, State<double>{0.8, 1e5});
+    for (int i = 0; i < n; ++i) {
+      if (i == at) {
+        REQUIRE(std::isnan(g(i)));
+      } else {
+        REQUIRE(g(i) == Approx(good).epsilon(4 * eps));
+      }
+    }
+    const Outcome<Eigen::ArrayXd> checked = try_shear_modulus(p.parameters, m, states);
+    REQUIRE_FALSE(checked.ok());
+    REQUIRE(checked.diagnostic.index == at);
+  }
 }
