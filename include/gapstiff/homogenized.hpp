@@ -260,8 +260,9 @@ class ShearModulusPackets {
               evaluate(ploadu<Packet>(e + i), ploadu<Packet>(sigma3 + i), ploadu<Packet>(mu + i)));
     }
     if (i < n) {
-      double pad[3][size];
-      double result[size];
+      constexpr auto lanes = static_cast<std::size_t>(size);
+      double pad[3][lanes];
+      double result[lanes];
       for (Eigen::Index j = 0; j < size; ++j) {
         const bool in = i + j < n;
         pad[0][j] = in ? e[i + j] : 1.0;
