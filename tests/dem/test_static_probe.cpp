@@ -5,6 +5,11 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/protocol.hpp"
@@ -378,4 +383,130 @@ TEST_CASE("Static probe settings out of range are refused by name") {
   NetworkPcgSettings ps;
   ps.omega = 2.0;
   CHECK_THROWS_WITH(solve_network_pcg(empty, {0.0, 0.0}, ps), Catch::Contains("omega = 2"));
+}
+
+TEST_CASE("SSOR PCG: bodies whose diagonal block takes the shift (none, some, all) solve exactly") {
+  // The SSOR solver scales each body by the Cholesky factor of its own diagonal block, and only
+  // where that block is nearly singular (a free spin) by the shifted block, with a correction
+  // term in the iteration. A large preconditioner shift sends every body down the second path;
+  // the solve must still reach the direct tensor.
+  const Simulation& sim = fines_packing();
+  StaticProbeSettings exact;
+  exact.solver = StaticSolver::ldlt;
+  const StaticProbeResult re = static_probe(sim, exact);
+  StaticProbeResult info;
+  const std::vector<char> active = static_probe_active_bodies(sim, info);
+  std::vector<std::int64_t> index(sim.bodies.size(), -1);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < active.size(); ++i)
+    if (active[i]) index[i] = static_cast<std::int64_t>(m++);
+  BlockNetwork N = assemble_block_network(sim, active, index, m, false);
+  const auto [dt, dr] = N.mean_diagonal();
+  N.add_to_diagonal(exact.regularisation * dt, exact.regularisation * dr);
+  const double V = sim.cell.volume(), cmax = re.C.cwiseAbs().maxCoeff();
+  for (const double f : {1e-6, 5e-4, 10.0}) {
+    const std::array<double, 2> shift{f * dt, f * dr};
+    const auto scaling = static_detail::ssor_scaling(N, shift, 1.2);
+    NetworkPcgSettings ps;
+    ps.tolerance = 1e-9;
+    const NetworkPcgResult r = solve_network_pcg(N, shift, ps);
+    INFO("shift " << f << " x mean diagonal: " << scaling.shifted.size() << " of " << m
+                  << " bodies shifted, " << r.iterations << " iterations");
+    if (f == 10.0) CHECK(scaling.shifted.size() == m);
+    if (f == 5e-4) CHECK((scaling.shifted.size() > 0 && scaling.shifted.size() < m));
+    CHECK(r.converged);
+    CHECK((r.C_times_V / V - re.C).cwiseAbs().maxCoeff() < 1e-7 * cmax);
+  }
+}
+
+TEST_CASE("Large blocks are 2 MiB-aligned, kept for reuse up to the limit, and released") {
+  release_large_blocks();
+  auto& cache = large_pages_detail::BlockCache::instance();
+  REQUIRE(cache.kept_bytes() == 0);
+  const std::size_t n = (std::size_t{6} << 20) / sizeof(Matrix6);  // 6 MiB of blocks
+  const Matrix6* first = nullptr;
+  {
+    BlockVector v(n, Matrix6::Constant(1.0));
+    first = v.data();
+    CHECK(reinterpret_cast<std::uintptr_t>(first) % (std::size_t{2} << 20) == 0);
+  }
+  CHECK(cache.kept_bytes() >= n * sizeof(Matrix6));
+  {
+    BlockVector w(n, Matrix6::Zero());  // the same size again: the kept block, zeroed
+    CHECK(w.data() == first);
+    CHECK(w.back().isZero());
+    CHECK(cache.kept_bytes() == 0);
+  }
+  {  // more than the limit freed at once: the excess goes back to the system
+    std::vector<BlockVector> many;
+    const std::size_t count = large_block_cache_limit / (n * sizeof(Matrix6)) + 3;
+    for (std::size_t k = 0; k < count; ++k) many.emplace_back(n);
+  }
+  CHECK(cache.kept_bytes() <= large_block_cache_limit);
+  CHECK(cache.kept_bytes() > 0);
+  // two threads allocating and freeing at once (for the sanitizer builds)
+  auto churn = [n] {
+    for (int k = 0; k < 20; ++k) {
+      BlockVector v(n / 2 + static_cast<std::size_t>(k) * 1000);
+      v.front() = Matrix6::Identity();
+    }
+  };
+  std::thread a(churn), b(churn);
+  a.join();
+  b.join();
+  release_large_blocks();
+  CHECK(cache.kept_bytes() == 0);
+}
+
+TEST_CASE("The contact element equals B_p^T K_c B_q formed densely") {
+  // An independent dense evaluation of the element from its definition (static_network.hpp):
+  // B_a = [-I, S(r_a)], B_b = [I, -S(r_b)], B_e E = E D, K_c = kn n n^T + kt' (I - n n^T).
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> N01(0.0, 1.0);
+  auto S = [](const double* v) {
+    Eigen::Matrix3d m;
+    m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+    return m;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    ContactGeometry g;
+    Eigen::Vector3d n(N01(rng), N01(rng), N01(rng));
+    n.normalize();
+    for (int k = 0; k < 3; ++k) {
+      g.n[k] = n[k];
+      g.arm_a[k] = 1e-3 * N01(rng);
+      g.arm_b[k] = 1e-3 * N01(rng);
+      g.branch[k] = 1e-3 * N01(rng);
+    }
+    g.kn = 1e6 * (1.0 + std::abs(N01(rng)));
+    g.kt = 0.7 * g.kn;
+    g.fn = 0.2;
+    const double l = 1.4e-3;
+    for (const bool geometric : {false, true}) {
+      const double kt = geometric ? g.kt - g.fn / l : g.kt;
+      const Eigen::Matrix3d Kc =
+          g.kn * n * n.transpose() + kt * (Eigen::Matrix3d::Identity() - n * n.transpose());
+      Eigen::Matrix<double, 3, 6> Ba, Bb, Be = Eigen::Matrix<double, 3, 6>::Zero();
+      Ba << -Eigen::Matrix3d::Identity(), S(g.arm_a);
+      Bb << Eigen::Matrix3d::Identity(), -S(g.arm_b);
+      // (E D)_i = sum_j E_ij D_j with the Voigt order 11 22 33 23 13 12 and gamma = 2 eps
+      const double* D = g.branch;
+      const int voigt[3][3] = {{0, 5, 4}, {5, 1, 3}, {4, 3, 2}};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) Be(i, voigt[i][j]) += (i == j ? 1.0 : 0.5) * D[j];
+      const auto e = static_detail::contact_element(g, l, geometric);
+      const std::array<std::pair<const Matrix6*, Matrix6>, 6> pairs{
+          std::pair{&e.aa, Matrix6(Ba.transpose() * Kc * Ba)},
+          std::pair{&e.ab, Matrix6(Ba.transpose() * Kc * Bb)},
+          std::pair{&e.bb, Matrix6(Bb.transpose() * Kc * Bb)},
+          std::pair{&e.ae, Matrix6(Ba.transpose() * Kc * Be)},
+          std::pair{&e.be, Matrix6(Bb.transpose() * Kc * Be)},
+          std::pair{&e.ee, Matrix6(Be.transpose() * Kc * Be)}};
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const Matrix6& ref = pairs[k].second;
+        CAPTURE(trial, geometric, k);
+        CHECK((*pairs[k].first - ref).cwiseAbs().maxCoeff() <= 1e-14 * ref.cwiseAbs().maxCoeff());
+      }
+    }
+  }
 }

@@ -53,21 +53,25 @@ inline Eigen::Matrix3d cross_matrix(const double* v) {
 /// macro strain, engineering shear): Delta = B_a q_a + B_b q_b + B_e E with
 /// B_a = [-I, S(r_a)], B_b = [I, -S(r_b)], (B_e E) = E D; f = K_c Delta with
 /// K_c = kn n n^T + kt (I - n n^T) (Eq. 6 tangents), optionally minus the geometric term
-/// fn / l (I - n n^T). The blocks are B_p^T K_c B_q (6x6 each).
+/// fn / l (I - n n^T). The blocks are B_p^T K_c B_q (6x6 each), written out in 3x3 pieces with
+/// S^T = -S (half the flops of the six dense products, which took 0.6 us per contact; a test
+/// compares them with those products):
+///   aa = [K, -K S_a; -(K S_a)^T, -S_a K S_a],  ab = [-K, K S_b; (K S_a)^T, S_a K S_b],
+///   bb = [K, -K S_b; -(K S_b)^T, -S_b K S_b],  ae = [-K B_e; -S_a K B_e],  be = [K B_e; S_b K
+///   B_e].
 struct ContactElement {
   Matrix6 aa, ab, bb, ae, be, ee;
 };
 
 inline ContactElement contact_element(const ContactGeometry& g, double l, bool geometric) {
   const Eigen::Vector3d n(g.n[0], g.n[1], g.n[2]);
-  const Eigen::Matrix3d nn = n * n.transpose();
-  const Eigen::Matrix3d Pt = Eigen::Matrix3d::Identity() - nn;
-  Eigen::Matrix3d Kc = g.kn * nn + g.kt * Pt;
-  if (geometric) Kc -= g.fn / l * Pt;
+  const double kt = geometric ? g.kt - g.fn / l : g.kt;  // K_c = kt I + (kn - kt) n n^T
+  Eigen::Matrix3d K = (g.kn - kt) * (n * n.transpose());
+  K.diagonal().array() += kt;
+  const Eigen::Matrix3d Sa = cross_matrix(g.arm_a), Sb = cross_matrix(g.arm_b);
+  const Eigen::Matrix3d KSa = K * Sa, KSb = K * Sb;
   using M36 = Eigen::Matrix<double, 3, 6>;
-  M36 Ba, Bb, Be = M36::Zero();
-  Ba << -Eigen::Matrix3d::Identity(), cross_matrix(g.arm_a);
-  Bb << Eigen::Matrix3d::Identity(), -cross_matrix(g.arm_b);
+  M36 Be = M36::Zero();
   const double* D = g.branch;
   Be(0, 0) = D[0];
   Be(1, 1) = D[1];
@@ -78,13 +82,14 @@ inline ContactElement contact_element(const ContactGeometry& g, double l, bool g
   Be(2, 4) = 0.5 * D[0];
   Be(0, 5) = 0.5 * D[1];
   Be(1, 5) = 0.5 * D[0];
-  const M36 KBa = Kc * Ba, KBb = Kc * Bb, KBe = Kc * Be;
+  const M36 KBe = K * Be;
   ContactElement e;
-  e.aa.noalias() = Ba.transpose() * KBa;
-  e.ab.noalias() = Ba.transpose() * KBb;
-  e.bb.noalias() = Bb.transpose() * KBb;
-  e.ae.noalias() = Ba.transpose() * KBe;
-  e.be.noalias() = Bb.transpose() * KBe;
+  // B_a^T = [-I; -S_a], B_b^T = [I; S_b]
+  e.aa << K, -KSa, -KSa.transpose(), -Sa * KSa;
+  e.ab << -K, KSb, KSa.transpose(), Sa * KSb;
+  e.bb << K, -KSb, -KSb.transpose(), -Sb * KSb;
+  e.ae << -KBe, -Sa * KBe;
+  e.be << KBe, Sb * KBe;
   e.ee.noalias() = Be.transpose() * KBe;
   return e;
 }
@@ -420,68 +425,98 @@ inline NetworkPcgResult solve_network_jacobi_pcg(const BlockNetwork& N,
   return out;
 }
 
+namespace static_detail {
+/// The block-diagonal scaling of the SSOR solver: per body L_i^-1 with L_i L_i^T = D~_i =
+/// (D_i + S_i) / omega (Cholesky), S_i = 0 where D_i alone is safely positive definite (every
+/// pivot of its Cholesky factor at least 1e3 x the preconditioner shift) and the shift
+/// diag(t, t, t, r, r, r) otherwise; and, for the shifted bodies only, F_i = L_i^-1 S_i L_i^-T.
+struct SsorScaling {
+  BlockVector inverse_factor;          ///< L_i^-1 (lower triangular)
+  std::vector<std::uint32_t> shifted;  ///< bodies with S_i != 0
+  std::vector<Matrix6> shift_term;     ///< F_i of those bodies, in the same order
+};
+
+inline SsorScaling ssor_scaling(const BlockNetwork& N, std::array<double, 2> shift, double omega) {
+  SsorScaling out;
+  out.inverse_factor.resize(N.bodies);
+  const Matrix6 S = shifted_block(Matrix6::Zero(), shift);
+  const double safe = 1e3 * std::min(shift[0], shift[1]);
+  for (std::size_t b = 0; b < N.bodies; ++b) {
+    Eigen::LLT<Matrix6> llt(N.diag[b] / omega);
+    bool ok = llt.info() == Eigen::Success;
+    if (ok) {
+      const Matrix6& L = llt.matrixLLT();
+      for (int k = 0; k < 6 && ok; ++k) ok = omega * L(k, k) * L(k, k) >= safe;
+    }
+    if (!ok) llt.compute((N.diag[b] + S) / omega);
+    Matrix6 inv = Matrix6::Identity();
+    if (llt.info() == Eigen::Success) {
+      llt.matrixL().solveInPlace(inv);
+    } else {  // not even the shifted block factors: a scaled identity
+      inv /= std::sqrt(std::max(N.diag[b].diagonal().maxCoeff(), 1e-300) / omega);
+    }
+    if (!inv.allFinite()) inv = Matrix6::Identity();
+    out.inverse_factor[b] = inv.triangularView<Eigen::Lower>();
+    if (!ok) {
+      out.shifted.push_back(static_cast<std::uint32_t>(b));
+      out.shift_term.emplace_back(inv * S * inv.transpose());
+    }
+  }
+  return out;
+}
+}  // namespace static_detail
+
 /// Six simultaneous SSOR-preconditioned CG solves of K_bb X = K_be with Eisenstat's trick, so
 /// that an iteration costs one backward and one forward block sweep instead of a product and two
-/// sweeps. With D~ = (D + shift)/omega (D the diagonal blocks), U / L the blocks above / below
-/// the diagonal (K = D + L + U) and W = D~ + U, the preconditioner is M = W^T D~^-1 W (SPD when
-/// D~ is); CG runs on K^ = W^-T K W^-1 with the block-diagonal preconditioner D~, and
-/// K^ v = t + W^-T (v - (2 D~ - D) t) with t = W^-1 v. The energy norm of the transformed error
-/// equals that of X, and b^T y = b^T x, so the energy decrease and the stopping rule are those of
-/// block Jacobi; X is updated directly with alpha t.
+/// sweeps, on the block-scaled system K' = L^-1 K L^-T (L L^T = D~ = (D + S) / omega per body,
+/// see SsorScaling), whose preconditioner diagonal is the identity: no block products with D~ or
+/// its inverse are left in the iteration (a third fewer products, and two block arrays less to
+/// stream). With U' / L' = U'^T the blocks above / below the diagonal of K' and W = I + U', the
+/// preconditioner is M = W^T W; CG runs on K^ = W^-T K' W^-1 unpreconditioned, and
+/// K^ v = t + W^-T (v - (2 I - D') t) with t = W^-1 v and 2 I - D' = (2 - omega) I + F (F = 0 but
+/// for the shifted bodies). The energy norm of the transformed error equals that of X, and
+/// b'^T x' = b^T x, so the energy decrease and the stopping rule are those of block Jacobi; X' is
+/// updated with alpha t and X = L^-T X' at the end. The forward sweep runs over the rows of U'
+/// (row i of U' is column i of L'), so the off-diagonal blocks are stored once.
 /// Measured on one core against block Jacobi (tolerance 1e-4, each with its window): 2,500 fines
-/// 14 against 32 iterations, 0.65-0.9x the time; 20,000 fines 17 against 38 iterations, 0.7x the
-/// time (0.22-0.24 s against 0.32-0.34 s; of SSOR's, about 0.085 s is setup: the row-ordered copy
-/// of the blocks, the inverses, the first sweep, the Galerkin product). The bodies should be
-/// numbered in reverse Cuthill-McKee order (the static probe does): 1-2 iterations fewer and about
-/// 15 % cheaper sweeps.
+/// 14 against 32 iterations, 0.65-0.9x the time; 20,000 fines 17 against 38 iterations. The bodies
+/// should be numbered in reverse Cuthill-McKee order (the static probe does): 1-2 iterations fewer
+/// and about 15 % cheaper sweeps.
 inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
                                                std::array<double, 2> precond_shift,
                                                const NetworkPcgSettings& st) {
   using static_detail::Row6;
   const std::size_t m = N.bodies, nc = N.pair.size();
   const double omega = st.omega;
-  // the off-diagonal blocks row by row, copied in sweep order: above the diagonal (j > i) for
-  // the backward sweep, below (j < i) for the forward one
-  std::vector<std::uint32_t> up_ptr(m + 1, 0), lo_ptr(m + 1, 0), up_col(nc), lo_col(nc);
-  BlockVector up(nc), lo(nc);
-  for (const auto& p : N.pair) {
-    ++up_ptr[std::min(p[0], p[1]) + 1];
-    ++lo_ptr[std::max(p[0], p[1]) + 1];
-  }
-  for (std::size_t i = 0; i < m; ++i) {
-    up_ptr[i + 1] += up_ptr[i];
-    lo_ptr[i + 1] += lo_ptr[i];
-  }
+  const static_detail::SsorScaling scaling = static_detail::ssor_scaling(N, precond_shift, omega);
+  const BlockVector& Linv = scaling.inverse_factor;
+  // the scaled blocks above the diagonal, row by row: U'_ij = L_i^-1 K_ij L_j^-T (j > i)
+  std::vector<std::uint32_t> up_ptr(m + 1, 0), up_col(nc);
+  BlockVector up(nc);
+  for (const auto& p : N.pair) ++up_ptr[std::min(p[0], p[1]) + 1];
+  for (std::size_t i = 0; i < m; ++i) up_ptr[i + 1] += up_ptr[i];
   {
-    std::vector<std::uint32_t> fu(up_ptr.begin(), up_ptr.end() - 1),
-        fl(lo_ptr.begin(), lo_ptr.end() - 1);
+    std::vector<std::uint32_t> fill(up_ptr.begin(), up_ptr.end() - 1);
     for (std::size_t c = 0; c < nc; ++c) {
       const auto a = N.pair[c][0], b = N.pair[c][1];  // K_ab = off, K_ba = off^T
       const auto i = std::min(a, b), j = std::max(a, b);
-      up_col[fu[i]] = j;
-      up[fu[i]++] = a < b ? N.off[c] : N.off[c].transpose();
-      lo_col[fl[j]] = i;
-      lo[fl[j]++] = a < b ? N.off[c].transpose() : N.off[c];
+      const Matrix6 K_ij_Lj = a < b ? Matrix6(N.off[c] * Linv[j].transpose())
+                                    : Matrix6(N.off[c].transpose() * Linv[j].transpose());
+      up_col[fill[i]] = j;
+      up[fill[i]++].noalias() = Linv[i] * K_ij_Lj;
     }
-  }
-  // D~^-1 and D~ per body; 2 D~ - D = (2 - omega) D~ + shift (saves a block per body)
-  BlockVector Dinv(m), Dt(m);
-  for (std::size_t b = 0; b < m; ++b) {
-    Dt[b] = static_detail::shifted_block(N.diag[b], precond_shift) / omega;
-    Dinv[b] = static_detail::block_inverse(Dt[b]);
   }
   const double two_minus_omega = 2.0 - omega;
   NetworkPcgResult out;
-  out.X.assign(m, Matrix6::Zero());
-  BlockVector R(m), Z(m), P(m, Matrix6::Zero()), T(m), U(m);
-  // r^ = W^-T b (forward sweep), z^ = D~ r^
+  out.X.assign(m, Matrix6::Zero());  // X' until the end
+  BlockVector R(m), P(m, Matrix6::Zero()), T(m), U(m);
+  // r^ = W^-T b' (forward sweep over the rows of U'), b' = L^-1 K_be
+  for (std::size_t i = 0; i < m; ++i) R[i].noalias() = Linv[i] * N.kbe[i];
   Row6 rho = Row6::Zero();
   for (std::size_t i = 0; i < m; ++i) {
-    Matrix6 acc = N.kbe[i];
-    for (auto k = lo_ptr[i]; k < lo_ptr[i + 1]; ++k) acc.noalias() -= lo[k] * R[lo_col[k]];
-    R[i].noalias() = Dinv[i] * acc;
-    Z[i].noalias() = Dt[i] * R[i];
-    rho += R[i].cwiseProduct(Z[i]).colwise().sum();
+    for (auto k = up_ptr[i]; k < up_ptr[i + 1]; ++k)
+      R[up_col[k]].noalias() -= up[k].transpose() * R[i];
+    rho += R[i].cwiseProduct(R[i]).colwise().sum();
   }
   static_detail::EnergyStopping stop(rho, N.kee, st.window > 0 ? st.window : 5, st.tolerance);
   Row6 beta = Row6::Zero();
@@ -490,33 +525,35 @@ inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
   constexpr std::size_t ahead = 4;
   using static_detail::prefetch_block;
   for (int it = 0; it < st.max_iterations && stop.any_active(); ++it) {
-    // backward sweep: p^ = z^ + p^ beta; t = W^-1 p^; u = p^ - (2 D~ - D) t
+    // backward sweep: p^ = r^ + p^ beta; t = W^-1 p^; u = p^ - (2 - omega) t (- F t)
     for (std::size_t n = 0; n < m; ++n) {
       const std::size_t i = m - 1 - n;
       if (n + ahead < m) {
         const std::size_t f = i - ahead;
-        for (const BlockVector* v : {&Z, &P, &Dinv, &T, &U}) prefetch_block(&(*v)[f]);
+        for (const BlockVector* v : {&R, &P, &T, &U}) prefetch_block(&(*v)[f]);
         for (auto k = up_ptr[f]; k < up_ptr[f + 1]; ++k) prefetch_block(&up[k]);
       }
-      P[i] = Z[i] + P[i] * beta.asDiagonal();
-      Matrix6 acc = P[i];
-      for (auto k = up_ptr[i]; k < up_ptr[i + 1]; ++k) acc.noalias() -= up[k] * T[up_col[k]];
-      T[i].noalias() = Dinv[i] * acc;  // acc = D~ t
-      U[i] = P[i] - two_minus_omega * acc;
-      U[i].topRows<3>() -= precond_shift[0] * T[i].topRows<3>();
-      U[i].bottomRows<3>() -= precond_shift[1] * T[i].bottomRows<3>();
+      P[i] = R[i] + P[i] * beta.asDiagonal();
+      Matrix6 t = P[i];
+      for (auto k = up_ptr[i]; k < up_ptr[i + 1]; ++k) t.noalias() -= up[k] * T[up_col[k]];
+      T[i] = t;
+      U[i] = P[i] - two_minus_omega * t;
     }
-    // forward sweep: u = W^-T u; q^ = t + u; p^T q^
+    for (std::size_t k = 0; k < scaling.shifted.size(); ++k) {
+      const std::uint32_t i = scaling.shifted[k];
+      U[i].noalias() -= scaling.shift_term[k] * T[i];
+    }
+    // forward sweep: u = W^-T u (column form: row i of U' scatters into the later rows);
+    // q^ = t + u; p^T q^
     Row6 pq = Row6::Zero();
     for (std::size_t i = 0; i < m; ++i) {
       if (i + ahead < m) {
         const std::size_t f = i + ahead;
-        for (const BlockVector* v : {&U, &P, &Dinv, &T}) prefetch_block(&(*v)[f]);
-        for (auto k = lo_ptr[f]; k < lo_ptr[f + 1]; ++k) prefetch_block(&lo[k]);
+        for (const BlockVector* v : {&U, &P, &T}) prefetch_block(&(*v)[f]);
+        for (auto k = up_ptr[f]; k < up_ptr[f + 1]; ++k) prefetch_block(&up[k]);
       }
-      Matrix6 acc = U[i];
-      for (auto k = lo_ptr[i]; k < lo_ptr[i + 1]; ++k) acc.noalias() -= lo[k] * U[lo_col[k]];
-      U[i].noalias() = Dinv[i] * acc;
+      for (auto k = up_ptr[i]; k < up_ptr[i + 1]; ++k)
+        U[up_col[k]].noalias() -= up[k].transpose() * U[i];
       pq += P[i].cwiseProduct(T[i] + U[i]).colwise().sum();
     }
     const Row6 alpha = stop.step(rho, pq);
@@ -524,11 +561,14 @@ inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
     for (std::size_t b = 0; b < m; ++b) {
       out.X[b].noalias() += T[b] * alpha.asDiagonal();
       R[b].noalias() -= (T[b] + U[b]) * alpha.asDiagonal();
-      Z[b].noalias() = Dt[b] * R[b];
-      rho_new += R[b].cwiseProduct(Z[b]).colwise().sum();
+      rho_new += R[b].cwiseProduct(R[b]).colwise().sum();
     }
     beta = stop.advance(alpha, rho, rho_new);
     out.iterations = it + 1;
+  }
+  for (std::size_t b = 0; b < m; ++b) {  // X = L^-T X'
+    const Matrix6 x = out.X[b];
+    out.X[b].noalias() = Linv[b].transpose() * x;
   }
   static_detail::finish(out, stop, N, T);
   return out;
