@@ -479,9 +479,10 @@ inline SsorScaling ssor_scaling(const BlockNetwork& N, std::array<double, 2> shi
 /// updated with alpha t and X = L^-T X' at the end. The forward sweep runs over the rows of U'
 /// (row i of U' is column i of L'), so the off-diagonal blocks are stored once.
 /// Measured on one core against block Jacobi (tolerance 1e-4, each with its window): 2,500 fines
-/// 14 against 32 iterations, 0.65-0.9x the time; 20,000 fines 17 against 38 iterations. The bodies
-/// should be numbered in reverse Cuthill-McKee order (the static probe does): 1-2 iterations fewer
-/// and about 15 % cheaper sweeps.
+/// 14 against 32 iterations, 0.65-0.9x the time; 20,000 fines 17 against 38 iterations, and the
+/// scaled form 0.82x the time of the unscaled one (same iterations and G). The bodies should be
+/// numbered in reverse Cuthill-McKee order (the static probe does): 1-2 iterations fewer and
+/// about 15 % cheaper sweeps.
 inline NetworkPcgResult solve_network_ssor_pcg(const BlockNetwork& N,
                                                std::array<double, 2> precond_shift,
                                                const NetworkPcgSettings& st) {
