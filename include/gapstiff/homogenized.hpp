@@ -1,10 +1,13 @@
 /// @file
 /// The homogenized small-strain shear modulus of a gap-graded soil, Eq. (12) + Eq. (17):
-///     G = xi(phi_a) G_m(e_m, sigma3),
-///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n,  e_m = e / (1 - s)   (Eqs. 3,
-///     10-12) xi  = (phi_tilde / (phi_tilde - phi_a))^eta,               phi_a = s / (1 + e)  (Eqs.
-///     2, 16)
+///     G   = xi(phi_a) G_m(e_m, sigma3)
+///     G_m = A sigma_r e_m^-alpha (mu_sigma sigma3 / sigma_r)^n   (Eqs. 10-12)
+///     xi  = (phi_tilde / (phi_tilde - phi_a))^eta                (Eq. 16)
+///     e_m = e / (1 - s),  phi_a = s / (1 + e)                     (Eqs. 2-3)
 /// with s = psi_a rho_f / (psi_a rho_f + (1 - psi_a) rho_a) the aggregates' share of the solids.
+/// Dynamic arrays of double states go through a packet kernel (ShearModulusPackets: the three
+/// logarithms from one division, detail/packet_log.hpp); other types through the same formula
+/// with std::log / Eigen's log.
 ///
 /// Three ways to call it:
 /// - `shear_modulus(p, m, state)`: checked; throws gapstiff::invalid_state naming the quantity.

@@ -1,11 +1,11 @@
 // The homogenized model (Eqs. 10-17): limits of the equations, and accuracy against an
 // independent quad-precision evaluation, hard cases included.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cfloat>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <gapstiff/gapstiff.hpp>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -225,8 +225,8 @@ TEST_CASE("Array kernel: states outside the domain give NaN unchecked, and a nam
   REQUIRE(p.rho_f == p.rho_a);
   // one bad value per element, in each of the three inputs, amid valid states
   const std::vector<std::array<double, 3>> bad{
-      {-0.1, 1e5, 1.0}, {0.0, 1e5, 1.0}, {nan, 1e5, 1.0}, {inf, 1e5, 1.0},
-      {0.8, -1.0, 1.0}, {0.8, 0.0, 1.0}, {0.8, nan, 1.0}, {0.8, inf, 1.0},
+      {-0.1, 1e5, 1.0}, {0.0, 1e5, 1.0}, {nan, 1e5, 1.0},    {inf, 1e5, 1.0},
+      {0.8, -1.0, 1.0}, {0.8, 0.0, 1.0}, {0.8, nan, 1.0},    {0.8, inf, 1.0},
       {0.8, 1e5, -1.0}, {0.8, 1e5, nan}, {e_pole, 1e5, 1.0}, {0.5 * e_pole, 1e5, 1.0}};
   for (std::size_t k = 0; k < bad.size(); ++k) {
     const int n = 11;

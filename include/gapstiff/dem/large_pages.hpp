@@ -36,7 +36,7 @@ inline constexpr std::align_val_t huge_page_alignment{std::size_t{2} << 20};
 class BlockCache {
  public:
   static BlockCache& instance() {
-    static auto* cache = new BlockCache;  // NOLINT(cppcoreguidelines-owning-memory)
+    static auto* cache = new BlockCache;  // deliberately never deleted (see above)
     return *cache;
   }
   /// A kept block of at least `bytes` and at most 1.5x that, or nullptr.
