@@ -87,6 +87,26 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
       if (phi < pt) return Diagnostic{};
     }
   }
+  if constexpr (detail::is_eigen_array_v<T>) {
+    if constexpr (std::is_same_v<typename T::Scalar, double>) {
+      // Fast path for arrays of double states: the parameters and the mixture once, then one
+      // pass over the states without temporaries; phi_a is formed as coarse_volume_fraction
+      // forms it, so both paths accept the same states. Only a failure runs the checks below,
+      // which name the first offending element.
+      if (check_parameters(p).ok() && check_mixture(m).ok()) {
+        const double share = aggregate_solid_share_unchecked(m.psi_a, m.rho_f, m.rho_a);
+        const auto phi_tilde = static_cast<double>(detail::scalar_part(p.phi_tilde));
+        const double infinity = std::numeric_limits<double>::infinity();
+        const auto& e = s.e;
+        const auto& s3 = s.sigma3;
+        const auto& mu = s.mu_sigma;
+        const bool valid = (e > 0.0 && e < infinity && s3 > 0.0 && s3 < infinity && mu > 0.0 &&
+                            mu < infinity && share / (1.0 + e) < phi_tilde)
+                               .all();
+        if (valid) return Diagnostic{};
+      }
+    }
+  }
   Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;

@@ -252,3 +252,38 @@ TEST_CASE("Array kernel: states outside the domain give NaN unchecked, and a nam
     REQUIRE(checked.diagnostic.index == at);
   }
 }
+
+TEST_CASE("Checked arrays accept exactly the states the element-wise checks accept, at the pole",
+          "[model][errors][eigen]") {
+  // The array fast path of check_inputs tests all states in one pass; whatever it accepts, the
+  // detailed checks (and the scalar path) must accept too, ulp by ulp across phi_a = phi_tilde.
+  for (const Preset& p : presets::table2) {
+    const Parameters<double>& q = p.parameters;
+    const Mixture m{0.9, p.rho_f, p.rho_a};
+    const double share = aggregate_solid_share_unchecked(m.psi_a, m.rho_f, m.rho_a);
+    const double e_pole = share / q.phi_tilde - 1.0;
+    REQUIRE(e_pole > 0);
+    // steps of half an ulp of 1 + e, so that phi_a = share / (1 + e) moves ulp by ulp
+    const double step = 0.5 * eps * (1.0 + e_pole);
+    int accepted = 0;
+    for (int k = 0; k < 80; ++k) {
+      const double e = e_pole + (k - 40) * step;
+      const bool below =
+          coarse_volume_fraction_unchecked(e, m.psi_a, m.rho_f, m.rho_a) < q.phi_tilde;
+      accepted += below;
+      const State<Eigen::ArrayXd> one{Eigen::ArrayXd::Constant(1, e),
+                                      Eigen::ArrayXd::Constant(1, 1e5)};
+      CAPTURE(p.key, k, e, below);
+      CHECK(check_inputs(q, m, one).ok() == below);
+      CHECK(check_inputs(q, m, State<double>{e, 1e5}).ok() == below);
+      // and among valid neighbours: the array is refused exactly when this state is
+      Eigen::ArrayXd many = Eigen::ArrayXd::Constant(9, 2.0 * e_pole + 0.5);
+      many(4) = e;
+      const Diagnostic d =
+          check_inputs(q, m, State<Eigen::ArrayXd>{many, Eigen::ArrayXd::Constant(9, 1e5)});
+      CHECK(d.ok() == below);
+      if (!below) CHECK(d.index == 4);
+    }
+    CHECK((accepted > 0 && accepted < 80));  // the scan crossed the pole
+  }
+}
