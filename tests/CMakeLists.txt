@@ -15,7 +15,9 @@ function(gapstiff_add_catch_test name)
                        PROPERTIES ${ARG_PROPERTIES})
 endfunction()
 
-foreach(component core io package examples tidy calibration dem fe models)
+# Folders mirror include/gapstiff (core, io, calibration, dem) and examples/ (adapters, programs);
+# each folder's tests carry its name as a CTest label: `ctest -L dem`.
+foreach(component core io calibration dem adapters programs package tidy)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

@@ -3,7 +3,7 @@
 /// the elastic tangent as an Eigen 6x6, its derivative with respect to the state, and a
 /// small-strain hypoelastic update of one Gauss point over one strain increment.
 ///
-/// Conventions (Abaqus/Standard, and the UMAT in examples/umat):
+/// Conventions (Abaqus/Standard, and the UMAT in examples/adapters/abaqus):
 /// - Voigt order 11, 22, 33, 12, 13, 23. Strains carry **engineering** shear (gamma = 2 eps), so
 ///   the isotropic tangent has D(3,3) = D(4,4) = D(5,5) = G. OpenSees orders 11,22,33,12,23,31:
 ///   swap 0-based entries 4 and 5. MFront/Mandel: multiply the shear strains by 1/sqrt(2).
@@ -45,8 +45,8 @@
 /// - theta = 1, backward Euler: first order, like forward Euler, but it never fails in
 ///   extension (a root of its equation always exists in (0, p'_0), and is found), where forward
 ///   Euler and the midpoint rule refuse increments that would take p' through zero.
-/// tests/fe measures the orders against the closed-form solution p'(eps_v) of a model with
-/// alpha = eta = 0.
+/// tests/core/test_elasticity.cpp measures the orders against the closed-form solution p'(eps_v)
+/// of a model with alpha = eta = 0.
 /// The tangent returned is the **consistent** one, d sigma_1 / d(d eps), including the
 /// dependence of G on the stress it produces and on e (Eq. 4):
 ///     DDSDDE = G_theta D_hat + (D_hat d eps) (c m)^T,
@@ -58,9 +58,9 @@
 /// Known limit of hypoelasticity: the law d sigma = D(sigma) d eps is not the derivative of a
 /// strain energy. A closed stress cycle generally leaves a strain residue, and the work over it,
 /// integral sigma : d eps, is not zero (energy is created or dissipated by the elastic law
-/// itself, even with exact integration). tests/fe measures it over a cycle; the figure is small
-/// for strain amplitudes in the small-strain range but it accumulates over many cycles, so do not
-/// use this law alone for cyclic ratcheting studies.
+/// itself, even with exact integration). tests/core/test_elasticity.cpp measures it over a cycle;
+/// the figure is small for strain amplitudes in the small-strain range but it accumulates over
+/// many cycles, so do not use this law alone for cyclic ratcheting studies.
 #pragma once
 
 #include <Eigen/Core>

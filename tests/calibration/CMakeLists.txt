@@ -1,3 +1,4 @@
+set_property(DIRECTORY PROPERTY LABELS calibration)
 # Calibration tests: the CSV reader (with a fuzz), the fits against the generating truth, and the
 # command line (exit codes, one-line errors, no partial outputs).
 find_package(nlohmann_json 3 REQUIRED)
@@ -10,11 +11,6 @@ gapstiff_add_catch_test(calibration_fit_tests
   SOURCES test_fit.cpp test_compare.cpp
   LIBS gapstiff::calibration nlohmann_json::nlohmann_json
   PROPERTIES LABELS calibration)
-
-# The benchmark: built, not registered as a test (run ./bench_calibration by hand).
-add_executable(bench_calibration bench_calibration.cpp)
-target_link_libraries(bench_calibration PRIVATE gapstiff::calibration)
-gapstiff_set_warnings(bench_calibration)
 
 
 if(TARGET gapstiff_calibrate)

@@ -1,3 +1,4 @@
+set_property(DIRECTORY PROPERTY LABELS dem)
 # DEM tests run one OpenMP thread each (CTest runs two tests at once on two cores; more threads
 # oversubscribe the machine and slow everything by an order of magnitude).
 gapstiff_add_catch_test(dem_tests
@@ -13,6 +14,4 @@ gapstiff_add_catch_test(dem_static_probe_tests
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 gapstiff_use_cholmod(dem_static_probe_tests)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../lammps/CMakeLists.txt)
-  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../lammps ${CMAKE_CURRENT_BINARY_DIR}/lammps)
-endif()
+include(lammps.cmake)

@@ -1,6 +1,6 @@
 # The UMAT fuzz target: the UMAT source compiled into the fuzzer (instrumented).
-add_executable(fuzz_umat fuzz_umat.cpp "${PROJECT_SOURCE_DIR}/examples/umat/umat.cpp")
-target_include_directories(fuzz_umat PRIVATE "${PROJECT_SOURCE_DIR}/examples/umat")
+add_executable(fuzz_umat fuzz_umat.cpp "${PROJECT_SOURCE_DIR}/examples/adapters/abaqus/umat.cpp")
+target_include_directories(fuzz_umat PRIVATE "${PROJECT_SOURCE_DIR}/examples/adapters/abaqus")
 target_link_libraries(fuzz_umat PRIVATE gapstiff::core)
 target_compile_options(fuzz_umat PRIVATE ${fuzz_flags} -g)
 target_link_options(fuzz_umat PRIVATE ${fuzz_flags})

@@ -1,3 +1,4 @@
+set_property(DIRECTORY PROPERTY LABELS package)
 # Packaging: install into a fresh prefix, then build a consumer with find_package, and another
 # that embeds the source tree with add_subdirectory.
 set(prefix "${CMAKE_CURRENT_BINARY_DIR}/prefix")

@@ -1,3 +1,4 @@
+set_property(DIRECTORY PROPERTY LABELS tidy)
 # Every public header, instantiated for every scalar type, compiled with the strictest warning
 # set (-Wconversion -Wshadow on top of the project's): the headers must stay clean under it.
 add_executable(all_headers all_headers.cpp)

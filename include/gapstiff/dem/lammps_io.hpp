@@ -17,7 +17,7 @@
 /// materials, E_eff = 1/(2 (1 - nu^2)/E) = M/(1 - nu) and Fn = 4/3 E_eff sqrt(R*) delta^1.5, i.e.
 /// Eq. (6) exactly; `tangential mindlin/force NULL 0 mu` takes G = E/(2(1 + nu)) = M and
 /// G_eff = 1/(2 (2 - nu)/G) = M/(2 (2 - nu)), k_t = 8 G_eff sqrt(R* delta) = 4 M sqrt(R* delta)/(2
-/// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/lammps). The
+/// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/dem). The
 /// /force variant keeps the tangential force as history and adds dFt = -k_t dxi, as gapstiff's
 /// incremental spring does (plain `mindlin` keeps the displacement and scales all of it by the
 /// current k_t). Clumps are refused with a data_error: LAMMPS rigid bodies (fix rigid/small) would

@@ -75,8 +75,8 @@ struct MatrixSpec {
   double paper_e50 = 0.618;
 };
 
-/// Defaults chosen with this kernel's preparation (see examples/dem-series/README.md for the
-/// runs that chose them); PFC's values were 0.01 / 0.15 / 0.30.
+/// Defaults chosen with this kernel's preparation (see examples/programs/dem-series/README.md for
+/// the runs that chose them); PFC's values were 0.01 / 0.15 / 0.30.
 inline std::map<std::string, MatrixSpec> default_matrices() {
   return {{"dense", {0.035, 0.618}}, {"medium", {0.09, 0.653}}, {"loose", {0.20, 0.705}}};
 }

@@ -1,0 +1,2 @@
+# The doors to other ecosystems, each in its own folder and target.
+add_subdirectory(abaqus)

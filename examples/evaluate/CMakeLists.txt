@@ -1,8 +1,0 @@
-find_package(CLI11 CONFIG REQUIRED)
-add_executable(gapstiff_evaluate evaluate.cpp)
-set_target_properties(gapstiff_evaluate PROPERTIES OUTPUT_NAME gapstiff-evaluate)
-target_link_libraries(gapstiff_evaluate PRIVATE gapstiff::core CLI11::CLI11)
-gapstiff_set_warnings(gapstiff_evaluate)
-if(GAPSTIFF_INSTALL)
-  install(TARGETS gapstiff_evaluate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()

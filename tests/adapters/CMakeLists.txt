@@ -1,0 +1,5 @@
+# The adapters of examples/adapters/, each tested through its own door.
+set_property(DIRECTORY PROPERTY LABELS adapters)
+if(TARGET gapstiff_umat)
+  add_subdirectory(abaqus)
+endif()

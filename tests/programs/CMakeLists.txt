@@ -1,0 +1,65 @@
+set_property(DIRECTORY PROPERTY LABELS programs)
+# The example programs as a user runs them: the main job on bundled data, and bad input.
+set(evaluate $<TARGET_FILE:gapstiff_evaluate>)
+set(data "${PROJECT_SOURCE_DIR}/examples/data")
+add_test(NAME evaluate:table1 COMMAND ${evaluate} --states "${data}/table1-states.csv")
+set_tests_properties(evaluate:table1 PROPERTIES
+  PASS_REGULAR_EXPRESSION "Series-3 psi=51.9% +dem-natural +0.5190 +100.0 +0.4600 +0.9563 +0.3555")
+add_test(NAME evaluate:one-state COMMAND ${evaluate} --preset ruan-et-al --e 0.7 --psi-a 0.3
+         --sigma3-kPa 200 --csv)
+set_tests_properties(evaluate:one-state PROPERTIES PASS_REGULAR_EXPRESSION "^label,preset,psi_a")
+
+# gapstiff_expect_refusal(<name> <regex> <command...>): exits 2 with the message on stderr.
+function(gapstiff_expect_refusal name regex)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DREGEX=${regex}
+           -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake" -- ${ARGN})
+endfunction()
+gapstiff_expect_refusal(evaluate:refuses-aggregate-sustained "phi_a = 0.75 is aggregate-sustained"
+  ${evaluate} --e 0.2 --psi-a 0.9 --sigma3-kPa 100)
+gapstiff_expect_refusal(evaluate:refuses-tension "sigma3 = -100000 is out of range"
+  ${evaluate} --e 0.5 --psi-a 0.2 --sigma3-kPa -100)
+gapstiff_expect_refusal(evaluate:refuses-unknown-preset "unknown preset 'nope'"
+  ${evaluate} --preset nope --e 0.5 --psi-a 0.2 --sigma3-kPa 100)
+gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: cannot open"
+  ${evaluate} --states no-such-file.csv)
+gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:2: not a number in column 'psi_a': 'x'"
+  ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/bad-cell.csv")
+gapstiff_expect_refusal(evaluate:refuses-missing-column "missing required column 'psi_a'"
+  ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/missing-column.csv")
+gapstiff_expect_refusal(evaluate:refuses-incomplete-state "one state needs --e, --psi-a and --sigma3-kPa"
+  ${evaluate} --e 0.5)
+
+# gapstiff-speed-vs-error with tiny settings: the CSV has every calibration method with a finite
+# error against the generating truth (a few seconds); bad options and a missing gnuplot refused.
+if(TARGET gapstiff_speed_vs_error)
+  set(speed $<TARGET_FILE:gapstiff_speed_vs_error>)
+  add_test(NAME speed_vs_error:calibration-csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=${speed}
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/speed-vs-error/csv
+                   -DCLEAN_BOUND=0.05 -DBOUND=0.2
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/check_speed_vs_error.cmake")
+  set_tests_properties(speed_vs_error:calibration-csv PROPERTIES LABELS "cli" TIMEOUT 60)
+  find_program(GAPSTIFF_GNUPLOT_PROGRAM gnuplot)
+  if(GAPSTIFF_GNUPLOT_PROGRAM)
+    add_test(NAME speed_vs_error:plot
+             COMMAND ${CMAKE_COMMAND} -DEXE=${speed}
+                     "-DARGS=--sections|calibration|--repeats|1|--cal-rows|30|--plot|sve.svg"
+                     -DRC=0 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/speed-vs-error/plot
+                     -DPRESENT=sve.svg
+                     -P "${PROJECT_SOURCE_DIR}/tests/calibration/check_cli.cmake")
+    set_tests_properties(speed_vs_error:plot PROPERTIES LABELS "cli" TIMEOUT 60)
+  endif()
+  gapstiff_expect_refusal(speed_vs_error:refuses-missing-gnuplot
+    "--plot out.svg: gnuplot \\(/nonexistent/gnuplot\\) not found"
+    ${CMAKE_COMMAND} -E env GAPSTIFF_GNUPLOT=/nonexistent/gnuplot
+    ${speed} --sections calibration --cal-rows 30 --plot out.svg)
+  gapstiff_expect_refusal(speed_vs_error:refuses-plot-format
+    "--plot out.png: the picture must be an .svg file"
+    ${speed} --sections calibration --cal-rows 30 --plot out.png)
+  gapstiff_expect_refusal(speed_vs_error:refuses-unknown-section
+    "--sections model,fe: unknown section 'fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
+    ${speed} --sections model,fe)
+  foreach(t refuses-missing-gnuplot refuses-plot-format refuses-unknown-section)
+    set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")
+  endforeach()
+endif()
