@@ -81,7 +81,9 @@ namespace gapstiff {
 /// A stress or strain in Voigt form (11, 22, 33, 12, 13, 23; engineering shear for strains).
 template <class T>
 using Voigt6 = Eigen::Matrix<T, 6, 1>;
-/// A 6x6 tangent in the same order, DDSDDE(i, j) = d sigma_i / d eps_j.
+/// A 6x6 tangent in the same order, DDSDDE(i, j) = d sigma_i / d eps_j. It is the library's one
+/// name for a 6x6 matrix: where another order is used, the header using it says so and names the
+/// conversion to this one.
 template <class T>
 using Tangent6 = Eigen::Matrix<T, 6, 6>;
 

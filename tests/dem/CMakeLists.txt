@@ -2,11 +2,15 @@ set_property(DIRECTORY PROPERTY LABELS dem)
 # DEM tests run one OpenMP thread each (CTest runs two tests at once on two cores; more threads
 # oversubscribe the machine and slow everything by an order of magnitude).
 gapstiff_add_catch_test(dem_tests
-  SOURCES test_contact.cpp test_neighbors.cpp test_clump.cpp test_packing.cpp test_series.cpp
+  SOURCES test_contact_law.cpp test_contact.cpp test_neighbors.cpp test_clump.cpp
+          test_packing.cpp test_series.cpp test_linalg.cpp
   LIBS gapstiff::dem
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+# the bundled series CSV, whose header and rows the column table must reproduce
+target_compile_definitions(dem_tests PRIVATE
+  GAPSTIFF_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/examples/data")
 
-# the static (contact-network) probe of issue 5; CHOLMOD through Eigen when SuiteSparse is found
+# the static (contact-network) probe; CHOLMOD through Eigen when SuiteSparse is found
 find_package(Threads REQUIRED)
 gapstiff_add_catch_test(dem_static_probe_tests
   SOURCES test_static_probe.cpp

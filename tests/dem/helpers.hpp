@@ -1,5 +1,7 @@
 #pragma once
-#include "gapstiff/dem/integrator.hpp"
+#include <algorithm>
+
+#include "gapstiff/dem/simulation.hpp"
 
 namespace dem_test {
 using namespace gapstiff::dem;

@@ -3,7 +3,8 @@
 #include <cmath>
 
 #include "gapstiff/dem/clump.hpp"
-#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/dem/rotation.hpp"
+#include "gapstiff/dem/simulation.hpp"
 
 using namespace gapstiff::dem;
 
@@ -193,4 +194,27 @@ TEST_CASE(
   CHECK(worst_L < 2e-3);
   CHECK(worst_E < 2e-3);
   CHECK(w_turn > 0.02);  // w precesses (it is not an invariant)
+}
+
+TEST_CASE("Rotation of a clump: the matrix of a quaternion, its inverse and the orientation step") {
+  // a quarter turn about z: q = (cos 45, 0, 0, sin 45) maps x to y and y to -x
+  const double c = std::sqrt(0.5);
+  const Tensor3 R = rotation_matrix({c, 0.0, 0.0, c});
+  const auto y = to_world(R, 1.0, 0.0, 0.0);
+  CHECK(y[0] == Approx(0.0).margin(1e-15));
+  CHECK(y[1] == Approx(1.0).epsilon(1e-15));
+  const auto mx = to_world(R, 0.0, 1.0, 0.0);
+  CHECK(mx[0] == Approx(-1.0).epsilon(1e-15));
+  // R^T undoes R
+  const auto back = to_body(R, 0.3, -0.7, 0.2);
+  const auto again = to_world(R, back[0], back[1], back[2]);
+  CHECK(again[0] == Approx(0.3).epsilon(1e-15));
+  CHECK(again[1] == Approx(-0.7).epsilon(1e-15));
+  CHECK(again[2] == Approx(0.2).epsilon(1e-15));
+  // spinning at w about z for a time T by small steps turns the body by w T about z
+  Quaternion q{1.0, 0.0, 0.0, 0.0};
+  const double w = 2.0, T = 0.5, h = 1e-5;
+  for (int k = 0; k < 50000; ++k) q = advance_orientation(q, 0.0, 0.0, w, h);
+  CHECK(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] == Approx(1.0).epsilon(1e-14));
+  CHECK(2.0 * std::atan2(q[3], q[0]) == Approx(w * T).epsilon(1e-4));
 }

@@ -209,10 +209,10 @@ TEST_CASE("A time step above the critical one is refused with the numbers") {
                kt = hm.tangential_stiffness(0.375e-3, 1e-6);
   const double tc = critical_time_step(sim.min_mass(), kn, kt);
   sim.dt = 1.01 * tc;
-  CHECK_THROWS_AS(sim.check_time_step(kn, kt, "test"), run_error);
+  CHECK_THROWS_AS(sim.check_time_step(kn, kt, "test"), gapstiff::run_error);
   try {
     sim.check_time_step(kn, kt, "test");
-  } catch (const run_error& e) {
+  } catch (const gapstiff::run_error& e) {
     CHECK_THAT(e.what(), Catch::Contains("critical step") && Catch::Contains("kn ="));
   }
   sim.dt = 0.99 * tc;
@@ -220,7 +220,7 @@ TEST_CASE("A time step above the critical one is refused with the numbers") {
   // and during a run: the stiffest contact is checked
   sim.dt = 3.0 * tc;
   sim.step_count = 0;
-  CHECK_THROWS_AS(sim.step(), run_error);
+  CHECK_THROWS_AS(sim.step(), gapstiff::run_error);
 }
 
 TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the cause") {
@@ -231,7 +231,7 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   try {
     sim.step();
     FAIL("no error");
-  } catch (const run_error& e) {
+  } catch (const gapstiff::run_error& e) {
     CHECK_THAT(e.what(),
                Catch::Contains("step 3") && Catch::Contains("body 1") && Catch::Contains("NaN"));
   }
@@ -241,7 +241,7 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   try {
     s2.step();
     FAIL("no error");
-  } catch (const run_error& e) {
+  } catch (const gapstiff::run_error& e) {
     CHECK_THAT(e.what(), Catch::Contains("body 0") && Catch::Contains("blow-up"));
   }
 }
@@ -267,7 +267,7 @@ TEST_CASE("Invalid materials are refused with the quantity, its value and the al
   auto message = [](const Material& m) {
     try {
       m.validate();
-    } catch (const std::invalid_argument& e) {
+    } catch (const gapstiff::input_error& e) {
       return std::string(e.what());
     }
     return std::string("accepted");

@@ -1,4 +1,5 @@
-// LAMMPS scene I/O without LAMMPS: round trip, gzip, malformed files (named errors), boundaries.
+// LAMMPS scene I/O without LAMMPS: round trip, gzip, malformed files (refused naming file:line and
+// the fault), boundaries, type maps.
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fstream>
@@ -33,15 +34,15 @@ Simulation random_scene(std::uint64_t seed) {
   return s;
 }
 
-lmp::DataErrorKind kind_of(const std::string& file) {
+/// The refusal of a data file: its input_error (source, line and what()).
+gapstiff::input_error refusal_of(const std::string& file) {
   try {
     (void)lmp::read_data(data_dir + "/" + file, Material{});
-  } catch (const lmp::data_error& e) {
-    INFO(e.what());
-    return e.kind();
+  } catch (const gapstiff::input_error& e) {
+    return e;
   }
   FAIL("no error reading " << file);
-  return lmp::DataErrorKind::io;
+  return gapstiff::input_error(file, "accepted");
 }
 }  // namespace
 
@@ -96,7 +97,8 @@ TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
   CHECK(m.bodies.phase[0] == Phase::coarse);
   CHECK(m.bodies.phase[2] == Phase::fine);
   o.type_map = {{1, Phase::fine}};
-  CHECK_THROWS_AS(lmp::read_data(data_dir + "/good.data", Material{}, o), lmp::data_error);
+  CHECK_THROWS_WITH(lmp::read_data(data_dir + "/good.data", Material{}, o),
+                    Catch::Contains("good.data: error: atom type 2 is not in the type map"));
   // gzip (through the gzip program)
   const std::string gz = "lammps_test_good.data.gz";
   const std::string cmd = "gzip -c '" + data_dir + "/good.data' > " + gz;
@@ -108,44 +110,58 @@ TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
     std::ifstream f(gz, std::ios::binary);
     std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     std::ofstream(gz + ".cut.gz", std::ios::binary) << all.substr(0, all.size() / 2);
-    CHECK_THROWS_AS(lmp::read_data(gz + ".cut.gz", Material{}), lmp::data_error);
+    CHECK_THROWS_WITH(lmp::read_data(gz + ".cut.gz", Material{}),
+                      Catch::Contains("gzip could not decompress it"));
   } else {
     WARN("gzip not found: gzip import not tested");
   }
 }
 
-TEST_CASE("LAMMPS import: malformed files give named errors") {
-  CHECK(kind_of("truncated.data") == lmp::DataErrorKind::truncated);
-  CHECK(kind_of("wrong_count.data") == lmp::DataErrorKind::bad_count);
-  CHECK(kind_of("unknown_style.data") == lmp::DataErrorKind::unknown_style);
-  CHECK(kind_of("triclinic.data") == lmp::DataErrorKind::triclinic);
-  CHECK(kind_of("missing_atoms.data") == lmp::DataErrorKind::missing_section);
-  CHECK(kind_of("does_not_exist.data") == lmp::DataErrorKind::io);
-  // more rows than atoms, a duplicate id, columns of another style, a bad number
+TEST_CASE("LAMMPS import: malformed files are refused naming the file, the line and the fault") {
+  struct Expected {
+    const char* file;
+    std::size_t line;  // 0: the file as a whole
+    const char* fault;
+  };
+  for (const Expected& x :
+       {Expected{"truncated.data", 13, "Atoms section ends after 2 of 3 lines"},
+        Expected{"wrong_count.data", 14, "more Atoms lines than the 2 atoms the header announces"},
+        Expected{"unknown_style.data", 10, "'Atoms # atomic': only atom_style sphere is read"},
+        Expected{"triclinic.data", 9, "triclinic box (xy xz yz = 0.001 0 0)"},
+        Expected{"missing_atoms.data", 0, "no Atoms section (file ends after the header)"},
+        Expected{"does_not_exist.data", 0, "cannot open"}}) {
+    const gapstiff::input_error e = refusal_of(x.file);
+    INFO(e.what());
+    CHECK(e.source() == data_dir + "/" + x.file);
+    CHECK(e.line() == x.line);
+    CHECK_THAT(e.reason(), Catch::Contains(x.fault));
+  }
+  // more rows than atoms, a duplicate id, columns of another style, a bad number, a bad type
   const std::string head =
       "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n";
-  auto kind_text = [](const std::string& t) {
+  auto refusal = [](const std::string& t) -> std::string {
     try {
       (void)lmp::parse_data(t, "inline", Material{});
-    } catch (const lmp::data_error& e) {
-      return e.kind();
+    } catch (const gapstiff::input_error& e) {
+      return e.what();
     }
-    return lmp::DataErrorKind::io;
+    return "accepted";
   };
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n3 1 0.1 1 0.7 0.5 0.5\n") ==
-        lmp::DataErrorKind::bad_count);
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 0.5\n1 1 0.1 1 0.2 0.5 0.5\n") ==
-        lmp::DataErrorKind::bad_count);
-  CHECK(kind_text(head + "1 1 0.5 0.5 0.5\n2 1 0.2 0.5 0.5\n") ==
-        lmp::DataErrorKind::unknown_style);
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 zz\n2 1 0.1 1 0.2 0.5 0.5\n") ==
-        lmp::DataErrorKind::bad_value);
-  CHECK(kind_text(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n") ==
-        lmp::DataErrorKind::bad_count);
+  CHECK_THAT(
+      refusal(head + "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n3 1 0.1 1 0.7 0.5 0.5\n"),
+      Catch::StartsWith("inline:13: error: more Atoms lines than the 2 atoms"));
+  CHECK_THAT(refusal(head + "1 1 0.1 1 0.5 0.5 0.5\n1 1 0.1 1 0.2 0.5 0.5\n"),
+             Catch::StartsWith("inline:12: error: atom id 1 appears twice"));
+  CHECK_THAT(refusal(head + "1 1 0.5 0.5 0.5\n2 1 0.2 0.5 0.5\n"),
+             Catch::StartsWith("inline:11: error: 5 columns; atom_style sphere has 7"));
+  CHECK_THAT(refusal(head + "1 1 0.1 1 0.5 0.5 zz\n2 1 0.1 1 0.2 0.5 0.5\n"),
+             Catch::StartsWith("inline:11: error: 'zz' is not a finite number"));
+  CHECK_THAT(refusal(head + "1 3 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n"),
+             Catch::StartsWith("inline:11: error: atom type 3 outside 1..1"));
   // an overflowing number is refused; a subnormal one (LAMMPS's write_data prints decayed
   // velocities such as -3e-323) is a finite number and is read
-  CHECK(kind_text(head + "1 1 0.1 1 0.5 0.5 1e999\n2 1 0.1 1 0.2 0.5 0.5\n") ==
-        lmp::DataErrorKind::bad_value);
+  CHECK_THAT(refusal(head + "1 1 0.1 1 0.5 0.5 1e999\n2 1 0.1 1 0.2 0.5 0.5\n"),
+             Catch::StartsWith("inline:11: error: '1e999' is not a finite number"));
   const Simulation sub =
       lmp::parse_data(head +
                           "1 1 0.1 1 0.5 0.5 0.5\n2 1 0.1 1 0.2 0.5 0.5\n\nVelocities\n\n"
@@ -160,11 +176,11 @@ TEST_CASE("LAMMPS boundaries: only p p p is accepted") {
   try {
     lmp::check_boundary_command("boundary p p f");
     FAIL("accepted a fixed boundary");
-  } catch (const lmp::data_error& e) {
-    CHECK(e.kind() == lmp::DataErrorKind::non_periodic);
-    CHECK(std::string(e.what()).find("axis z") != std::string::npos);
+  } catch (const gapstiff::input_error& e) {
+    CHECK_THAT(e.reason(), Catch::Contains("axis z is 'f'") && Catch::Contains("boundary p p p"));
   }
-  CHECK_THROWS_AS(lmp::check_input_script_boundary(data_dir + "/nonperiodic.in"), lmp::data_error);
+  CHECK_THROWS_WITH(lmp::check_input_script_boundary(data_dir + "/nonperiodic.in"),
+                    Catch::StartsWith(data_dir + "/nonperiodic.in:1: error: boundary"));
 }
 
 TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters, clumps refused") {
@@ -179,5 +195,19 @@ TEST_CASE("LAMMPS export: script reproduces Eq. (6) parameters, clumps refused")
   CHECK(in.find("boundary p p p") != std::string::npos);
   CHECK(in.find("read_data scene.data") != std::string::npos);
   enable_clumps(s.bodies, s.spheres);
-  CHECK_THROWS_AS(lmp::data_text(s), lmp::data_error);
+  CHECK_THROWS_WITH(lmp::data_text(s), Catch::Contains("clumps (rigid bodies) are refused"));
+}
+
+TEST_CASE("LAMMPS type maps: type:phase pairs, malformed entries refused by name") {
+  const auto m = lmp::parse_type_map("1:fine,2:coarse,3:fines", "--type-map");
+  REQUIRE(m.size() == 3);
+  CHECK(m.at(1) == Phase::fine);
+  CHECK(m.at(2) == Phase::coarse);
+  CHECK(m.at(3) == Phase::fine);
+  CHECK_THROWS_WITH(lmp::parse_type_map("1:rock", "--type-map"),
+                    Catch::Equals("--type-map: error: phase 'rock' (fine|coarse)"));
+  CHECK_THROWS_WITH(lmp::parse_type_map("1-fine", "--type-map"),
+                    Catch::Contains("entry '1-fine' (want type:fine|coarse)"));
+  CHECK_THROWS_WITH(lmp::parse_type_map("x:fine", "--type-map"),
+                    Catch::Contains("'x' is not an integer"));
 }

@@ -9,6 +9,8 @@
 #include "gapstiff/dem/lammps_io.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/specimen.hpp"
+#include "gapstiff/dem/state.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 
 using namespace gapstiff::dem;

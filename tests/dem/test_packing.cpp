@@ -3,7 +3,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "gapstiff/dem/aggregates.hpp"
+#include "gapstiff/dem/dynamic_probe.hpp"
 #include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/specimen.hpp"
+#include "gapstiff/dem/state.hpp"
 
 using namespace gapstiff::dem;
 
@@ -12,6 +16,10 @@ ProtocolSettings quick_settings() {
   ProtocolSettings ps;
   ps.max_equilibration_steps = 200000;
   return ps;
+}
+/// One stress state with the dynamic probe (the paper's measurement).
+StateResult probed_state(Simulation& spec, double s3, const ProtocolSettings& ps) {
+  return probe_state(spec, s3, 0.05, ps, ProbeSettings{ProbeKind::dynamic_only, {}});
 }
 const FinesSpecimen& fines500() {
   static const FinesSpecimen f = prepare_fines(500, 0.05, quick_settings(), 7);
@@ -104,17 +112,20 @@ TEST_CASE(
   Simulation spec = fines500().sim;
   std::vector<double> G, p;
   for (double s3 : {50e3, 100e3, 200e3}) {
-    const auto r = consolidate_and_probe(spec, s3, 0.05, ps, ps.probe_strain, ps.probe_steps);
+    const auto r = probed_state(spec, s3, ps);
+    REQUIRE(r.dynamic_result);
+    const DynamicProbeResult& probe = *r.dynamic_result;
     CHECK(r.sigma3 == Approx(s3).epsilon(5e-3));
-    CHECK(r.probe.curve.back().eps_a == Approx(1e-5).epsilon(1e-3));
-    CHECK(r.probe.end.sliding_percent < 1.0);
+    CHECK(probe.curve.back().eps_a == Approx(1e-5).epsilon(1e-3));
+    CHECK(probe.end.sliding_percent < 1.0);
     CHECK(r.contacts.cn_total > 4.0);
     CHECK(r.contacts.cn_total < 7.0);
     CHECK(r.contacts.cn_ff == Approx(r.contacts.cn_total));
     CHECK(r.phase_identity_error < 1e-12);
-    CHECK(r.probe.G > 20e6);
-    CHECK(r.probe.G < 400e6);
-    G.push_back(r.probe.G);
+    CHECK(probe.G > 20e6);
+    CHECK(probe.G < 400e6);
+    CHECK(r.G() == probe.G);
+    G.push_back(probe.G);
     p.push_back(r.sigma3);
   }
   // least-squares slope of ln G against ln p
@@ -157,15 +168,39 @@ TEST_CASE("Series-1 mixture: G rises with phi_a for the dense matrix") {
   insert_aggregates(mix, centres, 0.05, ps);
   equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps, ps.unbalanced_tolerance,
                         ps.max_equilibration_steps);
-  const auto rf = consolidate_and_probe(fines, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
-  const auto rm = consolidate_and_probe(mix, 100e3, 0.05, ps, ps.probe_strain, ps.probe_steps);
-  INFO("fines: G = " << rf.probe.G << " e = " << rf.e << "; mixture: G = " << rm.probe.G
-                     << " e = " << rm.e << " phi_a = " << rm.phi_a);
+  const auto rf = probed_state(fines, 100e3, ps);
+  const auto rm = probed_state(mix, 100e3, ps);
+  INFO("fines: G = " << rf.G() << " e = " << rf.e << "; mixture: G = " << rm.G() << " e = " << rm.e
+                     << " phi_a = " << rm.phi_a);
   CHECK(rm.volumes.n_coarse == 5);
   CHECK(rm.phi_a > 0.12);
   CHECK(rm.phi_a < 0.25);
   CHECK(rm.e < rf.e);
   CHECK(rm.e_m > rm.e);
   CHECK(rm.phase_identity_error < 1e-12);
-  CHECK(rm.probe.G > rf.probe.G);
+  CHECK(rm.G() > rf.G());
+}
+
+TEST_CASE("probe_state with both probes: the static and the dynamic G of one state side by side") {
+  // on the 500 fines at 100 kPa the network's tangent stiffness and the 4,000-step strain probe
+  // agree within 2 % (the static probe's own test: within 1 % of a slow dynamic probe)
+  const ProtocolSettings ps = quick_settings();
+  Simulation spec = fines500().sim;
+  ProbeSettings probes;
+  probes.kind = ProbeKind::both;
+  const StateResult s = probe_state(spec, 100e3, 0.05, ps, probes);
+  REQUIRE(s.static_result);
+  REQUIRE(s.dynamic_result);
+  CHECK(s.probes == ProbeKind::both);
+  CHECK(s.G() == s.dynamic_result->G);
+  CHECK(s.G_static() == s.static_result->G_triaxial);
+  INFO("static G = " << s.G_static() << ", dynamic G = " << s.G_dynamic());
+  CHECK(std::abs(s.G_static() / s.G_dynamic() - 1.0) < 0.02);
+  // the static probe leaves the state as it is: a static-only probe of the same specimen gives
+  // the same static G, and no dynamic result
+  Simulation spec2 = fines500().sim;
+  const StateResult t =
+      probe_state(spec2, 100e3, 0.05, ps, ProbeSettings{ProbeKind::static_only, {}});
+  CHECK_FALSE(t.dynamic_result);
+  CHECK(t.G() == s.G_static());
 }

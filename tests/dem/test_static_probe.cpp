@@ -1,6 +1,6 @@
-// The static (contact-network) probe of issue 5: closed-form lattice moduli, symmetry and positive
+// The static (contact-network) probe: closed-form lattice moduli, symmetry and positive
 // definiteness, isotropy of a fines packing, agreement with the dynamic probe, rattlers and a
-// floating cluster.
+// floating cluster, the Voigt order conversion.
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
@@ -11,11 +11,15 @@
 #include <utility>
 #include <vector>
 
+#include "gapstiff/dem/aggregates.hpp"
 #include "gapstiff/dem/clump.hpp"
+#include "gapstiff/dem/dynamic_probe.hpp"
 #include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/specimen.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 
 using namespace gapstiff::dem;
+using M6 = gapstiff::Tangent6<double>;
 
 namespace {
 
@@ -261,26 +265,26 @@ TEST_CASE("Static probe agrees with a slow dynamic probe within 1 %") {
 }
 
 TEST_CASE("Static probe: the PCG tensor exceeds the exact one by a small semi-definite matrix") {
-  // Galerkin property (static_network.hpp): C(X) - C = E^T K E / V >= 0 for any approximate
+  // Galerkin property (linalg/schur_pcg.hpp): C(X) - C = E^T K E / V >= 0 for any approximate
   // solution X, second order in its error; the diagonal excess is the energy-norm error the
   // solver estimates. Checked against a direct factorisation on fines and on a clump mixture.
   for (const Simulation* sim : {&fines_packing(), &clump_mixture()}) {
     StaticProbeSettings exact;
     exact.solver = StaticSolver::ldlt;
     const auto re = static_probe(*sim, exact);
-    for (auto [pc, tol] : {std::pair{NetworkPreconditioner::ssor, 1e-3},
-                           std::pair{NetworkPreconditioner::ssor, 1e-6},
-                           std::pair{NetworkPreconditioner::block_jacobi, 1e-3},
-                           std::pair{NetworkPreconditioner::block_jacobi, 1e-6}}) {
+    for (auto [pc, tol] : {std::pair{linalg::Preconditioner::ssor, 1e-3},
+                           std::pair{linalg::Preconditioner::ssor, 1e-6},
+                           std::pair{linalg::Preconditioner::block_jacobi, 1e-3},
+                           std::pair{linalg::Preconditioner::block_jacobi, 1e-6}}) {
       StaticProbeSettings iterative;
       iterative.solver = StaticSolver::pcg;
       iterative.pcg_preconditioner = pc;
       iterative.pcg_tolerance = tol;
       const auto rp = static_probe(*sim, iterative);
       REQUIRE(rp.solver == "pcg");
-      const Matrix6 D = rp.C - re.C;
+      const M6 D = rp.C - re.C;
       const double cmax = re.C.cwiseAbs().maxCoeff();
-      INFO((pc == NetworkPreconditioner::ssor ? "SSOR" : "block Jacobi")
+      INFO((pc == linalg::Preconditioner::ssor ? "SSOR" : "block Jacobi")
            << ", bodies " << sim->bodies.size() << " tol " << tol << " iterations "
            << rp.solver_iterations << " estimate " << rp.solver_error_estimate
            << "\nC_pcg - C_exact [Pa] =\n"
@@ -288,9 +292,8 @@ TEST_CASE("Static probe: the PCG tensor exceeds the exact one by a small semi-de
       CHECK(rp.solver_iterations > 0);
       CHECK(rp.solver_error_estimate < tol);
       // semi-definite up to the round-off of the direct solve
-      const double lmin = Eigen::SelfAdjointEigenSolver<Matrix6>(static_detail::to_mandel(D))
-                              .eigenvalues()
-                              .minCoeff();
+      const double lmin =
+          Eigen::SelfAdjointEigenSolver<M6>(static_detail::to_mandel(D)).eigenvalues().minCoeff();
       CHECK(lmin > -1e-9 * cmax);
       // per column, the excess is what the estimate says, within a factor of a few
       for (int i = 0; i < 6; ++i) CHECK(D(i, i) / re.C(i, i) < 5.0 * tol + 1e-9);
@@ -318,54 +321,12 @@ TEST_CASE("Static probe: a PCG solve that does not converge falls back to a dire
   CHECK((r.C - re.C).cwiseAbs().maxCoeff() < 1e-8 * re.C.cwiseAbs().maxCoeff());
 }
 
-TEST_CASE("Reverse Cuthill-McKee numbers a shuffled chain and a grid with a narrow band") {
-  // a chain of 50 bodies numbered at random: the order is a permutation, and in it neighbours
-  // are adjacent (bandwidth 1); a 10 x 10 grid: bandwidth at most its side (10)
-  auto bandwidth = [](const std::vector<std::array<std::uint32_t, 2>>& edges,
-                      const std::vector<std::uint32_t>& order) {
-    std::vector<std::int64_t> position(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      position[order[k]] = static_cast<std::int64_t>(k);
-    std::int64_t band = 0;
-    for (const auto& e : edges) band = std::max(band, std::abs(position[e[0]] - position[e[1]]));
-    return band;
-  };
-  auto is_permutation = [](std::vector<std::uint32_t> order) {
-    std::sort(order.begin(), order.end());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      if (order[k] != k) return false;
-    return true;
-  };
-  std::vector<std::uint32_t> label(50);
-  for (std::uint32_t k = 0; k < 50; ++k) label[k] = (k * 37 + 11) % 50;  // 37 coprime to 50
-  std::vector<std::array<std::uint32_t, 2>> chain;
-  for (std::uint32_t k = 0; k + 1 < 50; ++k) chain.push_back({label[k], label[k + 1]});
-  const auto order = reverse_cuthill_mckee(50, chain);
-  REQUIRE(order.size() == 50);
-  CHECK(is_permutation(order));
-  CHECK(bandwidth(chain, order) == 1);
-  std::vector<std::array<std::uint32_t, 2>> grid;
-  for (std::uint32_t i = 0; i < 10; ++i)
-    for (std::uint32_t j = 0; j < 10; ++j) {
-      const std::uint32_t v = label[(i * 10 + j) % 50] + 50 * ((i * 10 + j) / 50);
-      if (j + 1 < 10)
-        grid.push_back({v, label[(i * 10 + j + 1) % 50] + 50 * ((i * 10 + j + 1) / 50)});
-      if (i + 1 < 10)
-        grid.push_back({v, label[(i * 10 + j + 10) % 50] + 50 * ((i * 10 + j + 10) / 50)});
-    }
-  const auto grid_order = reverse_cuthill_mckee(100, grid);
-  CHECK(is_permutation(grid_order));
-  CHECK(bandwidth(grid, grid_order) <= 10);
-  // isolated bodies are numbered too
-  CHECK(is_permutation(reverse_cuthill_mckee(5, std::vector<std::array<std::uint32_t, 2>>{})));
-}
-
 TEST_CASE("Static probe settings out of range are refused by name") {
   const Simulation& sim = fines_packing();
   auto message = [&sim](const StaticProbeSettings& st) {
     try {
       (void)static_probe(sim, st);
-    } catch (const std::invalid_argument& e) {
+    } catch (const gapstiff::input_error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -380,9 +341,10 @@ TEST_CASE("Static probe settings out of range are refused by name") {
   CHECK_THAT(message(iters), Catch::Contains("pcg_max_iterations = 0"));
   CHECK_THAT(message(reg), Catch::Contains("regularisation = -1e-10"));
   BlockNetwork empty;
-  NetworkPcgSettings ps;
+  linalg::PcgSettings ps;
   ps.omega = 2.0;
-  CHECK_THROWS_WITH(solve_network_pcg(empty, {0.0, 0.0}, ps), Catch::Contains("omega = 2"));
+  CHECK_THROWS_WITH(linalg::solve_schur_pcg(empty.K, empty.kbe, empty.kee, {0.0, 0.0}, ps),
+                    Catch::Contains("omega = 2"));
 }
 
 TEST_CASE("SSOR PCG: bodies whose diagonal block takes the shift (none, some, all) solve exactly") {
@@ -401,21 +363,21 @@ TEST_CASE("SSOR PCG: bodies whose diagonal block takes the shift (none, some, al
   for (std::size_t i = 0; i < active.size(); ++i)
     if (active[i]) index[i] = static_cast<std::int64_t>(m++);
   BlockNetwork N = assemble_block_network(sim, active, index, m, false);
-  const auto [dt, dr] = N.mean_diagonal();
-  N.add_to_diagonal(exact.regularisation * dt, exact.regularisation * dr);
+  const auto [dt, dr] = N.K.mean_diagonal();
+  N.K.add_to_diagonal(exact.regularisation * dt, exact.regularisation * dr);
   const double V = sim.cell.volume(), cmax = re.C.cwiseAbs().maxCoeff();
   for (const double f : {1e-6, 5e-4, 10.0}) {
     const std::array<double, 2> shift{f * dt, f * dr};
-    const auto scaling = static_detail::ssor_scaling(N, shift, 1.2);
-    NetworkPcgSettings ps;
+    const auto scaling = linalg::detail::ssor_scaling(N.K, shift, 1.2);
+    linalg::PcgSettings ps;
     ps.tolerance = 1e-9;
-    const NetworkPcgResult r = solve_network_pcg(N, shift, ps);
+    const linalg::SchurPcgResult r = linalg::solve_schur_pcg(N.K, N.kbe, N.kee, shift, ps);
     INFO("shift " << f << " x mean diagonal: " << scaling.shifted.size() << " of " << m
                   << " bodies shifted, " << r.iterations << " iterations");
     if (f == 10.0) CHECK(scaling.shifted.size() == m);
     if (f == 5e-4) CHECK((scaling.shifted.size() > 0 && scaling.shifted.size() < m));
     CHECK(r.converged);
-    CHECK((r.C_times_V / V - re.C).cwiseAbs().maxCoeff() < 1e-7 * cmax);
+    CHECK((r.schur / V - re.C).cwiseAbs().maxCoeff() < 1e-7 * cmax);
   }
 }
 
@@ -423,23 +385,23 @@ TEST_CASE("Large blocks are 2 MiB-aligned, kept for reuse up to the limit, and r
   release_large_blocks();
   auto& cache = large_pages_detail::BlockCache::instance();
   REQUIRE(cache.kept_bytes() == 0);
-  const std::size_t n = (std::size_t{6} << 20) / sizeof(Matrix6);  // 6 MiB of blocks
-  const Matrix6* first = nullptr;
+  const std::size_t n = (std::size_t{6} << 20) / sizeof(M6);  // 6 MiB of blocks
+  const M6* first = nullptr;
   {
-    BlockVector v(n, Matrix6::Constant(1.0));
+    linalg::BlockVector v(n, M6::Constant(1.0));
     first = v.data();
     CHECK(reinterpret_cast<std::uintptr_t>(first) % (std::size_t{2} << 20) == 0);
   }
-  CHECK(cache.kept_bytes() >= n * sizeof(Matrix6));
+  CHECK(cache.kept_bytes() >= n * sizeof(M6));
   {
-    BlockVector w(n, Matrix6::Zero());  // the same size again: the kept block, zeroed
+    linalg::BlockVector w(n, M6::Zero());  // the same size again: the kept block, zeroed
     CHECK(w.data() == first);
     CHECK(w.back().isZero());
     CHECK(cache.kept_bytes() == 0);
   }
   {  // more than the limit freed at once: the excess goes back to the system
-    std::vector<BlockVector> many;
-    const std::size_t count = large_block_cache_limit / (n * sizeof(Matrix6)) + 3;
+    std::vector<linalg::BlockVector> many;
+    const std::size_t count = large_block_cache_limit / (n * sizeof(M6)) + 3;
     for (std::size_t k = 0; k < count; ++k) many.emplace_back(n);
   }
   CHECK(cache.kept_bytes() <= large_block_cache_limit);
@@ -447,8 +409,8 @@ TEST_CASE("Large blocks are 2 MiB-aligned, kept for reuse up to the limit, and r
   // two threads allocating and freeing at once (for the sanitizer builds)
   auto churn = [n] {
     for (int k = 0; k < 20; ++k) {
-      BlockVector v(n / 2 + static_cast<std::size_t>(k) * 1000);
-      v.front() = Matrix6::Identity();
+      linalg::BlockVector v(n / 2 + static_cast<std::size_t>(k) * 1000);
+      v.front() = M6::Identity();
     }
   };
   std::thread a(churn), b(churn);
@@ -494,19 +456,53 @@ TEST_CASE("The contact element equals B_p^T K_c B_q formed densely") {
       const int voigt[3][3] = {{0, 5, 4}, {5, 1, 3}, {4, 3, 2}};
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) Be(i, voigt[i][j]) += (i == j ? 1.0 : 0.5) * D[j];
-      const auto e = static_detail::contact_element(g, l, geometric);
-      const std::array<std::pair<const Matrix6*, Matrix6>, 6> pairs{
-          std::pair{&e.aa, Matrix6(Ba.transpose() * Kc * Ba)},
-          std::pair{&e.ab, Matrix6(Ba.transpose() * Kc * Bb)},
-          std::pair{&e.bb, Matrix6(Bb.transpose() * Kc * Bb)},
-          std::pair{&e.ae, Matrix6(Ba.transpose() * Kc * Be)},
-          std::pair{&e.be, Matrix6(Bb.transpose() * Kc * Be)},
-          std::pair{&e.ee, Matrix6(Be.transpose() * Kc * Be)}};
+      const auto e = network_detail::contact_element(g, l, geometric);
+      const std::array<std::pair<const M6*, M6>, 6> pairs{
+          std::pair{&e.aa, M6(Ba.transpose() * Kc * Ba)},
+          std::pair{&e.ab, M6(Ba.transpose() * Kc * Bb)},
+          std::pair{&e.bb, M6(Bb.transpose() * Kc * Bb)},
+          std::pair{&e.ae, M6(Ba.transpose() * Kc * Be)},
+          std::pair{&e.be, M6(Bb.transpose() * Kc * Be)},
+          std::pair{&e.ee, M6(Be.transpose() * Kc * Be)}};
       for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const Matrix6& ref = pairs[k].second;
+        const M6& ref = pairs[k].second;
         CAPTURE(trial, geometric, k);
         CHECK((*pairs[k].first - ref).cwiseAbs().maxCoeff() <= 1e-14 * ref.cwiseAbs().maxCoeff());
       }
     }
   }
+}
+
+TEST_CASE("The probe's Voigt order converts to Abaqus order by swapping the 23 and 12 entries") {
+  // An anisotropic tensor built from a fourth-order tensor C_ijkl = a_ij a_kl + b_ik b_jl +
+  // b_il b_jk (major and minor symmetries), written out in both orders from the definition:
+  // sigma_I = C_IJ eps_J with engineering shear strains, so C_IJ = C_ijkl for the index pairs
+  // (i, j) of I and (k, l) of J. The probe's order is 11 22 33 23 13 12, Abaqus's 11 22 33 12
+  // 13 23.
+  const double a[3][3] = {{1.0, 0.3, -0.2}, {0.3, 2.0, 0.5}, {-0.2, 0.5, 1.5}};
+  const double b[3][3] = {{0.7, 0.1, 0.4}, {0.1, 1.1, -0.3}, {0.4, -0.3, 0.9}};
+  auto C4 = [&](int i, int j, int k, int l) {
+    return a[i][j] * a[k][l] + b[i][k] * b[j][l] + b[i][l] * b[j][k];
+  };
+  const int probe_pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+  const int abaqus_pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  M6 probe, abaqus;
+  for (int I = 0; I < 6; ++I)
+    for (int J = 0; J < 6; ++J) {
+      probe(I, J) = C4(probe_pairs[I][0], probe_pairs[I][1], probe_pairs[J][0], probe_pairs[J][1]);
+      abaqus(I, J) =
+          C4(abaqus_pairs[I][0], abaqus_pairs[I][1], abaqus_pairs[J][0], abaqus_pairs[J][1]);
+    }
+  CHECK((abaqus_order(probe) - abaqus).cwiseAbs().maxCoeff() == 0.0);
+  // the isotropic tangent of elasticity.hpp is the same in both orders
+  const M6 iso = gapstiff::isotropic_tangent(30e6, 50e6);
+  CHECK((abaqus_order(iso) - iso).cwiseAbs().maxCoeff() == 0.0);
+  // and a probe result of the cubic lattice: C44 (the 23 shear) lands at Abaqus's (5, 5)
+  Simulation sim = simple_cubic(3);
+  update_contacts(sim);
+  const auto r = static_probe(sim);
+  const M6 A = abaqus_order(r.C);
+  CHECK(A(5, 5) == r.C(3, 3));
+  CHECK(A(3, 3) == r.C(5, 5));
+  CHECK(A(0, 5) == r.C(0, 3));
 }

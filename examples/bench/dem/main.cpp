@@ -9,8 +9,12 @@
 #include <fstream>
 #include <string>
 
+#include "gapstiff/dem/aggregates.hpp"
 #include "gapstiff/dem/checkpoint.hpp"
+#include "gapstiff/dem/dynamic_probe.hpp"
+#include "gapstiff/dem/scene.hpp"
 #include "gapstiff/dem/series.hpp"
+#include "gapstiff/dem/specimen.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 
 #ifdef _OPENMP
@@ -51,26 +55,6 @@ long peak_rss_kib() {
     }
   }
   return -1;
-}
-
-Simulation tile(const Simulation& s, int n) {
-  Simulation t = s;
-  t.bodies = Bodies{};
-  t.spheres = Spheres{};
-  const auto L = s.cell.length;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-          const auto id =
-              add_sphere(t.bodies, t.spheres, s.bodies.phase[b], s.bodies.x[b] + i * L[0],
-                         s.bodies.y[b] + j * L[1], s.bodies.z[b] + k * L[2], s.spheres.radius[b],
-                         1.0 / (s.bodies.inv_mass[b] * s.bodies.volume[b]));
-          (void)id;
-        }
-  t.cell.length = {n * L[0], n * L[1], n * L[2]};
-  t.invalidate();
-  return t;
 }
 
 void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
@@ -197,7 +181,7 @@ int main(int argc, char** argv) {
     Simulation quick = f.sim;
     set_stage_time_step(quick, ps, 100e3);
     equilibrate_isotropic(quick, 100e3, 0.035, ps, 1e-3, 100000);
-    const Simulation big = tile(quick, tiles);
+    const Simulation big = tile_periodically(quick, tiles);
     std::printf(
         "| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step "
         "| list builds | bytes/particle | after a rebuild |\n");

@@ -11,9 +11,15 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
-#include "probe_common.hpp"
+#include "gapstiff/dem/lammps_io.hpp"
+#include "gapstiff/dem/measure.hpp"
+#include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/scene.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -42,6 +48,79 @@ bool tagged(const std::string& out, const std::string& tag, std::vector<double>&
   double x;
   while (is >> x) v.push_back(x);
   return !v.empty();
+}
+/// gapstiff stepping `base` for `steps` on n OpenMP threads (none without OpenMP).
+std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int n, std::size_t nc0,
+                                double p_start) {
+  Row r;
+  r.code = "gapstiff";
+  r.cores = n;
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  if (n > 1) {
+    std::printf("gapstiff built without OpenMP: %d threads skipped\n", n);
+    return std::nullopt;
+  }
+#endif
+  Simulation sim = base;
+  sim.step_count = 0;
+  std::size_t nc_sum = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& c : sim.neighbors.pairs) nc_sum += c.delta > 0;
+  r.contacts = 0.5 * static_cast<double>(nc0 + nc_sum);
+  r.rate = r.contacts * static_cast<double>(steps) / r.seconds;
+  r.p0 = p_start;
+  sim.compute_forces();
+  r.p1 = mean_stress(sim);
+  r.ok = true;
+  return r;
+}
+
+/// Writes <work>/bench.data and bench.in: the scene, then `steps` steps with the contact counts.
+void write_lammps_run(const Simulation& base, const std::string& work, std::uint64_t steps) {
+  std::system(("mkdir -p '" + work + "'").c_str());
+  lammps::ExportOptions eo;
+  eo.probe = false;
+  lammps::export_scene(base, work + "/bench", eo);
+  std::ofstream f(work + "/bench.in", std::ios::app);
+  f << "compute cn all contact/atom\ncompute ncs all reduce sum c_cn\n"
+    << "variable nc equal c_ncs/2\n"
+    << "thermo_style custom step c_pvir v_nc\nthermo " << steps << "\n"
+    << "run 0\nprint \"GAPSTIFF_NC0 ${nc}\"\n"
+    << "run " << steps << "\n"
+    << "print \"GAPSTIFF_END ${p} ${nc}\"\n";
+}
+
+/// LAMMPS running bench.in on n MPI ranks (nothing when it fails; the reason is printed).
+std::optional<Row> run_lammps(const std::string& work, const std::string& lmp,
+                              const std::string& mpirun, std::uint64_t steps, int n) {
+  Row r;
+  r.code = "lammps";
+  r.cores = n;
+  const std::string out = "bench_" + std::to_string(n) + ".out";
+  std::string cmd = "cd '" + work + "' && ";
+  if (n > 1) cmd += mpirun + " --allow-run-as-root --oversubscribe -np " + std::to_string(n) + " ";
+  cmd += lmp + " -in bench.in -log none -screen " + out + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string text = slurp(work + "/" + out);
+  std::vector<double> p0, nc0v, end;
+  const auto lt = text.rfind("Loop time of ");
+  if (rc != 0 || lt == std::string::npos || !tagged(text, "GAPSTIFF_P0", p0) ||
+      !tagged(text, "GAPSTIFF_NC0", nc0v) || !tagged(text, "GAPSTIFF_END", end) || end.size() < 2) {
+    std::printf("LAMMPS on %d core(s) failed (rc %d); see %s/%s\n", n, rc, work.c_str(),
+                out.c_str());
+    return std::nullopt;
+  }
+  r.seconds = std::atof(text.c_str() + lt + 13);
+  r.contacts = 0.5 * (nc0v[0] + end[1]);
+  r.rate = r.contacts * static_cast<double>(steps) / r.seconds;
+  r.p0 = p0[0];
+  r.p1 = end[0];
+  r.ok = true;
+  return r;
 }
 }  // namespace
 
@@ -74,47 +153,20 @@ int main(int argc, char** argv) {
     mat.shear_modulus = M;
     mat.poisson = nu;
     mat.friction = mu;
-    if (probe_tool::is_checkpoint(input))
-      base = load_checkpoint(input);
-    else
-      base = lammps::read_data(input, mat);
+    LoadedScene scene = load_scene(input, mat);
+    base = std::move(scene.sim);
     base.material.friction = mu;
     // no tangential history in either code: start both from the positions only
-    if (probe_tool::is_checkpoint(input))
-      base = lammps::parse_data(lammps::data_text(base), input, base.material);
+    if (scene.checkpoint) base = lammps::parse_data(lammps::data_text(base), input, base.material);
+    if (tile > 1) base = tile_periodically(base, tile);
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-lammps-bench: " << e.what() << "\n";
     return 2;
   }
-  if (tile > 1) {
-    if (base.bodies.clumps) {
-      std::cerr << "gapstiff-dem-lammps-bench: --tile: sphere scenes only\n";
-      return 2;
-    }
-    Simulation t = base;
-    t.bodies = Bodies{};
-    t.spheres = Spheres{};
-    const auto L = base.cell.length;
-    for (int i = 0; i < tile; ++i)
-      for (int j = 0; j < tile; ++j)
-        for (int k = 0; k < tile; ++k)
-          for (std::size_t b = 0; b < base.bodies.size(); ++b) {
-            const auto id =
-                add_sphere(t.bodies, t.spheres, base.bodies.phase[b], base.bodies.x[b] + i * L[0],
-                           base.bodies.y[b] + j * L[1], base.bodies.z[b] + k * L[2],
-                           base.spheres.radius[b], lammps::body_density(base, b));
-            t.bodies.vx[id] = base.bodies.vx[b];
-            t.bodies.vy[id] = base.bodies.vy[b];
-            t.bodies.vz[id] = base.bodies.vz[b];
-          }
-    t.cell.length = {tile * L[0], tile * L[1], tile * L[2]};
-    t.invalidate();
-    base = std::move(t);
-  }
   base.neighbors.build(base.cell, base.bodies, base.spheres);
   base.compute_forces();
   const double p_start = mean_stress(base);
-  const ProtocolSettings ps = probe_tool::settings_for(base);
+  const ProtocolSettings ps = protocol_settings_for(base);
   set_stage_time_step(base, ps, std::max(p_start, 1.0));
   base.servo = Servo{};  // all axes strain rate 0: fixed cell
   std::size_t nc0 = 0;
@@ -124,75 +176,11 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(steps));
 
   std::vector<Row> rows;
-  for (int n : cores) {
-    Row r;
-    r.code = "gapstiff";
-    r.cores = n;
-#ifdef _OPENMP
-    omp_set_num_threads(n);
-#else
-    if (n > 1) {
-      std::printf("gapstiff built without OpenMP: %d threads skipped\n", n);
-      continue;
-    }
-#endif
-    Simulation sim = base;
-    sim.step_count = 0;
-    std::size_t nc_sum = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.run(steps);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const auto& c : sim.neighbors.pairs) nc_sum += c.delta > 0;
-    r.contacts = 0.5 * static_cast<double>(nc0 + nc_sum);
-    r.rate = r.contacts * static_cast<double>(steps) / r.seconds;
-    r.p0 = p_start;
-    sim.compute_forces();
-    r.p1 = mean_stress(sim);
-    r.ok = true;
-    rows.push_back(r);
-  }
-  // LAMMPS
-  std::system(("mkdir -p '" + work + "'").c_str());
-  lammps::ExportOptions eo;
-  eo.probe = false;
-  lammps::export_scene(base, work + "/bench", eo);
-  {
-    std::ofstream f(work + "/bench.in", std::ios::app);
-    f << "compute cn all contact/atom\ncompute ncs all reduce sum c_cn\n"
-      << "variable nc equal c_ncs/2\n"
-      << "thermo_style custom step c_pvir v_nc\nthermo " << steps << "\n"
-      << "run 0\nprint \"GAPSTIFF_NC0 ${nc}\"\n"
-      << "run " << steps << "\n"
-      << "print \"GAPSTIFF_END ${p} ${nc}\"\n";
-  }
-  for (int n : cores) {
-    Row r;
-    r.code = "lammps";
-    r.cores = n;
-    const std::string out = "bench_" + std::to_string(n) + ".out";
-    std::string cmd = "cd '" + work + "' && ";
-    if (n > 1)
-      cmd += mpirun + " --allow-run-as-root --oversubscribe -np " + std::to_string(n) + " ";
-    cmd += lmp + " -in bench.in -log none -screen " + out + " > /dev/null 2>&1";
-    const int rc = std::system(cmd.c_str());
-    const std::string text = slurp(work + "/" + out);
-    std::vector<double> p0, nc0v, end;
-    const auto lt = text.rfind("Loop time of ");
-    if (rc != 0 || lt == std::string::npos || !tagged(text, "GAPSTIFF_P0", p0) ||
-        !tagged(text, "GAPSTIFF_NC0", nc0v) || !tagged(text, "GAPSTIFF_END", end) ||
-        end.size() < 2) {
-      std::printf("LAMMPS on %d core(s) failed (rc %d); see %s/%s\n", n, rc, work.c_str(),
-                  out.c_str());
-      continue;
-    }
-    r.seconds = std::atof(text.c_str() + lt + 13);
-    r.contacts = 0.5 * (nc0v[0] + end[1]);
-    r.rate = r.contacts * static_cast<double>(steps) / r.seconds;
-    r.p0 = p0[0];
-    r.p1 = end[0];
-    r.ok = true;
-    rows.push_back(r);
-  }
+  for (int n : cores)
+    if (auto r = run_gapstiff(base, steps, n, nc0, p_start)) rows.push_back(*r);
+  write_lammps_run(base, work, steps);
+  for (int n : cores)
+    if (auto r = run_lammps(work, lmp, mpirun, steps, n)) rows.push_back(*r);
   std::printf("\n%-9s %5s %10s %10s %16s %16s %16s\n", "code", "cores", "loop s", "contacts",
               "contact upd/s", "p start (Pa)", "p end (Pa)");
   for (const auto& r : rows)

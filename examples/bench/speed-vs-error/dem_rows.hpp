@@ -1,4 +1,4 @@
-// DEM rows of the speed-against-error report (issue 5): the dynamic probe at several step counts
+// DEM rows of the speed-against-error report: the dynamic probe at several step counts
 // and the static (contact-network) probe with each solver, timed on one packing and compared with a
 // direct static solve at a tight regularisation; and the REV size: the spread of the static G
 // across seeds against the time per state.
@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/dem/dynamic_probe.hpp>
 #include <gapstiff/dem/protocol.hpp>
+#include <gapstiff/dem/specimen.hpp>
 #include <gapstiff/dem/static_probe.hpp>
 #include <string>
 #include <vector>
@@ -53,7 +55,7 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
     const std::string n = std::to_string(sim.bodies.size()) + " bodies";
     // one row per static solver: median time, and G against the tight direct reference
     auto static_row = [&](StaticSolver solver, double tol, const char* method, std::string setting,
-                          NetworkPreconditioner pc = NetworkPreconditioner::ssor) {
+                          linalg::Preconditioner pc = linalg::Preconditioner::ssor) {
       StaticProbeSettings st;
       st.check_regularisation = false;
       st.solver = solver;
@@ -82,7 +84,7 @@ inline void dem_rows(std::vector<Row>& rows, const DemRowSettings& ds, int repea
       char set[64];
       std::snprintf(set, sizeof set, ", energy tol %.0e", tol0);
       static_row(StaticSolver::pcg, tol0, "static probe (block-Jacobi PCG)", set,
-                 NetworkPreconditioner::block_jacobi);
+                 linalg::Preconditioner::block_jacobi);
     }
     ProtocolSettings ps;
     for (std::uint64_t steps : ds.probe_steps) {

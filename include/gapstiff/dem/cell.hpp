@@ -18,7 +18,7 @@ struct PeriodicCell {
 
   /// Deforms the cell by one step dt at the current strain rate: L <- L (1 + rate dt).
   void advance(double dt) noexcept {
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const double de = strain_rate[k] * dt;
       length[k] *= 1.0 + de;
       log_strain[k] += std::log1p(de);
@@ -27,7 +27,7 @@ struct PeriodicCell {
 
   /// The integer image shift s (per axis) that makes d + s L the minimum image of a separation d.
   [[nodiscard]] int image_shift(int axis, double d) const noexcept {
-    return -static_cast<int>(std::lround(d / length[axis]));
+    return -static_cast<int>(std::lround(d / length[static_cast<std::size_t>(axis)]));
   }
 };
 

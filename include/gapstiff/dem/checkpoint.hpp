@@ -12,7 +12,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/dem/simulation.hpp"
+#include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
 
 namespace gapstiff::dem {
@@ -33,9 +34,12 @@ struct Writer {
 };
 struct Reader {
   const std::string& buf;
+  const std::string& source;
   std::size_t at = 0;
   void need(std::size_t n) {
-    if (at + n > buf.size()) throw std::runtime_error("dem checkpoint: truncated file");
+    if (n > buf.size() || at > buf.size() - n)
+      throw input_error(
+          source, "truncated gapstiff DEM checkpoint (" + std::to_string(buf.size()) + " bytes)");
   }
   template <class T>
   void pod(T& v) {
@@ -47,6 +51,7 @@ struct Reader {
   void vec(std::vector<T>& v) {
     std::uint64_t n = 0;
     pod(n);
+    if (n > buf.size() / sizeof(T)) need(buf.size() + 1);
     need(n * sizeof(T));
     v.resize(n);
     if (n) std::memcpy(v.data(), buf.data() + at, n * sizeof(T));
@@ -91,19 +96,28 @@ inline void save_checkpoint(const Simulation& sim, const std::string& path) {
   io::write_file_atomically(path, w.buf);
 }
 
+/// Whether the file at `path` starts like a checkpoint of save_checkpoint (false when it cannot
+/// be read).
+inline bool is_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::uint64_t magic = 0;
+  f.read(reinterpret_cast<char*>(&magic), sizeof magic);
+  return f && magic == detail::checkpoint_magic;
+}
+
 /// Loads a simulation saved by save_checkpoint; the neighbour list is rebuilt at the next step
-/// (the contact state is carried over by pair).
+/// (the contact state is carried over by pair). A file that cannot be read or is not a whole
+/// checkpoint: gapstiff::input_error naming it.
 inline Simulation load_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("dem checkpoint: cannot open '" + path + "'");
+  if (!in) throw input_error(path, "cannot open the checkpoint");
   std::ostringstream ss;
   ss << in.rdbuf();
   const std::string buf = ss.str();
-  detail::Reader r{buf};
+  detail::Reader r{buf, path};
   std::uint64_t magic = 0;
   r.pod(magic);
-  if (magic != detail::checkpoint_magic)
-    throw std::runtime_error("dem checkpoint: '" + path + "' is not a gapstiff DEM checkpoint");
+  if (magic != detail::checkpoint_magic) throw input_error(path, "not a gapstiff DEM checkpoint");
   Simulation sim;
   detail::visit(r, sim);
   sim.neighbors.dirty = true;

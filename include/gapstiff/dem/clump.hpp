@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gapstiff/dem/constants.hpp"
 #include "gapstiff/dem/particles.hpp"
 
 namespace gapstiff::dem {
@@ -93,7 +94,7 @@ struct ClumpDescriptors {
 /// Exposed surface area of a union of spheres (Fibonacci points on each sphere, the fraction
 /// outside every other sphere), for the sphericity.
 inline double union_surface_area(const ClumpShape& s, int points = 2000) {
-  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  const double golden = pi * (3.0 - std::sqrt(5.0));
   double A = 0;
   for (std::size_t k = 0; k < s.r.size(); ++k) {
     int out = 0;
@@ -110,7 +111,7 @@ inline double union_surface_area(const ClumpShape& s, int points = 2000) {
       }
       if (!covered) ++out;
     }
-    A += 4.0 * 3.14159265358979323846 * s.r[k] * s.r[k] * out / points;
+    A += 4.0 * pi * s.r[k] * s.r[k] * out / points;
   }
   return A;
 }
@@ -120,7 +121,7 @@ inline ClumpDescriptors clump_descriptors(const ClumpShape& s) {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   const std::vector<const std::vector<double>*> c = {&s.x, &s.y, &s.z};
   for (std::size_t k = 0; k < s.r.size(); ++k)
-    for (int a = 0; a < 3; ++a) {
+    for (std::size_t a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], (*c[a])[k] - s.r[k]);
       hi[a] = std::max(hi[a], (*c[a])[k] + s.r[k]);
     }
@@ -130,7 +131,6 @@ inline ClumpDescriptors clump_descriptors(const ClumpShape& s) {
     emax = std::max(emax, hi[a] - lo[a]);
   }
   d.aspect_ratio = emin / emax;
-  const double pi = 3.14159265358979323846;
   const double req = std::cbrt(3.0 * s.volume / (4.0 * pi));
   d.sphericity = 4.0 * pi * req * req / union_surface_area(s);
   return d;
@@ -142,7 +142,7 @@ inline ClumpShape make_clump_shape(std::vector<double> x, std::vector<double> y,
                                    std::vector<double> z, std::vector<double> r, int n = 96) {
   const MassProperties m = union_mass_properties(x, y, z, r, n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.inertia);
-  const Eigen::Matrix3d Q = es.eigenvectors();  // columns: principal axes
+  const Eigen::Matrix3d& Q = es.eigenvectors();  // columns: principal axes
   ClumpShape s;
   for (std::size_t k = 0; k < r.size(); ++k) {
     const Eigen::Vector3d p = Q.transpose() * (Eigen::Vector3d(x[k], y[k], z[k]) - m.centre);
@@ -203,7 +203,6 @@ inline ClumpShape natural_aggregate_attempt(std::uint64_t seed, double d, int n_
   if (static_cast<int>(r.size()) < n_spheres)
     throw std::runtime_error("dem::natural_aggregate: could not place the spheres");
   ClumpShape s = make_clump_shape(x, y, z, r, 64);
-  const double pi = 3.14159265358979323846;
   const double target = pi * d * d * d / 6.0;
   const double k = std::cbrt(target / s.volume);
   for (std::size_t i = 0; i < s.r.size(); ++i) {

@@ -1,5 +1,5 @@
 /// @file
-/// Scene I/O with LAMMPS (issue 9).
+/// Scene I/O with LAMMPS.
 ///
 /// Import: a LAMMPS data file of `atom_style sphere` (Atoms columns `id type diameter density x y
 /// z` with optional image flags `ix iy iz`; optional Velocities section `id vx vy vz wx wy wz`), an
@@ -20,11 +20,15 @@
 /// - nu), Eq. (6) exactly (no factor difference; checked against `lmp` by tests/dem). The
 /// /force variant keeps the tangential force as history and adds dFt = -k_t dxi, as gapstiff's
 /// incremental spring does (plain `mindlin` keeps the displacement and scales all of it by the
-/// current k_t). Clumps are refused with a data_error: LAMMPS rigid bodies (fix rigid/small) would
-/// need the 123-sphere templates as molecules, which this exporter does not write.
+/// current k_t). Clumps are refused: LAMMPS rigid bodies (fix rigid/small) would need the
+/// 123-sphere templates as molecules, which this exporter does not write.
 ///
-/// Errors: every refusal is a `lammps::data_error` whose kind() names the category and what() the
-/// file, line and the offending text.
+/// Errors: every refusal is a gapstiff::input_error naming the file and line (what():
+/// "FILE:LINE: error: REASON") and saying what is wrong: a file that cannot be read or
+/// decompressed, one that ends inside the header or a section, a count that disagrees with the
+/// rows, an atom style other than sphere, a tilted box, a missing section or header line, a
+/// boundary other than p p p, an unparsable or non-physical number, or something the kernel
+/// cannot represent (bonds, other sections, clumps on export).
 #pragma once
 
 #include <algorithm>
@@ -35,62 +39,15 @@
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <memory>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "gapstiff/dem/integrator.hpp"
+#include "gapstiff/dem/simulation.hpp"
+#include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
 
 namespace gapstiff::dem::lammps {
-
-enum class DataErrorKind {
-  io,               ///< cannot open / read / decompress
-  truncated,        ///< file ends inside the header or a section
-  bad_count,        ///< a count that disagrees with the data (atoms, types, ids)
-  unknown_style,    ///< an atom style other than sphere
-  triclinic,        ///< a tilted box (xy xz yz)
-  missing_section,  ///< no Atoms section, or a required header line absent
-  non_periodic,     ///< boundary other than p p p
-  bad_value,        ///< an unparsable or non-physical number
-  unsupported       ///< something the kernel cannot represent (clumps on export, bonds, ...)
-};
-
-inline const char* to_string(DataErrorKind k) {
-  switch (k) {
-    case DataErrorKind::io:
-      return "io";
-    case DataErrorKind::truncated:
-      return "truncated";
-    case DataErrorKind::bad_count:
-      return "bad_count";
-    case DataErrorKind::unknown_style:
-      return "unknown_style";
-    case DataErrorKind::triclinic:
-      return "triclinic";
-    case DataErrorKind::missing_section:
-      return "missing_section";
-    case DataErrorKind::non_periodic:
-      return "non_periodic";
-    case DataErrorKind::bad_value:
-      return "bad_value";
-    case DataErrorKind::unsupported:
-      return "unsupported";
-  }
-  return "?";
-}
-
-class data_error : public std::runtime_error {
- public:
-  data_error(DataErrorKind k, const std::string& msg)
-      : std::runtime_error(std::string("lammps data (") + to_string(k) + "): " + msg), kind_(k) {}
-  [[nodiscard]] DataErrorKind kind() const noexcept { return kind_; }
-
- private:
-  DataErrorKind kind_;
-};
 
 struct ImportOptions {
   /// LAMMPS type -> phase; types absent from a non-empty map are an error. Empty: by size.
@@ -126,38 +83,71 @@ inline std::vector<std::string> split(const std::string& s) {
   while (is >> w) out.push_back(w);
   return out;
 }
-inline double to_double(const std::string& w, const std::string& where) {
-  // strtod, not stod: stod throws on a subnormal value (ERANGE), which LAMMPS writes for
-  // velocities that have decayed to ~1e-320; an overflow gives inf and is refused below
-  const char* begin = w.c_str();
-  char* end = nullptr;
-  const double v = w.empty() ? 0.0 : std::strtod(begin, &end);
-  const std::size_t used = w.empty() ? 0 : static_cast<std::size_t>(end - begin);
-  if (used != w.size() || !std::isfinite(v))
-    throw data_error(DataErrorKind::bad_value, where + ": '" + w + "' is not a finite number");
-  return v;
-}
-inline long long to_int(const std::string& w, const std::string& where) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(w, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != w.size())
-    throw data_error(DataErrorKind::bad_value, where + ": '" + w + "' is not an integer");
-  return v;
-}
 inline bool is_section_keyword(const std::string& line) {
   const std::string t = strip_comment(line);
   return !t.empty() && std::isalpha(static_cast<unsigned char>(t[0]));
 }
 
+/// The lines of a data file, read one by one with their numbers; refusals name file:line.
+class DataLines {
+ public:
+  DataLines(const std::string& text, std::string source) : in_(text), source_(std::move(source)) {}
+  /// The next line into `line`; false at the end.
+  bool next(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++line_;
+    return true;
+  }
+  /// The next line that is not blank once its comment is stripped (into `line`, stripped into
+  /// `text`); false at the end.
+  bool next_content(std::string& line, std::string& text) {
+    while (next(line)) {
+      text = strip_comment(line);
+      if (!text.empty()) return true;
+    }
+    return false;
+  }
+  [[nodiscard]] const std::string& source() const noexcept { return source_; }
+  /// Refuses the file at the present line.
+  [[noreturn]] void refuse(const std::string& reason) const {
+    throw input_error(source_, line_, 0, reason);
+  }
+  /// Refuses the file as a whole.
+  [[noreturn]] void refuse_file(const std::string& reason) const {
+    throw input_error(source_, reason);
+  }
+  /// A finite number (strtod, not stod: stod throws on a subnormal value, which LAMMPS writes for
+  /// velocities that have decayed to ~1e-320; an overflow gives inf and is refused).
+  [[nodiscard]] double number(const std::string& w) const {
+    const char* begin = w.c_str();
+    char* end = nullptr;
+    const double v = w.empty() ? 0.0 : std::strtod(begin, &end);
+    const std::size_t used = w.empty() ? 0 : static_cast<std::size_t>(end - begin);
+    if (used != w.size() || !std::isfinite(v)) refuse("'" + w + "' is not a finite number");
+    return v;
+  }
+  [[nodiscard]] long long integer(const std::string& w) const {
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(w, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != w.size()) refuse("'" + w + "' is not an integer");
+    return v;
+  }
+
+ private:
+  std::istringstream in_;
+  std::string source_;
+  std::size_t line_ = 0;
+};
+
 /// Reads the whole file, through `gzip -dc` when it starts with the gzip magic bytes.
 inline std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw data_error(DataErrorKind::io, "cannot open '" + path + "'");
+  if (!f) throw input_error(path, "cannot open");
   std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (buf.size() >= 2 && static_cast<unsigned char>(buf[0]) == 0x1f &&
       static_cast<unsigned char>(buf[1]) == 0x8b) {
@@ -171,257 +161,221 @@ inline std::string slurp(const std::string& path) {
     q += "'";
     const std::string cmd = "gzip -dc -- " + q + " 2>/dev/null";
     FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) throw data_error(DataErrorKind::io, "cannot run gzip to read '" + path + "'");
+    if (!p) throw input_error(path, "cannot run gzip to read it");
     std::string out;
     char tmp[65536];
     std::size_t n = 0;
     while ((n = std::fread(tmp, 1, sizeof tmp, p)) > 0) out.append(tmp, n);
     const int rc = ::pclose(p);
-    if (rc != 0)
-      throw data_error(DataErrorKind::truncated,
-                       "'" + path + "': gzip could not decompress it (corrupt or truncated)");
+    if (rc != 0) throw input_error(path, "gzip could not decompress it (corrupt or truncated)");
     return out;
   }
   return buf;
 }
 
-}  // namespace detail
-
-/// Refuses a LAMMPS `boundary` command (or its three style words) that is not fully periodic.
-inline void check_boundary_command(const std::string& line) {
-  auto w = detail::split(detail::strip_comment(line));
-  if (!w.empty() && w[0] == "boundary") w.erase(w.begin());
-  if (w.size() != 3)
-    throw data_error(DataErrorKind::bad_value, "boundary needs three styles, got '" + line + "'");
-  for (int k = 0; k < 3; ++k)
-    if (w[k] != "p")
-      throw data_error(DataErrorKind::non_periodic,
-                       std::string("boundary '") + detail::trim(line) + "': axis " + "xyz"[k] +
-                           " is '" + w[k] +
-                           "'; gapstiff's cell is periodic on all axes (boundary p p p)");
-}
-
-/// Finds the `boundary` command of a LAMMPS input script and checks it (absent: LAMMPS's default,
-/// p p p). Returns true when a boundary command was found.
-inline bool check_input_script_boundary(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw data_error(DataErrorKind::io, "cannot open input script '" + path + "'");
-  std::string line;
-  bool found = false;
-  while (std::getline(f, line)) {
-    const auto w = detail::split(detail::strip_comment(line));
-    if (!w.empty() && w[0] == "boundary") {
-      check_boundary_command(line);
-      found = true;
-    }
-  }
-  return found;
-}
-
-/// Parses a data file held in memory (`name` is used in messages) into a Simulation whose material
-/// is `material` (its density is unused: each atom brings its own).
-inline Simulation parse_data(const std::string& text, const std::string& name,
-                             const Material& material, const ImportOptions& opt = {},
-                             ImportReport* report = nullptr) {
-  ImportReport rep;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t lineno = 0;
-  auto where = [&]() { return name + ":" + std::to_string(lineno); };
-  double ls = 1.0, ds = 1.0;
-  if (opt.units == "cgs") {
-    ls = 1e-2;
-    ds = 1e3;
-  } else if (opt.units != "si")
-    throw data_error(DataErrorKind::unsupported, "units '" + opt.units + "' (si or cgs)");
-
-  if (!std::getline(in, line)) throw data_error(DataErrorKind::truncated, name + ": empty file");
-  ++lineno;
-  rep.title = detail::trim(line);
-  long long natoms = -1, ntypes = -1;
+/// The header of a data file: title, counts, box, and the line of the first section keyword.
+struct DataHeader {
+  std::string title;
+  long long atoms = -1, types = -1;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool have[3] = {false, false, false};
-  std::string pending;  // first section keyword line
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string t = detail::strip_comment(line);
-    if (t.empty()) continue;
-    if (detail::is_section_keyword(t)) {
-      pending = line;
+  std::string first_section;
+};
+
+/// Reads the header lines up to the first section keyword.
+inline DataHeader read_header(DataLines& in) {
+  DataHeader h;
+  std::string line, t;
+  if (!in.next(line)) in.refuse_file("empty file");
+  h.title = trim(line);
+  while (in.next_content(line, t)) {
+    if (is_section_keyword(t)) {
+      h.first_section = line;
       break;
     }
-    const auto w = detail::split(t);
-    if (w.size() >= 4 && w[2] == "xlo" && w[3] == "xhi") {
-      lo[0] = detail::to_double(w[0], where());
-      hi[0] = detail::to_double(w[1], where());
-      have[0] = true;
-    } else if (w.size() >= 4 && w[2] == "ylo" && w[3] == "yhi") {
-      lo[1] = detail::to_double(w[0], where());
-      hi[1] = detail::to_double(w[1], where());
-      have[1] = true;
-    } else if (w.size() >= 4 && w[2] == "zlo" && w[3] == "zhi") {
-      lo[2] = detail::to_double(w[0], where());
-      hi[2] = detail::to_double(w[1], where());
-      have[2] = true;
-    } else if (w.size() >= 6 && w[3] == "xy" && w[4] == "xz" && w[5] == "yz") {
-      throw data_error(DataErrorKind::triclinic, where() + ": triclinic box (xy xz yz = " + w[0] +
-                                                     " " + w[1] + " " + w[2] +
-                                                     "); gapstiff's cell is orthogonal");
+    const auto w = split(t);
+    const char* axes[3][2] = {{"xlo", "xhi"}, {"ylo", "yhi"}, {"zlo", "zhi"}};
+    bool box = false;
+    for (int k = 0; k < 3 && !box; ++k)
+      if (w.size() >= 4 && w[2] == axes[k][0] && w[3] == axes[k][1]) {
+        h.lo[k] = in.number(w[0]);
+        h.hi[k] = in.number(w[1]);
+        h.have[k] = true;
+        box = true;
+      }
+    if (box) continue;
+    if (w.size() >= 6 && w[3] == "xy" && w[4] == "xz" && w[5] == "yz") {
+      in.refuse("triclinic box (xy xz yz = " + w[0] + " " + w[1] + " " + w[2] +
+                "); gapstiff's cell is orthogonal");
     } else if (w.size() == 2 && w[1] == "atoms") {
-      natoms = detail::to_int(w[0], where());
+      h.atoms = in.integer(w[0]);
     } else if (w.size() == 3 && w[1] == "atom" && w[2] == "types") {
-      ntypes = detail::to_int(w[0], where());
+      h.types = in.integer(w[0]);
     } else if (w.size() >= 2) {
       // other header counts (bonds, angles, ellipsoids, extra/... per/atom): only zero is accepted
-      const long long n = detail::to_int(w[0], where());
-      if (n != 0)
-        throw data_error(DataErrorKind::unsupported,
-                         where() + ": header '" + t + "': atom_style sphere scenes have none");
+      if (in.integer(w[0]) != 0)
+        in.refuse("header '" + t + "': atom_style sphere scenes have none");
     } else {
-      throw data_error(DataErrorKind::bad_value,
-                       where() + ": unrecognised header line '" + t + "'");
+      in.refuse("unrecognised header line '" + t + "'");
     }
   }
-  if (natoms < 0)
-    throw data_error(DataErrorKind::missing_section, name + ": no 'N atoms' header line");
-  if (natoms == 0) throw data_error(DataErrorKind::bad_count, name + ": 0 atoms");
-  if (ntypes < 1)
-    throw data_error(DataErrorKind::missing_section, name + ": no 'N atom types' header line");
-  for (int k = 0; k < 3; ++k) {
-    if (!have[k])
-      throw data_error(DataErrorKind::missing_section,
-                       name + ": no '" + "xyz"[k] + "lo " + "xyz"[k] + "hi' header line");
-    if (!(hi[k] > lo[k]))
-      throw data_error(DataErrorKind::bad_value, name + ": empty box along " + "xyz"[k]);
-  }
-  if (pending.empty())
-    throw data_error(DataErrorKind::missing_section,
-                     name + ": no Atoms section (file ends after the header)");
+  return h;
+}
 
-  struct Atom {
-    long long id;
-    int type;
-    double d, rho, x[3], v[6];
-    bool has_v = false;
-  };
+/// Refuses a header without atoms, atom types, a box along each axis or a first section.
+inline void check_header(const DataHeader& h, const DataLines& in) {
+  if (h.atoms < 0) in.refuse_file("no 'N atoms' header line");
+  if (h.atoms == 0) in.refuse_file("0 atoms");
+  if (h.types < 1) in.refuse_file("no 'N atom types' header line");
+  for (int k = 0; k < 3; ++k) {
+    const char axis = "xyz"[k];
+    if (!h.have[k]) {
+      std::string reason = "no '";
+      reason += axis;
+      reason += "lo ";
+      reason += axis;
+      reason += "hi' header line";
+      in.refuse_file(reason);
+    }
+    if (!(h.hi[k] > h.lo[k])) in.refuse_file(std::string("empty box along ") + axis);
+  }
+  if (h.first_section.empty()) in.refuse_file("no Atoms section (file ends after the header)");
+}
+
+/// One atom as read (SI units, position unwrapped by its image flags).
+struct Atom {
+  long long id = 0;
+  int type = 0;
+  double d = 0, rho = 0, x[3] = {0, 0, 0}, v[6] = {0, 0, 0, 0, 0, 0};
+  bool has_v = false;
+};
+
+/// The atoms of the sections read so far.
+struct AtomTable {
   std::vector<Atom> atoms;
   std::map<long long, std::size_t> by_id;
-  bool got_atoms = false;
-  auto read_block = [&](std::size_t n, const std::string& section, auto&& row) {
-    // one blank line, then n rows
-    std::size_t got = 0;
-    while (got < n) {
-      if (!std::getline(in, line))
-        throw data_error(DataErrorKind::truncated, name + ": " + section + " section ends after " +
-                                                       std::to_string(got) + " of " +
-                                                       std::to_string(n) + " lines");
-      ++lineno;
-      const std::string t = detail::strip_comment(line);
-      if (t.empty()) continue;
-      if (detail::is_section_keyword(t))
-        throw data_error(DataErrorKind::bad_count, where() + ": section '" + t + "' starts after " +
-                                                       std::to_string(got) + " of the " +
-                                                       std::to_string(n) + " " + section +
-                                                       " lines the header announces");
-      row(detail::split(t));
-      ++got;
+  bool got_atoms = false, had_velocities = false, had_image_flags = false;
+};
+
+/// The factors to SI: lengths (and velocities) and densities.
+struct UnitScale {
+  double length = 1.0, density = 1.0;
+};
+
+/// Reads the n rows of a section (blank and comment lines skipped), calling row(words) for each.
+template <class Row>
+void read_rows(DataLines& in, std::size_t n, const std::string& section, Row&& row) {
+  std::string line, t;
+  for (std::size_t got = 0; got < n; ++got) {
+    if (!in.next_content(line, t))
+      in.refuse(section + " section ends after " + std::to_string(got) + " of " +
+                std::to_string(n) + " lines");
+    if (is_section_keyword(t)) {
+      std::string reason = "section '";
+      reason += t;
+      reason += "' starts after " + std::to_string(got) + " of the " + std::to_string(n);
+      reason += " " + section + " lines the header announces";
+      in.refuse(reason);
     }
-  };
-  std::string kw_line = pending;
+    row(split(t));
+  }
+}
+
+/// The Atoms section of atom_style sphere: id type diameter density x y z [ix iy iz].
+inline void read_atoms(DataLines& in, const DataHeader& h, const std::string& style, UnitScale u,
+                       AtomTable& table) {
+  if (table.got_atoms) in.refuse("a second Atoms section");
+  table.got_atoms = true;
+  if (!style.empty() && style != "sphere")
+    in.refuse("'Atoms # " + style + "': only atom_style sphere is read");
+  table.atoms.reserve(static_cast<std::size_t>(h.atoms));
+  read_rows(in, static_cast<std::size_t>(h.atoms), "Atoms", [&](const std::vector<std::string>& w) {
+    if (w.size() != 7 && w.size() != 10)
+      in.refuse(std::to_string(w.size()) +
+                " columns; atom_style sphere has 7 (id type diameter density x y z) or 10 "
+                "(+ ix iy iz)");
+    Atom a;
+    a.id = in.integer(w[0]);
+    a.type = static_cast<int>(in.integer(w[1]));
+    a.d = in.number(w[2]) * u.length;
+    a.rho = in.number(w[3]) * u.density;
+    for (int k = 0; k < 3; ++k) a.x[k] = in.number(w[4 + static_cast<std::size_t>(k)]) * u.length;
+    if (w.size() == 10) {
+      table.had_image_flags = true;
+      for (int k = 0; k < 3; ++k)
+        a.x[k] += static_cast<double>(in.integer(w[7 + static_cast<std::size_t>(k)])) *
+                  (h.hi[k] - h.lo[k]) * u.length;
+    }
+    if (a.type < 1 || a.type > h.types)
+      in.refuse("atom type " + std::to_string(a.type) + " outside 1.." + std::to_string(h.types));
+    if (!(a.d > 0.0)) in.refuse("diameter " + w[2] + " (point particles are not supported)");
+    if (!(a.rho > 0.0)) in.refuse("density " + w[3] + " (must be > 0)");
+    if (!table.by_id.emplace(a.id, table.atoms.size()).second)
+      in.refuse("atom id " + w[0] + " appears twice");
+    table.atoms.push_back(a);
+  });
+}
+
+/// The Velocities section of atom_style sphere: id vx vy vz wx wy wz.
+inline void read_velocities(DataLines& in, const DataHeader& h, UnitScale u, AtomTable& table) {
+  if (!table.got_atoms) in.refuse("Velocities before Atoms");
+  read_rows(in, static_cast<std::size_t>(h.atoms), "Velocities",
+            [&](const std::vector<std::string>& w) {
+              if (w.size() != 7)
+                in.refuse(std::to_string(w.size()) +
+                          " columns; sphere Velocities have 7 (id vx vy vz wx wy wz)");
+              const auto it = table.by_id.find(in.integer(w[0]));
+              if (it == table.by_id.end()) in.refuse("velocity of unknown atom id " + w[0]);
+              Atom& a = table.atoms[it->second];
+              for (std::size_t k = 0; k < 6; ++k)
+                a.v[k] = in.number(w[1 + k]) * (k < 3 ? u.length : 1.0);
+              a.has_v = true;
+            });
+  table.had_velocities = true;
+}
+
+/// Reads every section from the header's first one: Atoms, Velocities; Masses and pair
+/// coefficients are skipped (sphere atoms carry density and diameter; the contact law is
+/// gapstiff's material); anything else is refused.
+inline AtomTable read_sections(DataLines& in, const DataHeader& h, UnitScale u) {
+  AtomTable table;
+  std::string kw_line = h.first_section;
   while (!kw_line.empty()) {
-    const std::string kw = detail::strip_comment(kw_line);
+    const std::string kw = strip_comment(kw_line);
     const auto hash = kw_line.find('#');
-    const std::string style =
-        hash == std::string::npos ? "" : detail::trim(kw_line.substr(hash + 1));
-    std::string next;
+    const std::string style = hash == std::string::npos ? "" : trim(kw_line.substr(hash + 1));
     if (kw == "Atoms") {
-      if (got_atoms)
-        throw data_error(DataErrorKind::bad_count, where() + ": a second Atoms section");
-      got_atoms = true;
-      if (!style.empty() && style != "sphere")
-        throw data_error(DataErrorKind::unknown_style,
-                         where() + ": 'Atoms # " + style + "': only atom_style sphere is read");
-      atoms.reserve(static_cast<std::size_t>(natoms));
-      read_block(static_cast<std::size_t>(natoms), "Atoms", [&](const std::vector<std::string>& w) {
-        if (w.size() != 7 && w.size() != 10)
-          throw data_error(
-              style.empty() ? DataErrorKind::unknown_style : DataErrorKind::bad_count,
-              where() + ": " + std::to_string(w.size()) +
-                  " columns; atom_style sphere has 7 (id type diameter density x y z) or 10 "
-                  "(+ ix iy iz)");
-        Atom a{};
-        a.id = detail::to_int(w[0], where());
-        a.type = static_cast<int>(detail::to_int(w[1], where()));
-        a.d = detail::to_double(w[2], where()) * ls;
-        a.rho = detail::to_double(w[3], where()) * ds;
-        for (int k = 0; k < 3; ++k) a.x[k] = detail::to_double(w[4 + k], where()) * ls;
-        if (w.size() == 10) {
-          rep.had_image_flags = true;
-          for (int k = 0; k < 3; ++k)
-            a.x[k] += static_cast<double>(detail::to_int(w[7 + k], where())) * (hi[k] - lo[k]) * ls;
-        }
-        if (a.type < 1 || a.type > ntypes)
-          throw data_error(DataErrorKind::bad_count, where() + ": atom type " +
-                                                         std::to_string(a.type) + " outside 1.." +
-                                                         std::to_string(ntypes));
-        if (!(a.d > 0.0))
-          throw data_error(DataErrorKind::bad_value,
-                           where() + ": diameter " + w[2] + " (point particles are not supported)");
-        if (!(a.rho > 0.0))
-          throw data_error(DataErrorKind::bad_value, where() + ": density " + w[3]);
-        if (!by_id.emplace(a.id, atoms.size()).second)
-          throw data_error(DataErrorKind::bad_count,
-                           where() + ": atom id " + w[0] + " appears twice");
-        atoms.push_back(a);
-      });
+      read_atoms(in, h, style, u, table);
     } else if (kw == "Velocities") {
-      if (!got_atoms)
-        throw data_error(DataErrorKind::missing_section, where() + ": Velocities before Atoms");
-      read_block(
-          static_cast<std::size_t>(natoms), "Velocities", [&](const std::vector<std::string>& w) {
-            if (w.size() != 7)
-              throw data_error(DataErrorKind::bad_count,
-                               where() + ": " + std::to_string(w.size()) +
-                                   " columns; sphere Velocities have 7 (id vx vy vz wx wy wz)");
-            const long long id = detail::to_int(w[0], where());
-            const auto it = by_id.find(id);
-            if (it == by_id.end())
-              throw data_error(DataErrorKind::bad_count,
-                               where() + ": velocity of unknown atom id " + w[0]);
-            Atom& a = atoms[it->second];
-            for (int k = 0; k < 6; ++k)
-              a.v[k] = detail::to_double(w[1 + k], where()) * (k < 3 ? ls : 1.0);
-            a.has_v = true;
-          });
-      rep.had_velocities = true;
-    } else if (kw == "Masses" || kw == "Pair Coeffs" || kw == "PairIJ Coeffs") {
-      // not used: sphere atoms carry density and diameter; the contact law is gapstiff's material
-    } else {
-      throw data_error(DataErrorKind::unsupported, where() + ": section '" + kw +
-                                                       "' is not read "
-                                                       "(atom_style sphere: Atoms, Velocities)");
+      read_velocities(in, h, u, table);
+    } else if (kw != "Masses" && kw != "Pair Coeffs" && kw != "PairIJ Coeffs") {
+      in.refuse("section '" + kw + "' is not read (atom_style sphere: Atoms, Velocities)");
     }
-    // skip to the next section keyword (for skipped sections: their rows)
-    while (std::getline(in, line)) {
-      ++lineno;
-      const std::string t = detail::strip_comment(line);
-      if (t.empty()) continue;
-      if (detail::is_section_keyword(t)) {
+    // on to the next section keyword (for skipped sections: past their rows)
+    std::string next, line, t;
+    while (in.next_content(line, t)) {
+      if (is_section_keyword(t)) {
         next = line;
         break;
       }
       if (kw == "Atoms" || kw == "Velocities")
-        throw data_error(DataErrorKind::bad_count, where() + ": more " + kw + " lines than the " +
-                                                       std::to_string(natoms) +
-                                                       " atoms the header announces");
+        in.refuse("more " + kw + " lines than the " + std::to_string(h.atoms) +
+                  " atoms the header announces");
     }
     kw_line = next;
   }
-  if (!got_atoms) throw data_error(DataErrorKind::missing_section, name + ": no Atoms section");
+  if (!table.got_atoms) in.refuse_file("no Atoms section");
+  return table;
+}
 
-  // phases: by the map, or by size
+/// The scene of the atoms: the cell of the box, each atom a sphere of its phase (by the type map,
+/// or by size: diameter above the geometric mean of the smallest and largest = coarse) wrapped
+/// into the cell, with its velocity when asked; the report filled.
+inline Simulation build_scene(const DataHeader& h, const AtomTable& table, UnitScale u,
+                              const Material& material, const ImportOptions& opt,
+                              const DataLines& in, ImportReport& rep) {
   double dmin = std::numeric_limits<double>::infinity(), dmax = 0.0;
-  for (const auto& a : atoms) {
+  for (const auto& a : table.atoms) {
     dmin = std::min(dmin, a.d);
     dmax = std::max(dmax, a.d);
   }
@@ -429,25 +383,24 @@ inline Simulation parse_data(const std::string& text, const std::string& name,
   const bool by_size = opt.type_map.empty();
   Simulation sim;
   sim.material = material;
-  for (int k = 0; k < 3; ++k) sim.cell.length[k] = (hi[k] - lo[k]) * ls;
-  for (const auto& a : atoms) {
+  for (std::size_t k = 0; k < 3; ++k) sim.cell.length[k] = (h.hi[k] - h.lo[k]) * u.length;
+  for (const auto& a : table.atoms) {
     Phase ph = Phase::fine;
-    if (by_size)
+    if (by_size) {
       ph = (dmax > dmin * (1 + 1e-9) && a.d > dsplit) ? Phase::coarse : Phase::fine;
-    else {
+    } else {
       const auto it = opt.type_map.find(a.type);
       if (it == opt.type_map.end())
-        throw data_error(DataErrorKind::bad_value, name + ": atom type " + std::to_string(a.type) +
-                                                       " is not in the type map");
+        in.refuse_file("atom type " + std::to_string(a.type) + " is not in the type map");
       ph = it->second;
     }
     double x[3];
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const double L = sim.cell.length[k];
-      double u = a.x[k] - lo[k] * ls;
-      u -= std::floor(u / L) * L;
-      if (u >= L) u -= L;  // floor rounding at the upper edge
-      x[k] = u;
+      double w = a.x[k] - h.lo[k] * u.length;
+      w -= std::floor(w / L) * L;
+      if (w >= L) w -= L;  // floor rounding at the upper edge
+      x[k] = w;
     }
     const auto id = add_sphere(sim.bodies, sim.spheres, ph, x[0], x[1], x[2], 0.5 * a.d, a.rho);
     if (opt.read_velocities && a.has_v) {
@@ -460,13 +413,110 @@ inline Simulation parse_data(const std::string& text, const std::string& name,
     }
     (ph == Phase::coarse ? rep.coarse : rep.fines) += 1;
   }
-  rep.atoms = atoms.size();
-  rep.types = static_cast<std::size_t>(ntypes);
-  rep.notes.push_back(
+  rep.atoms = table.atoms.size();
+  rep.types = static_cast<std::size_t>(h.types);
+  rep.had_velocities = table.had_velocities;
+  rep.had_image_flags = table.had_image_flags;
+  rep.notes.emplace_back(
       "contacts rebuilt from overlaps: a data file carries no tangential history, "
       "so every tangential force starts at zero");
   sim.neighbors.skin = opt.skin > 0 ? opt.skin : 0.15 * dmin;
   sim.invalidate();
+  return sim;
+}
+
+}  // namespace detail
+
+/// Refuses a LAMMPS `boundary` command (or its three style words) that is not fully periodic;
+/// `source` and `line` name where it stands in messages.
+inline void check_boundary_command(const std::string& line, const std::string& source = "boundary",
+                                   std::size_t line_number = 0) {
+  auto w = detail::split(detail::strip_comment(line));
+  if (!w.empty() && w[0] == "boundary") w.erase(w.begin());
+  if (w.size() != 3)
+    throw input_error(source, line_number, 0, "boundary needs three styles, got '" + line + "'");
+  for (std::size_t k = 0; k < 3; ++k)
+    if (w[k] != "p")
+      throw input_error(source, line_number, 0,
+                        std::string("boundary '") + detail::trim(line) + "': axis " + "xyz"[k] +
+                            " is '" + w[k] +
+                            "'; gapstiff's cell is periodic on all axes (boundary p p p)");
+}
+
+/// Finds the `boundary` command of a LAMMPS input script and checks it (absent: LAMMPS's default,
+/// p p p). Returns true when a boundary command was found.
+inline bool check_input_script_boundary(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw input_error(path, "cannot open the input script");
+  std::string line;
+  bool found = false;
+  std::size_t n = 0;
+  while (std::getline(f, line)) {
+    ++n;
+    const auto w = detail::split(detail::strip_comment(line));
+    if (!w.empty() && w[0] == "boundary") {
+      check_boundary_command(line, path, n);
+      found = true;
+    }
+  }
+  return found;
+}
+
+/// "1:fine,2:coarse": LAMMPS types to phases (for ImportOptions::type_map); a malformed entry is
+/// refused (input_error naming `source`).
+inline std::map<int, Phase> parse_type_map(const std::string& text,
+                                           const std::string& source = "type map") {
+  std::map<int, Phase> m;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const auto comma = text.find(',', at);
+    const std::string item =
+        text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    const auto colon = item.find(':');
+    if (colon == std::string::npos)
+      throw input_error(source, "entry '" + item + "' (want type:fine|coarse)");
+    std::size_t used = 0;
+    int type = 0;
+    try {
+      type = std::stoi(item.substr(0, colon), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != colon)
+      throw input_error(source, "'" + item.substr(0, colon) + "' is not an integer");
+    const std::string ph = item.substr(colon + 1);
+    if (ph == "fine" || ph == "fines")
+      m[type] = Phase::fine;
+    else if (ph == "coarse")
+      m[type] = Phase::coarse;
+    else
+      throw input_error(source, "phase '" + ph + "' (fine|coarse)");
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  return m;
+}
+
+/// Parses a data file held in memory (`name` is used in messages) into a Simulation whose material
+/// is `material` (its density is unused: each atom brings its own): the header, then the
+/// sections, then the scene.
+inline Simulation parse_data(const std::string& text, const std::string& name,
+                             const Material& material, const ImportOptions& opt = {},
+                             ImportReport* report = nullptr) {
+  detail::UnitScale u;
+  if (opt.units == "cgs") {
+    u.length = 1e-2;
+    u.density = 1e3;
+  } else if (opt.units != "si") {
+    throw input_error(name, "units '" + opt.units + "' (allowed: si or cgs)");
+  }
+  detail::DataLines in(text, name);
+  const detail::DataHeader header = detail::read_header(in);
+  detail::check_header(header, in);
+  const detail::AtomTable table = detail::read_sections(in, header, u);
+  ImportReport rep;
+  rep.title = header.title;
+  Simulation sim = detail::build_scene(header, table, u, material, opt, in, rep);
   if (report) *report = rep;
   return sim;
 }
@@ -497,10 +547,9 @@ inline double body_density(const Simulation& sim, std::size_t i) {
 /// digits). Types: 1 = fines, 2 = coarse. Refuses clumps.
 inline std::string data_text(const Simulation& sim, const std::string& title = "gapstiff scene") {
   if (sim.bodies.clumps)
-    throw data_error(
-        DataErrorKind::unsupported,
-        "clumps (rigid bodies) are refused: this exporter writes atom_style sphere scenes only "
-        "(no fix rigid/small molecules)");
+    throw input_error("lammps::data_text",
+                      "clumps (rigid bodies) are refused: this exporter writes atom_style sphere "
+                      "scenes only (no fix rigid/small molecules)");
   const auto& B = sim.bodies;
   std::ostringstream os;
   os << std::setprecision(17);
@@ -514,7 +563,7 @@ inline std::string data_text(const Simulation& sim, const std::string& title = "
     const double p[3] = {B.x[i], B.y[i], B.z[i]};
     os << (i + 1) << ' ' << (B.phase[i] == Phase::coarse ? 2 : 1) << ' '
        << 2.0 * sim.spheres.radius[B.sphere_begin[i]] << ' ' << body_density(sim, i);
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const double L = sim.cell.length[k];
       double u = p[k] - std::floor(p[k] / L) * L;
       if (u >= L) u -= L;
@@ -596,8 +645,7 @@ inline std::string script_setup(const Simulation& sim, const ExportOptions& o, d
 /// GAPSTIFF_COLUMN <axis> <strain> <C_x> <C_y> <C_z> (Pa, compression positive).
 inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   const double dt = o.dt > 0 ? o.dt : sim.dt;
-  if (!(dt > 0))
-    throw std::invalid_argument("lammps::input_script: no time step (set ExportOptions::dt)");
+  if (!(dt > 0)) throw input_error("lammps::input_script", "no time step (set ExportOptions::dt)");
   const double mmin = sim.min_mass();
   const double gamma = o.damping_gamma >= 0 ? o.damping_gamma : 0.7 * 2.0 * mmin / (10.0 * dt);
   const std::string setup = detail::script_setup(sim, o, dt);
@@ -618,10 +666,10 @@ inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   if (!o.relaxed_data_file.empty()) os << "write_data " << o.relaxed_data_file << "\n";
   if (!o.probe) return os.str();
   if (!(o.probe_strain > 0) || o.probe_steps == 0)
-    throw std::invalid_argument(
-        "lammps::input_script: probe_strain must be > 0 and probe_steps "
-        ">= 1 (got " +
-        std::to_string(o.probe_strain) + ", " + std::to_string(o.probe_steps) + ")");
+    throw input_error("lammps::input_script",
+                      "probe_strain must be > 0 and probe_steps >= 1 (got " +
+                          std::to_string(o.probe_strain) + ", " + std::to_string(o.probe_steps) +
+                          ")");
   const double rate = o.probe_strain / (static_cast<double>(o.probe_steps) * dt);
   const std::uint64_t thermo_every = std::max<std::uint64_t>(1, (o.probe_steps + o.hold_steps) / 4);
   const char axes[3] = {'x', 'y', 'z'};

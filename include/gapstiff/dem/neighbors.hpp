@@ -2,7 +2,7 @@
 /// Verlet neighbour list of sphere pairs built from a cell list on the periodic cell. Each pair
 /// (a < b, spheres of different bodies) keeps its contact history (the tangential force and the
 /// sliding flag) from one rebuild to the next; overlap, normal force and normal are functions of
-/// the positions and are recomputed by the next force update (Simulation::compute_forces), so
+/// the positions and are recomputed by the next force update (ContactLaw::update_contact), so
 /// after a force update the list is also the contact table a static probe reads. Memory: the
 /// list is rebuilt in place; only the pairs with a tangential history are set aside during a
 /// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list.
@@ -24,6 +24,7 @@
 
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/particles.hpp"
+#include "gapstiff/errors.hpp"
 
 namespace gapstiff::dem {
 
@@ -69,185 +70,23 @@ class NeighborList {
   /// Largest pair cut-off r_a + r_b + skin seen at the last build (for the rebuild criterion).
   [[nodiscard]] double max_range() const noexcept { return max_range_; }
 
-  /// Rebuilds the list: wraps bodies into the cell, bins, searches, carries contact state over.
+  /// Rebuilds the list: wraps bodies into the cell, bins the small spheres, searches the pairs in
+  /// range, carries the contact state over.
   void build(const PeriodicCell& cell, Bodies& B, const Spheres& S) {
-    const std::size_t ns = S.size();
-    const auto& L = cell.length;
-    // wrap bodies (positions only; the affine field is relative to the cell origin, unchanged)
-    for (std::size_t i = 0; i < B.size(); ++i) {
-      B.x[i] -= std::floor(B.x[i] / L[0]) * L[0];
-      B.y[i] -= std::floor(B.y[i] / L[1]) * L[1];
-      B.z[i] -= std::floor(B.z[i] / L[2]) * L[2];
+    wrap_into_cell(cell, B);
+    record_positions(B, S, px_, py_, pz_);
+    if (S.size() == 0) {
+      pairs.clear();
+      finish(cell, B, S);
+      return;
     }
-    px_.resize(ns);
-    py_.resize(ns);
-    pz_.resize(ns);
-    for (std::uint32_t s = 0; s < ns; ++s) {
-      const auto p = sphere_position(B, S, s);
-      px_[s] = p[0];
-      py_[s] = p[1];
-      pz_[s] = p[2];
-    }
-    // small / large split
-    double r_small = 0.0, r_max = 0.0;
-    {
-      tmp_r_.assign(S.radius.begin(), S.radius.end());
-      if (tmp_r_.empty()) {
-        pairs.clear();
-        finish_(cell, B, S);
-        return;
-      }
-      std::nth_element(tmp_r_.begin(), tmp_r_.begin() + tmp_r_.size() / 2, tmp_r_.end());
-      const double median = tmp_r_[tmp_r_.size() / 2];
-      for (double r : S.radius) {
-        if (r <= 2.0 * median) r_small = std::max(r_small, r);
-        r_max = std::max(r_max, r);
-      }
-    }
-    max_range_ = 2.0 * r_max + skin;
-    for (int k = 0; k < 3; ++k) {
-      if (L[k] <= 2.0 * max_range_)
-        throw std::runtime_error("dem::NeighborList: cell edge " + std::to_string(L[k]) +
-                                 " m is not larger than twice "
-                                 "the largest pair range " +
-                                 std::to_string(max_range_) +
-                                 " m; the minimum image would be ambiguous (use a larger cell)");
-    }
-    std::array<int, 3> nc{};
-    std::array<double, 3> cs{};
-    for (int k = 0; k < 3; ++k) {
-      nc[k] = std::max(1, static_cast<int>(std::floor(L[k] / (2.0 * r_small + skin))));
-      nc[k] = std::min(nc[k], 1024);
-      cs[k] = L[k] / nc[k];
-    }
-    const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-    head_.assign(ncell, -1);
-    next_.assign(ns, -1);
-    large_.clear();
-    auto cell_of = [&](double p, int k) {
-      double w = p - std::floor(p / L[k]) * L[k];
-      int c = static_cast<int>(w / cs[k]);
-      return std::min(std::max(c, 0), nc[k] - 1);
-    };
-    cidx_.resize(ns);
-    for (std::uint32_t s = 0; s < ns; ++s) {
-      if (S.radius[s] > r_small) {
-        large_.push_back(s);
-        cidx_[s] = -1;
-        continue;
-      }
-      const int c = (cell_of(pz_[s], 2) * nc[1] + cell_of(py_[s], 1)) * nc[0] + cell_of(px_[s], 0);
-      cidx_[s] = c;
-      next_[s] = head_[c];
-      head_[c] = static_cast<std::int32_t>(s);
-    }
-    // set the tangential history aside (pairs is sorted by key, so is history_), then rebuild
-    // the list in place
-    auto has_history = [](const Contact& c) {
-      return c.ft[0] != 0.0 || c.ft[1] != 0.0 || c.ft[2] != 0.0 || c.sliding;
-    };
-    history_.clear();
-    history_.reserve(static_cast<std::size_t>(
-        std::count_if(pairs.begin(), pairs.end(), has_history)));  // exact: no doubling
-    for (const auto& c : pairs)
-      if (has_history(c)) history_.push_back({c.key(), {c.ft[0], c.ft[1], c.ft[2]}, c.sliding});
-    // room for 1/8 more pairs than last time: a list that grows a little does not double its
-    // capacity (reserving on the cleared list reallocates without copying)
-    const std::size_t room = pairs.size() + pairs.size() / 8 + 16;
-    pairs.clear();
-    if (pairs.capacity() < room) pairs.reserve(room);
-    auto consider = [&](std::uint32_t a, std::uint32_t b) {
-      if (S.body[a] == S.body[b]) return;
-      if (a > b) std::swap(a, b);
-      double d[3] = {px_[b] - px_[a], py_[b] - py_[a], pz_[b] - pz_[a]};
-      int sh[3];
-      double d2 = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        sh[k] = cell.image_shift(k, d[k]);
-        d[k] += sh[k] * L[k];
-        d2 += d[k] * d[k];
-      }
-      const double rc = S.radius[a] + S.radius[b] + skin;
-      if (d2 >= rc * rc) return;
-      Contact c;
-      c.a = a;
-      c.b = b;
-      for (int k = 0; k < 3; ++k) c.shift[k] = static_cast<std::int8_t>(sh[k]);
-      pairs.push_back(c);
-    };
-    // offsets per axis for a stencil of half-width m (unique cells modulo nc)
-    auto offsets = [&](int k, int m, std::vector<int>& out) {
-      out.clear();
-      if (2 * m + 1 >= nc[k]) {
-        for (int o = 0; o < nc[k]; ++o) out.push_back(o);
-        return;
-      }
-      for (int o = -m; o <= m; ++o) out.push_back(o);
-    };
-    std::array<std::vector<int>, 3> off1;
-    std::array<bool, 3> all1{};
-    for (int k = 0; k < 3; ++k) {
-      offsets(k, 1, off1[k]);
-      all1[k] = (3 >= nc[k]);
-    }
-    // small-small: 27-cell stencil (unique), keep a < b
-    for (int cz = 0; cz < nc[2]; ++cz)
-      for (int cy = 0; cy < nc[1]; ++cy)
-        for (int cx = 0; cx < nc[0]; ++cx) {
-          const int c0 = (cz * nc[1] + cy) * nc[0] + cx;
-          if (head_[c0] < 0) continue;
-          for (int oz : off1[2])
-            for (int oy : off1[1])
-              for (int ox : off1[0]) {
-                const int qx = all1[0] ? ox : wrap_(cx + ox, nc[0]);
-                const int qy = all1[1] ? oy : wrap_(cy + oy, nc[1]);
-                const int qz = all1[2] ? oz : wrap_(cz + oz, nc[2]);
-                const int c1 = (qz * nc[1] + qy) * nc[0] + qx;
-                for (std::int32_t a = head_[c0]; a >= 0; a = next_[a])
-                  for (std::int32_t b = head_[c1]; b >= 0; b = next_[b])
-                    if (a < b)
-                      consider(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
-              }
-        }
-    // large-small: wider stencil; large-large: brute force
-    std::array<std::vector<int>, 3> offm;
-    for (std::uint32_t a : large_) {
-      std::array<int, 3> c{cell_of(px_[a], 0), cell_of(py_[a], 1), cell_of(pz_[a], 2)};
-      std::array<bool, 3> all{};
-      for (int k = 0; k < 3; ++k) {
-        const int m = static_cast<int>(std::ceil((S.radius[a] + r_small + skin) / cs[k]));
-        offsets(k, m, offm[k]);
-        all[k] = (2 * m + 1 >= nc[k]);
-      }
-      for (int oz : offm[2])
-        for (int oy : offm[1])
-          for (int ox : offm[0]) {
-            const int qx = all[0] ? ox : wrap_(c[0] + ox, nc[0]);
-            const int qy = all[1] ? oy : wrap_(c[1] + oy, nc[1]);
-            const int qz = all[2] ? oz : wrap_(c[2] + oz, nc[2]);
-            for (std::int32_t b = head_[(qz * nc[1] + qy) * nc[0] + qx]; b >= 0; b = next_[b])
-              consider(a, static_cast<std::uint32_t>(b));
-          }
-    }
-    for (std::size_t i = 0; i < large_.size(); ++i)
-      for (std::size_t j = i + 1; j < large_.size(); ++j) consider(large_[i], large_[j]);
-    std::sort(pairs.begin(), pairs.end(),
-              [](const Contact& x, const Contact& y) { return x.key() < y.key(); });
-    // carry the tangential history over (both sorted by key)
-    std::size_t o = 0;
-    for (auto& c : pairs) {
-      const auto k = c.key();
-      while (o < history_.size() && history_[o].key < k) ++o;
-      if (o < history_.size() && history_[o].key == k) {
-        const TangentialHistory& h = history_[o];
-        c.sliding = h.sliding;
-        for (int q = 0; q < 3; ++q) c.ft[q] = h.ft[q];
-      }
-    }
-    // a first build (or one after many pairs left) grew the list by doubling: trim the slack
-    if (pairs.capacity() > pairs.size() + pairs.size() / 4 + 64)
-      std::vector<Contact>(pairs.begin(), pairs.end()).swap(pairs);
-    finish_(cell, B, S);
+    const double r_small = split_small_and_large(S);
+    check_cell_size(cell);
+    const Grid grid = bin_small_spheres(cell, S, r_small);
+    set_history_aside();
+    search_pairs(cell, S, grid, r_small);
+    restore_history();
+    finish(cell, B, S);
   }
 
   /// True when some pair may have come within range since the last build: twice the largest
@@ -257,7 +96,7 @@ class NeighborList {
     if (builds == 0 || dirty) return true;
     double strain = 0.0;
     std::array<double, 3> f{};
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       f[k] = cell.length[k] / ref_L_[k];
       strain = std::max(strain, std::abs(f[k] - 1.0));
     }
@@ -272,9 +111,235 @@ class NeighborList {
   }
 
  private:
-  static int wrap_(int c, int n) noexcept { return ((c % n) + n) % n; }
+  /// The cell grid of the small spheres: cells per axis and their edge.
+  struct Grid {
+    std::array<int, 3> cells{};
+    std::array<double, 3> edge{};
+    [[nodiscard]] int cell_of(double p, std::size_t k, const std::array<double, 3>& L) const {
+      const double w = p - std::floor(p / L[k]) * L[k];
+      const int c = static_cast<int>(w / edge[k]);
+      return std::min(std::max(c, 0), cells[k] - 1);
+    }
+    [[nodiscard]] int index(int x, int y, int z) const { return (z * cells[1] + y) * cells[0] + x; }
+  };
 
-  void finish_(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
+  static int wrap(int c, int n) noexcept { return ((c % n) + n) % n; }
+
+  /// Wraps the body centres into [0, L) (positions only; the affine field is relative to the cell
+  /// origin, unchanged).
+  static void wrap_into_cell(const PeriodicCell& cell, Bodies& B) {
+    const auto& L = cell.length;
+    for (std::size_t i = 0; i < B.size(); ++i) {
+      B.x[i] -= std::floor(B.x[i] / L[0]) * L[0];
+      B.y[i] -= std::floor(B.y[i] / L[1]) * L[1];
+      B.z[i] -= std::floor(B.z[i] / L[2]) * L[2];
+    }
+  }
+
+  /// The world position of every sphere into x, y, z.
+  static void record_positions(const Bodies& B, const Spheres& S, std::vector<double>& x,
+                               std::vector<double>& y, std::vector<double>& z) {
+    const std::size_t ns = S.size();
+    x.resize(ns);
+    y.resize(ns);
+    z.resize(ns);
+    for (std::uint32_t s = 0; s < ns; ++s) {
+      const auto p = sphere_position(B, S, s);
+      x[s] = p[0];
+      y[s] = p[1];
+      z[s] = p[2];
+    }
+  }
+
+  /// The largest radius of a "small" sphere (at most twice the median radius); sets the largest
+  /// pair range 2 r_max + skin.
+  double split_small_and_large(const Spheres& S) {
+    double r_small = 0.0, r_max = 0.0;
+    tmp_r_.assign(S.radius.begin(), S.radius.end());
+    const auto middle = static_cast<std::ptrdiff_t>(tmp_r_.size() / 2);
+    std::nth_element(tmp_r_.begin(), tmp_r_.begin() + middle, tmp_r_.end());
+    const double median = tmp_r_[tmp_r_.size() / 2];
+    for (double r : S.radius) {
+      if (r <= 2.0 * median) r_small = std::max(r_small, r);
+      r_max = std::max(r_max, r);
+    }
+    max_range_ = 2.0 * r_max + skin;
+    return r_small;
+  }
+
+  /// Refuses a cell whose edge does not exceed twice the largest pair range (the minimum image
+  /// would be ambiguous).
+  void check_cell_size(const PeriodicCell& cell) const {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (cell.length[k] <= 2.0 * max_range_)
+        throw input_error("dem::NeighborList",
+                          "cell edge " + std::to_string(cell.length[k]) +
+                              " m is not larger than twice the largest pair range " +
+                              std::to_string(max_range_) +
+                              " m; the minimum image would be ambiguous (use a larger cell)");
+    }
+  }
+
+  /// Bins the small spheres into cells of at least 2 r_small + skin (linked lists head_/next_);
+  /// the large ones go to large_.
+  Grid bin_small_spheres(const PeriodicCell& cell, const Spheres& S, double r_small) {
+    const auto& L = cell.length;
+    const std::size_t ns = S.size();
+    Grid g;
+    for (std::size_t k = 0; k < 3; ++k) {
+      g.cells[k] = std::max(1, static_cast<int>(std::floor(L[k] / (2.0 * r_small + skin))));
+      g.cells[k] = std::min(g.cells[k], 1024);
+      g.edge[k] = L[k] / g.cells[k];
+    }
+    const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) *
+                              static_cast<std::size_t>(g.cells[1]) *
+                              static_cast<std::size_t>(g.cells[2]);
+    head_.assign(ncell, -1);
+    next_.assign(ns, -1);
+    large_.clear();
+    cidx_.resize(ns);
+    for (std::uint32_t s = 0; s < ns; ++s) {
+      if (S.radius[s] > r_small) {
+        large_.push_back(s);
+        cidx_[s] = -1;
+        continue;
+      }
+      const int c =
+          g.index(g.cell_of(px_[s], 0, L), g.cell_of(py_[s], 1, L), g.cell_of(pz_[s], 2, L));
+      cidx_[s] = c;
+      const auto cu = static_cast<std::size_t>(c);
+      next_[s] = head_[cu];
+      head_[cu] = static_cast<std::int32_t>(s);
+    }
+    return g;
+  }
+
+  /// Sets the tangential history aside (pairs is sorted by key, so is history_) and empties the
+  /// list for the search, keeping room for 1/8 more pairs than last time: a list that grows a
+  /// little does not double its capacity (reserving on the cleared list reallocates without
+  /// copying).
+  void set_history_aside() {
+    auto has_history = [](const Contact& c) {
+      return c.ft[0] != 0.0 || c.ft[1] != 0.0 || c.ft[2] != 0.0 || c.sliding;
+    };
+    history_.clear();
+    history_.reserve(static_cast<std::size_t>(
+        std::count_if(pairs.begin(), pairs.end(), has_history)));  // exact: no doubling
+    for (const auto& c : pairs)
+      if (has_history(c)) history_.push_back({c.key(), {c.ft[0], c.ft[1], c.ft[2]}, c.sliding});
+    const std::size_t room = pairs.size() + pairs.size() / 8 + 16;
+    pairs.clear();
+    if (pairs.capacity() < room) pairs.reserve(room);
+  }
+
+  /// Appends the pair (a, b) of spheres of different bodies when it is within range r_a + r_b +
+  /// skin in its minimum image.
+  void consider(const PeriodicCell& cell, const Spheres& S, std::uint32_t a, std::uint32_t b) {
+    if (S.body[a] == S.body[b]) return;
+    if (a > b) std::swap(a, b);
+    double d[3] = {px_[b] - px_[a], py_[b] - py_[a], pz_[b] - pz_[a]};
+    int sh[3];
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      sh[k] = cell.image_shift(k, d[k]);
+      d[k] += sh[k] * cell.length[static_cast<std::size_t>(k)];
+      d2 += d[k] * d[k];
+    }
+    const double rc = S.radius[a] + S.radius[b] + skin;
+    if (d2 >= rc * rc) return;
+    Contact c;
+    c.a = a;
+    c.b = b;
+    for (int k = 0; k < 3; ++k) c.shift[k] = static_cast<std::int8_t>(sh[k]);
+    pairs.push_back(c);
+  }
+
+  /// The cell offsets of a stencil of half-width m along an axis of n cells (each cell once).
+  static void stencil_offsets(int n, int m, std::vector<int>& out) {
+    out.clear();
+    if (2 * m + 1 >= n) {
+      for (int o = 0; o < n; ++o) out.push_back(o);
+      return;
+    }
+    for (int o = -m; o <= m; ++o) out.push_back(o);
+  }
+
+  /// All pairs in range: small-small over the 27-cell stencil, large-small over a stencil as wide
+  /// as the large sphere's range, large-large by brute force; sorted by key.
+  void search_pairs(const PeriodicCell& cell, const Spheres& S, const Grid& g, double r_small) {
+    const auto& nc = g.cells;
+    std::array<std::vector<int>, 3> off1;
+    std::array<bool, 3> all1{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      stencil_offsets(nc[k], 1, off1[k]);
+      all1[k] = (3 >= nc[k]);
+    }
+    for (int cz = 0; cz < nc[2]; ++cz)
+      for (int cy = 0; cy < nc[1]; ++cy)
+        for (int cx = 0; cx < nc[0]; ++cx) {
+          const auto c0 = static_cast<std::size_t>(g.index(cx, cy, cz));
+          if (head_[c0] < 0) continue;
+          for (int oz : off1[2])
+            for (int oy : off1[1])
+              for (int ox : off1[0]) {
+                const int qx = all1[0] ? ox : wrap(cx + ox, nc[0]);
+                const int qy = all1[1] ? oy : wrap(cy + oy, nc[1]);
+                const int qz = all1[2] ? oz : wrap(cz + oz, nc[2]);
+                const auto c1 = static_cast<std::size_t>(g.index(qx, qy, qz));
+                for (std::int32_t a = head_[c0]; a >= 0; a = next_[static_cast<std::size_t>(a)])
+                  for (std::int32_t b = head_[c1]; b >= 0; b = next_[static_cast<std::size_t>(b)])
+                    if (a < b)
+                      consider(cell, S, static_cast<std::uint32_t>(a),
+                               static_cast<std::uint32_t>(b));
+              }
+        }
+    const auto& L = cell.length;
+    std::array<std::vector<int>, 3> offm;
+    for (std::uint32_t a : large_) {
+      const std::array<int, 3> c{g.cell_of(px_[a], 0, L), g.cell_of(py_[a], 1, L),
+                                 g.cell_of(pz_[a], 2, L)};
+      std::array<bool, 3> all{};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const int m = static_cast<int>(std::ceil((S.radius[a] + r_small + skin) / g.edge[k]));
+        stencil_offsets(nc[k], m, offm[k]);
+        all[k] = (2 * m + 1 >= nc[k]);
+      }
+      for (int oz : offm[2])
+        for (int oy : offm[1])
+          for (int ox : offm[0]) {
+            const int qx = all[0] ? ox : wrap(c[0] + ox, nc[0]);
+            const int qy = all[1] ? oy : wrap(c[1] + oy, nc[1]);
+            const int qz = all[2] ? oz : wrap(c[2] + oz, nc[2]);
+            const auto cell_index = static_cast<std::size_t>(g.index(qx, qy, qz));
+            for (std::int32_t b = head_[cell_index]; b >= 0; b = next_[static_cast<std::size_t>(b)])
+              consider(cell, S, a, static_cast<std::uint32_t>(b));
+          }
+    }
+    for (std::size_t i = 0; i < large_.size(); ++i)
+      for (std::size_t j = i + 1; j < large_.size(); ++j) consider(cell, S, large_[i], large_[j]);
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Contact& x, const Contact& y) { return x.key() < y.key(); });
+  }
+
+  /// Carries the tangential history over to the new list (both sorted by key); trims the slack
+  /// of a first build (or of one after many pairs left), which grew the list by doubling.
+  void restore_history() {
+    std::size_t o = 0;
+    for (auto& c : pairs) {
+      const auto k = c.key();
+      while (o < history_.size() && history_[o].key < k) ++o;
+      if (o < history_.size() && history_[o].key == k) {
+        const TangentialHistory& h = history_[o];
+        c.sliding = h.sliding;
+        for (int q = 0; q < 3; ++q) c.ft[q] = h.ft[q];
+      }
+    }
+    if (pairs.capacity() > pairs.size() + pairs.size() / 4 + 64)
+      std::vector<Contact>(pairs.begin(), pairs.end()).swap(pairs);
+  }
+
+  /// The body -> contact incidence (CSR) and the positions the rebuild criterion compares with.
+  void finish(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
     const std::size_t nb = B.size();
     body_offset.assign(nb + 1, 0);
     for (const auto& c : pairs) {
@@ -288,15 +353,7 @@ class NeighborList {
       body_entries[fill_[S.body[pairs[p].a]]++] = 2 * p;
       body_entries[fill_[S.body[pairs[p].b]]++] = 2 * p + 1;
     }
-    rx_.resize(S.size());
-    ry_.resize(S.size());
-    rz_.resize(S.size());
-    for (std::uint32_t s = 0; s < S.size(); ++s) {
-      const auto p = sphere_position(B, S, s);
-      rx_[s] = p[0];
-      ry_[s] = p[1];
-      rz_[s] = p[2];
-    }
+    record_positions(B, S, rx_, ry_, rz_);
     ref_L_ = cell.length;
     ++builds;
     dirty = false;

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/constants.hpp"
+#include "gapstiff/errors.hpp"
+
 namespace gapstiff::dem {
 
 /// Body class: the fines (matrix) or the coarse aggregates (Eq. 5's two phases).
@@ -74,6 +77,17 @@ struct Spheres {
   [[nodiscard]] std::size_t size() const noexcept { return radius.size(); }
 };
 
+/// The world offset of sphere s from its body centre, copied into o, or null in a scene without
+/// clumps (every sphere at its body centre).
+[[gnu::always_inline]] inline const double* sphere_offset(const Spheres& S, bool clumps,
+                                                          std::uint32_t s, double (&o)[3]) {
+  if (!clumps) return nullptr;
+  o[0] = S.ox[s];
+  o[1] = S.oy[s];
+  o[2] = S.oz[s];
+  return o;
+}
+
 /// A clump shape: spheres in its principal frame (centre of mass at the origin) and its properties.
 struct ClumpShape {
   std::vector<double> x, y, z, r;             ///< sphere centres (principal frame) and radii, m
@@ -81,20 +95,34 @@ struct ClumpShape {
   double inertia_per_density[3] = {0, 0, 0};  ///< principal moments / density, m^5
 };
 
-/// Appends a sphere body of radius r at (x, y, z).
-inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, double y, double z,
-                                double r, double density) {
-  if (!(r > 0.0)) throw std::invalid_argument("dem::add_sphere: radius must be > 0");
-  const double pi = 3.14159265358979323846;
-  const double vol = 4.0 / 3.0 * pi * r * r * r;
-  const double m = density * vol;
-  const auto id = static_cast<std::uint32_t>(b.size());
+namespace particles_detail {
+/// Appends the centre (x, y, z) of a new body at rest (no velocity, force or torque).
+inline void push_body_at_rest(Bodies& b, double x, double y, double z) {
   b.x.push_back(x);
   b.y.push_back(y);
   b.z.push_back(z);
   for (auto* v :
        {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz})
     v->push_back(0.0);
+}
+/// Appends the identity orientation of a new body (clump mode).
+inline void push_identity_orientation(Bodies& b) {
+  b.qw.push_back(1.0);
+  b.qx.push_back(0.0);
+  b.qy.push_back(0.0);
+  b.qz.push_back(0.0);
+}
+}  // namespace particles_detail
+
+/// Appends a sphere body of radius r at (x, y, z).
+inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, double y, double z,
+                                double r, double density) {
+  if (!(r > 0.0))
+    throw input_error("dem::add_sphere", "radius must be > 0, got " + std::to_string(r));
+  const double vol = sphere_volume(r);
+  const double m = density * vol;
+  const auto id = static_cast<std::uint32_t>(b.size());
+  particles_detail::push_body_at_rest(b, x, y, z);
   b.inv_mass.push_back(1.0 / m);
   b.volume.push_back(vol);
   b.inv_inertia.push_back(1.0 / (0.4 * m * r * r));
@@ -102,10 +130,7 @@ inline std::uint32_t add_sphere(Bodies& b, Spheres& s, Phase phase, double x, do
   b.sphere_begin.push_back(static_cast<std::uint32_t>(s.size()));
   b.sphere_count.push_back(1);
   if (b.clumps) {
-    b.qw.push_back(1.0);
-    b.qx.push_back(0.0);
-    b.qy.push_back(0.0);
-    b.qz.push_back(0.0);
+    particles_detail::push_identity_orientation(b);
     const double ii = 1.0 / (0.4 * m * r * r);
     for (int k = 0; k < 3; ++k) b.inv_inertia_principal.push_back(ii);
   }
@@ -127,7 +152,7 @@ inline void enable_clumps(Bodies& b, Spheres& s) {
   b.qz.assign(b.size(), 0.0);
   b.inv_inertia_principal.resize(3 * b.size());
   for (std::size_t i = 0; i < b.size(); ++i)
-    for (int k = 0; k < 3; ++k) b.inv_inertia_principal[3 * i + k] = b.inv_inertia[i];
+    for (std::size_t k = 0; k < 3; ++k) b.inv_inertia_principal[3 * i + k] = b.inv_inertia[i];
   for (auto* v : {&s.lx, &s.ly, &s.lz, &s.ox, &s.oy, &s.oz}) v->assign(s.size(), 0.0);
 }
 
@@ -138,12 +163,7 @@ inline std::uint32_t add_clump(Bodies& b, Spheres& s, Phase phase, const ClumpSh
   if (!b.clumps)
     throw std::logic_error("dem::add_clump: call enable_clumps() before adding clumps");
   const auto id = static_cast<std::uint32_t>(b.size());
-  b.x.push_back(x);
-  b.y.push_back(y);
-  b.z.push_back(z);
-  for (auto* v :
-       {&b.vx, &b.vy, &b.vz, &b.wx, &b.wy, &b.wz, &b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz})
-    v->push_back(0.0);
+  particles_detail::push_body_at_rest(b, x, y, z);
   const double m = density * shape.volume;
   b.inv_mass.push_back(1.0 / m);
   b.volume.push_back(shape.volume);
@@ -151,12 +171,9 @@ inline std::uint32_t add_clump(Bodies& b, Spheres& s, Phase phase, const ClumpSh
   b.phase.push_back(phase);
   b.sphere_begin.push_back(static_cast<std::uint32_t>(s.size()));
   b.sphere_count.push_back(static_cast<std::uint32_t>(shape.r.size()));
-  b.qw.push_back(1.0);
-  b.qx.push_back(0.0);
-  b.qy.push_back(0.0);
-  b.qz.push_back(0.0);
-  for (int k = 0; k < 3; ++k)
-    b.inv_inertia_principal.push_back(1.0 / (density * shape.inertia_per_density[k]));
+  particles_detail::push_identity_orientation(b);
+  for (const double inertia : shape.inertia_per_density)
+    b.inv_inertia_principal.push_back(1.0 / (density * inertia));
   for (std::size_t k = 0; k < shape.r.size(); ++k) {
     s.radius.push_back(shape.r[k]);
     s.body.push_back(id);

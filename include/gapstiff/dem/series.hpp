@@ -1,18 +1,24 @@
 /// @file
-/// The paper's Table 1 case list and the CSV rows of the series runner (one row per state).
+/// The paper's Table 1 case list and one case run through the protocol: aggregates placed and
+/// inserted into a prepared fine matrix, then each stress in turn, one StateResult per state.
 /// Cases share their fine matrix: each matrix density (dense: Series 1 and 3, medium: Series 2,
-/// loose: the additional fines) is prepared once per seed and reused.
+/// loose: the additional fines) is prepared once per seed and reused (series_files.hpp keeps them
+/// in checkpoints). The rows of the series CSV: series_table.hpp.
 #pragma once
 
 #include <chrono>
 #include <cmath>
-#include <iomanip>
+#include <cstdint>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/aggregates.hpp"
+#include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/protocol.hpp"
+#include "gapstiff/dem/specimen.hpp"
+#include "gapstiff/dem/state.hpp"
+#include "gapstiff/errors.hpp"
 
 namespace gapstiff::dem {
 
@@ -81,50 +87,70 @@ inline std::map<std::string, MatrixSpec> default_matrices() {
   return {{"dense", {0.035, 0.618}}, {"medium", {0.09, 0.653}}, {"loose", {0.20, 0.705}}};
 }
 
+/// Sets mu_prep of the matrices named in `text` ("dense=0.035,medium=0.09,loose=0.20", any
+/// subset); an unknown matrix, a malformed entry or a value outside [0, 1] is refused
+/// (input_error naming `source`).
+inline void override_mu_prep(std::map<std::string, MatrixSpec>& matrices, const std::string& text,
+                             const std::string& source = "mu_prep") {
+  for (std::size_t at = 0; at <= text.size();) {
+    const auto comma = std::min(text.find(',', at), text.size());
+    const std::string kv = text.substr(at, comma - at);
+    at = comma + 1;
+    if (kv.empty()) continue;
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || !matrices.count(kv.substr(0, eq)))
+      throw input_error(source, "expected dense=<mu>,medium=<mu>,loose=<mu>, got '" + kv + "'");
+    std::size_t used = 0;
+    double mu = -1.0;
+    try {
+      mu = std::stod(kv.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != kv.size() - eq - 1)
+      throw input_error(source, "'" + kv.substr(eq + 1) + "' is not a number");
+    if (!(mu >= 0.0 && mu <= 1.0))
+      throw input_error(source, "mu_prep must be in [0, 1], got " + kv.substr(eq + 1));
+    matrices[kv.substr(0, eq)].mu_prep = mu;
+  }
+}
+
 /// Number of aggregates at a scale: Table 1's count per 20,000 fines, scaled with the fines.
 inline int scaled_aggregates(const CaseSpec& c, std::size_t n_fines) {
   return static_cast<int>(std::lround(c.paper_N_a * static_cast<double>(n_fines) / 20000.0));
 }
 
-/// The CSV header of the series runner (units in the names).
-inline std::string csv_header() {
-  return "case,series,matrix,aggregate_shape,n_fines_initial,seed,mu_prep,density_scale,"
-         "sigma3_target_kPa,e,e_m,phi_a,psi_a,N_f,N_a,sigma3_kPa,p_kPa,G_MPa,G_half_strain_MPa,"
-         "probe_strain,sigma3_m_kPa,sigma3_a_kPa,mu_sigma,cn_total,cn_ff,cn_fa,sliding_percent,"
-         "beta_total,beta_ff,beta_fa,unbalanced,steps,wall_s,paper_psi_a,paper_e,paper_phi_a,"
-         "paper_N_f,paper_N_a";
-}
-
-inline std::string csv_row(const CaseSpec& c, std::size_t n_fines, std::uint64_t seed,
-                           double mu_prep, double density_scale, double probe_strain,
-                           const StateResult& s, std::size_t state_index) {
-  std::ostringstream o;
-  o << std::setprecision(8);
-  // G at half the probe strain, from the curve (linearity check)
-  double g_half = 0.0;
-  for (const auto& p : s.probe.curve)
-    if (p.eps_a <= 0.5 * probe_strain * (1 + 1e-9)) g_half = p.G;
-  o << c.name << ',' << c.series << ',' << c.matrix << ',' << to_string(c.shape) << ',' << n_fines
-    << ',' << seed << ',' << mu_prep << ',' << density_scale << ',' << s.sigma3_target / 1e3 << ','
-    << s.e << ',' << s.e_m << ',' << s.phi_a << ',' << s.psi_a << ',' << s.volumes.n_fines << ','
-    << s.volumes.n_coarse << ',' << s.sigma3 / 1e3 << ',' << s.p / 1e3 << ',' << s.probe.G / 1e6
-    << ',' << g_half / 1e6 << ',' << probe_strain << ',' << s.sigma3_m / 1e3 << ','
-    << s.sigma3_a / 1e3 << ',' << s.mu_sigma << ',' << s.contacts.cn_total << ','
-    << s.contacts.cn_ff << ',' << s.contacts.cn_fa << ',' << s.probe.end.sliding_percent << ','
-    << s.probe.end.beta_total << ',' << s.probe.end.beta_ff << ',' << s.probe.end.beta_fa << ','
-    << s.unbalanced << ',' << s.steps << ',' << s.wall_seconds << ',' << c.paper_psi_a / 100.0
-    << ',' << (state_index < c.paper_e.size() ? c.paper_e[state_index] : NAN) << ','
-    << c.paper_phi_a / 100.0 << ',' << c.paper_N_f << ',' << c.paper_N_a;
-  return o.str();
+/// The cases whose names start with one of the comma-separated prefixes in `names` (all cases
+/// when it is empty), in Table 1's order; a prefix that matches none is refused (input_error
+/// naming `source`).
+inline std::vector<CaseSpec> select_cases(const std::vector<CaseSpec>& all,
+                                          const std::string& names,
+                                          const std::string& source = "cases") {
+  std::vector<std::string> wanted;
+  for (std::size_t at = 0; at <= names.size();) {
+    const auto comma = std::min(names.find(',', at), names.size());
+    if (comma > at) wanted.push_back(names.substr(at, comma - at));
+    at = comma + 1;
+  }
+  auto matches = [](const CaseSpec& c, const std::string& w) { return c.name.rfind(w, 0) == 0; };
+  for (const auto& w : wanted)
+    if (std::none_of(all.begin(), all.end(), [&](const CaseSpec& c) { return matches(c, w); }))
+      throw input_error(source, "no case matches '" + w + "'");
+  std::vector<CaseSpec> selected;
+  for (const auto& c : all)
+    if (wanted.empty() || std::any_of(wanted.begin(), wanted.end(),
+                                      [&](const std::string& w) { return matches(c, w); }))
+      selected.push_back(c);
+  return selected;
 }
 
 /// Runs one case from its (already prepared) matrix: aggregates placed, inserted and
-/// re-equilibrated at the preparation stress, then each stress in turn with its probe.
-/// `on_state` is called after each state (progress).
+/// re-equilibrated at the preparation stress, then each stress in turn, measured and probed
+/// (probe_state). `on_state` is called after each state (progress).
 template <class OnState>
 std::vector<StateResult> run_case(const CaseSpec& c, const FinesSpecimen& matrix,
-                                  const ProtocolSettings& ps, std::uint64_t seed,
-                                  OnState&& on_state) {
+                                  const ProtocolSettings& ps, const ProbeSettings& probes,
+                                  std::uint64_t seed, OnState&& on_state) {
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
   Simulation sim = matrix.sim;
@@ -144,8 +170,7 @@ std::vector<StateResult> run_case(const CaseSpec& c, const FinesSpecimen& matrix
   }
   std::vector<StateResult> out;
   for (double s3 : c.stresses_kPa) {
-    StateResult r =
-        consolidate_and_probe(sim, s3 * 1e3, matrix.mu_prep, ps, ps.probe_strain, ps.probe_steps);
+    StateResult r = probe_state(sim, s3 * 1e3, matrix.mu_prep, ps, probes);
     r.steps += steps;
     steps = 0;
     r.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();

@@ -22,15 +22,15 @@ struct Servo {
 
   /// All three axes held at the stress p.
   void isotropic(double p) {
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       mode[k] = AxisMode::stress;
       target_stress[k] = p;
     }
   }
   /// Axis `axial` strain-driven at `rate`, the other two held at `lateral` stress.
   void triaxial(int axial, double rate, double lateral) {
-    for (int k = 0; k < 3; ++k) {
-      if (k == axial) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (k == static_cast<std::size_t>(axial)) {
         mode[k] = AxisMode::strain_rate;
         strain_rate[k] = rate;
       } else {
@@ -46,7 +46,7 @@ struct Servo {
                                             const std::array<double, 3>& stiffness,
                                             double dt) const noexcept {
     std::array<double, 3> r{};
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       if (mode[k] == AxisMode::strain_rate) {
         r[k] = strain_rate[k];
         continue;

@@ -7,7 +7,10 @@
 /// I dw/dt = T - w x (I w), the gyroscopic term taken at the previous half step (explicit);
 /// the orientation is a unit quaternion advanced by the new angular velocity.
 ///
-/// Robustness: run_error stops the run at once naming the step, the body and the cause (a
+/// The contact forces come from the one contact law (contact_law.hpp: update_contact in the force
+/// loop, contact_action in the gather); the clump rotations from rotation.hpp.
+///
+/// Robustness: gapstiff::run_error stops the run at once naming the step, the body and the cause (a
 /// non-finite velocity, a body moving more than 5 % of the smallest radius in one step, an overlap
 /// above 10 % of the smaller radius, or a time step above the critical one of the current
 /// contacts).
@@ -23,18 +26,15 @@
 #include <string>
 
 #include "gapstiff/dem/cell.hpp"
-#include "gapstiff/dem/contact.hpp"
+#include "gapstiff/dem/contact_law.hpp"
 #include "gapstiff/dem/neighbors.hpp"
 #include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/rotation.hpp"
 #include "gapstiff/dem/servo.hpp"
+#include "gapstiff/dem/tensor.hpp"
+#include "gapstiff/errors.hpp"
 
 namespace gapstiff::dem {
-
-/// A DEM run stopped: numerical blow-up or unstable time step. what() names step, body and cause.
-class run_error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Critical time step of a contact of normal stiffness kn on bodies of the smallest mass m_min
 /// (spheres): normal mode 2 sqrt(m*/kn) with m* = m/2, and the tangential-rolling mode of two
@@ -57,8 +57,8 @@ class Simulation {
   double local_damping = 0.7;  ///< alpha of the local non-viscous damping
   std::uint64_t step_count = 0;
   double time = 0.0;
-  /// Stress of the last force update (Love sum over contacts, compression positive), row-major.
-  std::array<double, 9> stress{};
+  /// Stress of the last force update (Love sum over contacts, compression positive).
+  Tensor3 stress{};
   std::array<double, 3> axis_stiffness{};  ///< affine C_kk of the last force update, Pa
   double max_kn = 0.0, max_kt = 0.0;       ///< stiffest contact of the last force update
   std::uint64_t contact_updates = 0;       ///< pair force evaluations so far (speed figures)
@@ -105,17 +105,16 @@ class Simulation {
     time += dt;
   }
 
-  /// Contact forces for the current positions; updates stress, axis_stiffness, max_kn.
+  /// Contact forces for the current positions (ContactLaw::update_contact per pair); updates
+  /// stress, axis_stiffness, max_kn, max_kt.
   void compute_forces() {
-    const HertzMindlin hm(material);
-    const double M2 = 2.0 * hm.M / (1.0 - hm.nu), M4 = 4.0 * hm.M / (2.0 - hm.nu);
-    const double mu = material.friction;
+    const ContactLaw law(material);
     const auto L = cell.length;
     const auto ed = cell.strain_rate;
     const double h = dt;
     const bool clumps = bodies.clumps;
     Contact* P = neighbors.pairs.data();
-    const std::int64_t np = static_cast<std::int64_t>(neighbors.pairs.size());
+    const auto np = static_cast<std::int64_t>(neighbors.pairs.size());
     const double* X = bodies.x.data();
     const double* Y = bodies.y.data();
     const double* Z = bodies.z.data();
@@ -127,113 +126,45 @@ class Simulation {
     const double* WZ = bodies.wz.data();
     const double* R = spheres.radius.data();
     const std::uint32_t* SB = spheres.body.data();
-    const double* OX = clumps ? spheres.ox.data() : nullptr;
-    const double* OY = clumps ? spheres.oy.data() : nullptr;
-    const double* OZ = clumps ? spheres.oz.data() : nullptr;
     double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
     double c0 = 0, c1 = 0, c2 = 0, kmax = 0, ktmax = 0, ovl = 0;
 #pragma omp parallel for schedule(static) reduction(+ : s00, s01, s02, s10, s11, s12, s20, s21, s22, c0, c1, c2) reduction(max : kmax, ktmax, ovl)
     for (std::int64_t p = 0; p < np; ++p) {
       Contact& c = P[p];
       const std::uint32_t a = c.a, b = c.b, i = SB[a], j = SB[b];
-      // body branch D = X_j(image) - X_i
-      const double Dx = X[j] + c.shift[0] * L[0] - X[i];
-      const double Dy = Y[j] + c.shift[1] * L[1] - Y[i];
-      const double Dz = Z[j] + c.shift[2] * L[2] - Z[i];
-      double oax = 0, oay = 0, oaz = 0, obx = 0, oby = 0, obz = 0;
-      if (clumps) {
-        oax = OX[a];
-        oay = OY[a];
-        oaz = OZ[a];
-        obx = OX[b];
-        oby = OY[b];
-        obz = OZ[b];
-      }
-      const double dx = Dx + obx - oax, dy = Dy + oby - oay, dz = Dz + obz - oaz;
-      const double ra = R[a], rb = R[b], rs = ra + rb;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rs * rs) {
-        c.delta = rs - std::sqrt(d2);
-        c.fn = 0.0;
-        c.sliding = 0;
-        c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
-        continue;
-      }
-      const double dist = std::sqrt(d2);
-      const double inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-      const double delta = rs - dist;
-      const double Rs = ra * rb / rs;
-      const double sq = std::sqrt(Rs * delta);
-      const double kn = M2 * sq, kt = M4 * sq;
-      const double fn = kn * delta * (2.0 / 3.0);
-      // arms from the body centres to the contact point
-      const double la = ra - 0.5 * delta, lb = rb - 0.5 * delta;
-      const double aax = oax + la * nx, aay = oay + la * ny, aaz = oaz + la * nz;
-      const double abx = obx - lb * nx, aby = oby - lb * ny, abz = obz - lb * nz;
-      // relative velocity of the contact point (b w.r.t. a), affine part included
-      const double vrx =
-          (VX[j] + WY[j] * abz - WZ[j] * aby) - (VX[i] + WY[i] * aaz - WZ[i] * aay) + ed[0] * Dx;
-      const double vry =
-          (VY[j] + WZ[j] * abx - WX[j] * abz) - (VY[i] + WZ[i] * aax - WX[i] * aaz) + ed[1] * Dy;
-      const double vrz =
-          (VZ[j] + WX[j] * aby - WY[j] * abx) - (VZ[i] + WX[i] * aay - WY[i] * aax) + ed[2] * Dz;
-      const double vn = vrx * nx + vry * ny + vrz * nz;
-      // rotate the previous tangential force into the new tangent plane, keep its magnitude
-      double tx = c.ft[0], ty = c.ft[1], tz = c.ft[2];
-      const double t2 = tx * tx + ty * ty + tz * tz;
-      if (t2 > 0.0) {
-        const double tn = tx * nx + ty * ny + tz * nz;
-        tx -= tn * nx;
-        ty -= tn * ny;
-        tz -= tn * nz;
-        const double u2 = tx * tx + ty * ty + tz * tz;
-        if (u2 > 0.0) {
-          const double s = std::sqrt(t2 / u2);
-          tx *= s;
-          ty *= s;
-          tz *= s;
-        }
-      }
-      tx += kt * (vrx - vn * nx) * h;
-      ty += kt * (vry - vn * ny) * h;
-      tz += kt * (vrz - vn * nz) * h;
-      const double cap = mu * fn;
-      const double f2 = tx * tx + ty * ty + tz * tz;
-      std::uint8_t sl = 0;
-      if (f2 > cap * cap) {
-        const double s = f2 > 0.0 ? cap / std::sqrt(f2) : 0.0;
-        tx *= s;
-        ty *= s;
-        tz *= s;
-        sl = 1;
-      }
-      c.delta = delta;
-      c.fn = fn;
-      c.sliding = sl;
-      c.n[0] = nx;
-      c.n[1] = ny;
-      c.n[2] = nz;
-      c.ft[0] = tx;
-      c.ft[1] = ty;
-      c.ft[2] = tz;
-      // force on a; sigma_ij = -(1/V) sum f_i D_j (compression positive)
-      const double fx = -fn * nx + tx, fy = -fn * ny + ty, fz = -fn * nz + tz;
-      s00 -= fx * Dx;
-      s01 -= fx * Dy;
-      s02 -= fx * Dz;
-      s10 -= fy * Dx;
-      s11 -= fy * Dy;
-      s12 -= fy * Dz;
-      s20 -= fz * Dx;
-      s21 -= fz * Dy;
-      s22 -= fz * Dz;
-      c0 += kn * nx * nx * Dx * Dx;
-      c1 += kn * ny * ny * Dy * Dy;
-      c2 += kn * nz * nz * Dz * Dz;
+      PairKinematics k;
+      k.branch = contact_branch(c, {X[i], Y[i], Z[i]}, {X[j], Y[j], Z[j]}, L);
+      double oa[3], ob[3];
+      k.offset_a = sphere_offset(spheres, clumps, a, oa);
+      k.offset_b = sphere_offset(spheres, clumps, b, ob);
+      k.radius_a = R[a];
+      k.radius_b = R[b];
+      k.velocity_a = {VX[i], VY[i], VZ[i]};
+      k.spin_a = {WX[i], WY[i], WZ[i]};
+      k.velocity_b = {VX[j], VY[j], VZ[j]};
+      k.spin_b = {WX[j], WY[j], WZ[j]};
+      k.strain_rate = ed;
+      const PairForce f = law.update_contact(k, h, c);
+      if (!f.touching) continue;
+      // sigma_ij = -(1/V) sum f_i D_j with f the force on a (compression positive)
+      const Vector3& D = k.branch;
+      const Vector3& F = f.on_a;
+      s00 -= F[0] * D[0];
+      s01 -= F[0] * D[1];
+      s02 -= F[0] * D[2];
+      s10 -= F[1] * D[0];
+      s11 -= F[1] * D[1];
+      s12 -= F[1] * D[2];
+      s20 -= F[2] * D[0];
+      s21 -= F[2] * D[1];
+      s22 -= F[2] * D[2];
+      const double kn = f.stiffness.kn;
+      c0 += kn * c.n[0] * c.n[0] * D[0] * D[0];
+      c1 += kn * c.n[1] * c.n[1] * D[1] * D[1];
+      c2 += kn * c.n[2] * c.n[2] * D[2] * D[2];
       kmax = std::max(kmax, kn);
-      ktmax = std::max(ktmax, kt);
-      ovl = std::max(ovl, delta / std::min(ra, rb));
+      ktmax = std::max(ktmax, f.stiffness.kt);
+      ovl = std::max(ovl, f.delta / std::min(R[a], R[b]));
     }
     const double iv = 1.0 / cell.volume();
     stress = {s00 * iv, s01 * iv, s02 * iv, s10 * iv, s11 * iv,
@@ -242,59 +173,55 @@ class Simulation {
     max_kn = kmax;
     max_kt = ktmax;
     contact_updates += static_cast<std::uint64_t>(np);
-    if (!(ovl <= 0.1)) blow_up_overlap_(ovl);
+    if (!(ovl <= 0.1)) throw_overlap_blow_up(ovl);
     if (kmax > 0.0 && (step_count % 64 == 0)) {
-      const double tc = critical_time_step(min_mass_cached_(), kmax, ktmax);
+      const double tc = critical_time_step(cached_min_mass(), kmax, ktmax);
       if (dt > tc) {
         std::ostringstream os;
         os << "dem: step " << step_count << ": time step " << dt << " s is above the critical step "
            << tc << " s of the current contacts (kn_max = " << kmax << " N/m, lightest body "
-           << min_mass_cached_() << " kg); reduce dt or the stress";
+           << cached_min_mass() << " kg); reduce dt or the stress";
         throw run_error(os.str());
       }
     }
   }
 
-  /// Net contact force and torque of every body (race-free: one body per iteration).
+  /// Net contact force and torque of every body (race-free: one body per iteration), each
+  /// contact's share from contact_action.
   void gather() {
     const bool clumps = bodies.clumps;
     const Contact* P = neighbors.pairs.data();
     const std::uint32_t* off = neighbors.body_offset.data();
     const std::uint32_t* ent = neighbors.body_entries.data();
     const double* R = spheres.radius.data();
-    const std::int64_t nb = static_cast<std::int64_t>(bodies.size());
+    const auto nb = static_cast<std::int64_t>(bodies.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < nb; ++i) {
       double Fx = 0, Fy = 0, Fz = 0, Tx = 0, Ty = 0, Tz = 0;
-      for (std::uint32_t e = off[i]; e < off[i + 1]; ++e) {
+      const auto bi = static_cast<std::size_t>(i);
+      for (std::uint32_t e = off[bi]; e < off[bi + 1]; ++e) {
         const Contact& c = P[ent[e] >> 1];
         if (c.delta <= 0.0) continue;
         const bool side_b = (ent[e] & 1u) != 0;
-        const double sg = side_b ? -1.0 : 1.0;
-        const double fx = sg * (-c.fn * c.n[0] + c.ft[0]);
-        const double fy = sg * (-c.fn * c.n[1] + c.ft[1]);
-        const double fz = sg * (-c.fn * c.n[2] + c.ft[2]);
         const std::uint32_t s = side_b ? c.b : c.a;
-        const double l = sg * (R[s] - 0.5 * c.delta);
-        double ax = l * c.n[0], ay = l * c.n[1], az = l * c.n[2];
-        if (clumps) {
-          ax += spheres.ox[s];
-          ay += spheres.oy[s];
-          az += spheres.oz[s];
-        }
-        Fx += fx;
-        Fy += fy;
-        Fz += fz;
-        Tx += ay * fz - az * fy;
-        Ty += az * fx - ax * fz;
-        Tz += ax * fy - ay * fx;
+        double o[3];
+        const ContactAction act =
+            contact_action(c, side_b, R[s], sphere_offset(spheres, clumps, s, o));
+        const Vector3& f = act.force;
+        const Vector3& a = act.arm;
+        Fx += f[0];
+        Fy += f[1];
+        Fz += f[2];
+        Tx += a[1] * f[2] - a[2] * f[1];
+        Ty += a[2] * f[0] - a[0] * f[2];
+        Tz += a[0] * f[1] - a[1] * f[0];
       }
-      bodies.fx[i] = Fx;
-      bodies.fy[i] = Fy;
-      bodies.fz[i] = Fz;
-      bodies.tx[i] = Tx;
-      bodies.ty[i] = Ty;
-      bodies.tz[i] = Tz;
+      bodies.fx[bi] = Fx;
+      bodies.fy[bi] = Fy;
+      bodies.fz[bi] = Fz;
+      bodies.tx[bi] = Tx;
+      bodies.ty[bi] = Ty;
+      bodies.tz[bi] = Tz;
     }
   }
 
@@ -302,16 +229,17 @@ class Simulation {
   void integrate() {
     const double h = dt, al = local_damping;
     const auto ed = cell.strain_rate;
-    const std::int64_t nb = static_cast<std::int64_t>(bodies.size());
+    const auto nb = static_cast<std::int64_t>(bodies.size());
     Bodies& B = bodies;
     const bool clumps = B.clumps;
-    const double vlim = 0.05 * min_radius_cached_() / h;
+    const double vlim = 0.05 * cached_min_radius() / h;
     double vmax2 = 0.0;
     auto damp = [al](double f, double v) {
       return f - al * std::abs(f) * (v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
     };
 #pragma omp parallel for schedule(static) reduction(max : vmax2)
-    for (std::int64_t i = 0; i < nb; ++i) {
+    for (std::int64_t ii = 0; ii < nb; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       const double im = B.inv_mass[i];
       B.vx[i] += damp(B.fx[i], B.vx[i]) * im * h;
       B.vy[i] += damp(B.fy[i], B.vy[i]) * im * h;
@@ -322,35 +250,37 @@ class Simulation {
       const double tx = damp(B.tx[i], B.wx[i]), ty = damp(B.ty[i], B.wy[i]),
                    tz = damp(B.tz[i], B.wz[i]);
       if (!clumps || B.sphere_count[i] == 1) {
-        const double ii = clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
-        B.wx[i] += tx * ii * h;
-        B.wy[i] += ty * ii * h;
-        B.wz[i] += tz * ii * h;
+        const double inv_i = clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
+        B.wx[i] += tx * inv_i * h;
+        B.wy[i] += ty * inv_i * h;
+        B.wz[i] += tz * inv_i * h;
       } else {
-        rotate_clump_(i, tx, ty, tz, h);
+        rotate_clump(i, tx, ty, tz, h);
       }
       const double v2 = B.vx[i] * B.vx[i] + B.vy[i] * B.vy[i] + B.vz[i] * B.vz[i];
-      vmax2 = std::max(vmax2, std::isfinite(v2) ? v2 : std::numeric_limits<double>::infinity());
+      constexpr double inf = std::numeric_limits<double>::infinity();
+      vmax2 = std::max(vmax2, std::isfinite(v2) ? v2 : inf);
     }
     cell.advance(h);
     if (clumps) update_offsets();
-    if (!(vmax2 <= vlim * vlim)) blow_up_velocity_(vlim);
+    if (!(vmax2 <= vlim * vlim)) throw_velocity_blow_up(vlim);
   }
 
   /// World offsets of clump spheres from the body orientations.
   void update_offsets() {
     Bodies& B = bodies;
     Spheres& S = spheres;
-    const std::int64_t nb = static_cast<std::int64_t>(B.size());
+    const auto nb = static_cast<std::int64_t>(B.size());
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < nb; ++i) {
+    for (std::int64_t ii = 0; ii < nb; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       if (B.sphere_count[i] == 1) continue;
-      double Rm[9];
-      rotation_(i, Rm);
+      const Tensor3 Rm = rotation(i);
       for (std::uint32_t s = B.sphere_begin[i]; s < B.sphere_begin[i] + B.sphere_count[i]; ++s) {
-        S.ox[s] = Rm[0] * S.lx[s] + Rm[1] * S.ly[s] + Rm[2] * S.lz[s];
-        S.oy[s] = Rm[3] * S.lx[s] + Rm[4] * S.ly[s] + Rm[5] * S.lz[s];
-        S.oz[s] = Rm[6] * S.lx[s] + Rm[7] * S.ly[s] + Rm[8] * S.lz[s];
+        const Vector3 o = to_world(Rm, S.lx[s], S.ly[s], S.lz[s]);
+        S.ox[s] = o[0];
+        S.oy[s] = o[1];
+        S.oz[s] = o[2];
       }
     }
   }
@@ -379,16 +309,12 @@ class Simulation {
     for (std::size_t i = 0; i < B.size(); ++i) {
       e += 0.5 / B.inv_mass[i] * (B.vx[i] * B.vx[i] + B.vy[i] * B.vy[i] + B.vz[i] * B.vz[i]);
       if (!B.clumps || B.sphere_count[i] == 1) {
-        const double ii = B.clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
-        e += 0.5 / ii * (B.wx[i] * B.wx[i] + B.wy[i] * B.wy[i] + B.wz[i] * B.wz[i]);
+        const double inv_i = B.clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
+        e += 0.5 / inv_i * (B.wx[i] * B.wx[i] + B.wy[i] * B.wy[i] + B.wz[i] * B.wz[i]);
       } else {
-        double Rm[9];
-        rotation_(static_cast<std::int64_t>(i), Rm);
-        const double w[3] = {B.wx[i], B.wy[i], B.wz[i]};
-        for (int k = 0; k < 3; ++k) {
-          const double wb = Rm[k] * w[0] + Rm[3 + k] * w[1] + Rm[6 + k] * w[2];
-          e += 0.5 / B.inv_inertia_principal[3 * i + k] * wb * wb;
-        }
+        const Vector3 wb = to_body(rotation(i), B.wx[i], B.wy[i], B.wz[i]);
+        for (std::size_t k = 0; k < 3; ++k)
+          e += 0.5 / B.inv_inertia_principal[3 * i + k] * wb[k] * wb[k];
       }
     }
     return e;
@@ -397,12 +323,13 @@ class Simulation {
   /// Elastic energy of the contacts: Hertz normal plus the tangential spring |Ft|^2 / (2 kt).
   [[nodiscard]] double elastic_energy() const {
     const HertzMindlin hm(material);
+    const ContactLaw law(material);
     double e = 0.0;
     for (const auto& c : neighbors.pairs) {
       if (c.delta <= 0.0) continue;
       const double Rs = HertzMindlin::effective_radius(spheres.radius[c.a], spheres.radius[c.b]);
       e += hm.normal_energy(Rs, c.delta);
-      const double kt = hm.tangential_stiffness(Rs, c.delta);
+      const double kt = law.stiffness(Rs, c.delta).kt;
       e += 0.5 * (c.ft[0] * c.ft[0] + c.ft[1] * c.ft[1] + c.ft[2] * c.ft[2]) / kt;
     }
     return e;
@@ -410,64 +337,45 @@ class Simulation {
 
  private:
   double min_mass_ = -1.0, min_radius_ = -1.0;
-  double min_mass_cached_() {
+  double cached_min_mass() {
     if (min_mass_ < 0) min_mass_ = min_mass();
     return min_mass_;
   }
-  double min_radius_cached_() {
+  double cached_min_radius() {
     if (min_radius_ < 0) min_radius_ = min_radius();
     return min_radius_;
   }
 
-  void rotation_(std::int64_t i, double* Rm) const {
-    const double w = bodies.qw[i], x = bodies.qx[i], y = bodies.qy[i], z = bodies.qz[i];
-    Rm[0] = 1 - 2 * (y * y + z * z);
-    Rm[1] = 2 * (x * y - w * z);
-    Rm[2] = 2 * (x * z + w * y);
-    Rm[3] = 2 * (x * y + w * z);
-    Rm[4] = 1 - 2 * (x * x + z * z);
-    Rm[5] = 2 * (y * z - w * x);
-    Rm[6] = 2 * (x * z - w * y);
-    Rm[7] = 2 * (y * z + w * x);
-    Rm[8] = 1 - 2 * (x * x + y * y);
+  [[nodiscard]] Tensor3 rotation(std::size_t i) const {
+    return rotation_matrix({bodies.qw[i], bodies.qx[i], bodies.qy[i], bodies.qz[i]});
   }
 
-  void rotate_clump_(std::int64_t i, double tx, double ty, double tz, double h) {
+  /// Euler's equations of clump i in its principal frame, I dw_b/dt = T_b - w_b x (I w_b), the
+  /// damped torque (tx, ty, tz) given in the world; then its orientation.
+  void rotate_clump(std::size_t i, double tx, double ty, double tz, double h) {
     Bodies& B = bodies;
-    double Rm[9];
-    rotation_(i, Rm);
-    // torque to the body frame, divide by principal inertia, back to world
-    const double tb[3] = {Rm[0] * tx + Rm[3] * ty + Rm[6] * tz,
-                          Rm[1] * tx + Rm[4] * ty + Rm[7] * tz,
-                          Rm[2] * tx + Rm[5] * ty + Rm[8] * tz};
-    // Euler's equations in the body frame: I dw_b/dt = T_b - w_b x (I w_b)
-    const double wb[3] = {Rm[0] * B.wx[i] + Rm[3] * B.wy[i] + Rm[6] * B.wz[i],
-                          Rm[1] * B.wx[i] + Rm[4] * B.wy[i] + Rm[7] * B.wz[i],
-                          Rm[2] * B.wx[i] + Rm[5] * B.wy[i] + Rm[8] * B.wz[i]};
+    const Tensor3 Rm = rotation(i);
+    const Vector3 tb = to_body(Rm, tx, ty, tz);
+    const Vector3 wb = to_body(Rm, B.wx[i], B.wy[i], B.wz[i]);
     const double* inv_I = &B.inv_inertia_principal[3 * i];
     const double Lb[3] = {wb[0] / inv_I[0], wb[1] / inv_I[1], wb[2] / inv_I[2]};
     const double gyro[3] = {wb[1] * Lb[2] - wb[2] * Lb[1], wb[2] * Lb[0] - wb[0] * Lb[2],
                             wb[0] * Lb[1] - wb[1] * Lb[0]};
     double ab[3];
-    for (int k = 0; k < 3; ++k) ab[k] = (tb[k] - gyro[k]) * inv_I[k];
-    B.wx[i] += (Rm[0] * ab[0] + Rm[1] * ab[1] + Rm[2] * ab[2]) * h;
-    B.wy[i] += (Rm[3] * ab[0] + Rm[4] * ab[1] + Rm[5] * ab[2]) * h;
-    B.wz[i] += (Rm[6] * ab[0] + Rm[7] * ab[1] + Rm[8] * ab[2]) * h;
-    // q <- q + h/2 (0, w) q, normalised
-    const double w = B.qw[i], x = B.qx[i], y = B.qy[i], z = B.qz[i];
-    const double ox = B.wx[i], oy = B.wy[i], oz = B.wz[i];
-    double nw = w + 0.5 * h * (-ox * x - oy * y - oz * z);
-    double nx = x + 0.5 * h * (ox * w + oy * z - oz * y);
-    double ny = y + 0.5 * h * (oy * w + oz * x - ox * z);
-    double nz = z + 0.5 * h * (oz * w + ox * y - oy * x);
-    const double s = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-    B.qw[i] = nw * s;
-    B.qx[i] = nx * s;
-    B.qy[i] = ny * s;
-    B.qz[i] = nz * s;
+    for (std::size_t k = 0; k < 3; ++k) ab[k] = (tb[k] - gyro[k]) * inv_I[k];
+    const Vector3 aw = to_world(Rm, ab[0], ab[1], ab[2]);
+    B.wx[i] += aw[0] * h;
+    B.wy[i] += aw[1] * h;
+    B.wz[i] += aw[2] * h;
+    const Quaternion q =
+        advance_orientation({B.qw[i], B.qx[i], B.qy[i], B.qz[i]}, B.wx[i], B.wy[i], B.wz[i], h);
+    B.qw[i] = q[0];
+    B.qx[i] = q[1];
+    B.qy[i] = q[2];
+    B.qz[i] = q[3];
   }
 
-  [[noreturn]] void blow_up_velocity_(double vlim) const {
+  [[noreturn]] void throw_velocity_blow_up(double vlim) const {
     std::size_t worst = 0;
     double w = -1.0;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -493,7 +401,7 @@ class Simulation {
     throw run_error(os.str());
   }
 
-  [[noreturn]] void blow_up_overlap_(double ovl) const {
+  [[noreturn]] void throw_overlap_blow_up(double ovl) const {
     std::size_t worst = 0;
     double w = -1.0;
     for (std::size_t p = 0; p < neighbors.pairs.size(); ++p) {
