@@ -11,6 +11,8 @@ option(GAPSTIFF_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEV
 option(GAPSTIFF_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
 option(GAPSTIFF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in tests and examples" OFF)
 option(GAPSTIFF_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(GAPSTIFF_WITH_OPENMP "The DEM component uses OpenMP when it is found" ON)
+option(GAPSTIFF_WITH_CHOLMOD "The DEM's static probe uses CHOLMOD when it is found" ON)
 
 if(PROJECT_IS_TOP_LEVEL)
   # Explicit -std=c++17 on every compile line (compile_commands.json feeds clang-tidy, whose
@@ -22,7 +24,6 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GapstiffWarnings)
-include(GapstiffCholmod)
 
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -39,24 +40,45 @@ target_include_directories(gapstiff_core INTERFACE
 target_link_libraries(gapstiff_core INTERFACE Eigen3::Eigen)
 
 # --- gapstiff::dem: the DEM kernel (header-only, Eigen + OpenMP when found) ------------------
+# Optional: OpenMP (threads over contacts and bodies) and CHOLMOD (the static probe's direct
+# solver); a consumer of the installed package finds the same ones (gapstiffConfig.cmake).
+set(GAPSTIFF_DEM_OPENMP OFF)
+set(GAPSTIFF_DEM_CHOLMOD OFF)
 if(GAPSTIFF_BUILD_DEM)
-  find_package(OpenMP COMPONENTS CXX)
   add_library(gapstiff_dem INTERFACE)
   add_library(gapstiff::dem ALIAS gapstiff_dem)
   set_target_properties(gapstiff_dem PROPERTIES EXPORT_NAME dem)
   target_link_libraries(gapstiff_dem INTERFACE gapstiff_core)
-  if(OpenMP_CXX_FOUND)
-    target_link_libraries(gapstiff_dem INTERFACE OpenMP::OpenMP_CXX)
+  if(GAPSTIFF_WITH_OPENMP)
+    find_package(OpenMP COMPONENTS CXX)
+    if(OpenMP_CXX_FOUND)
+      # visible to a project that embeds gapstiff with add_subdirectory
+      set_target_properties(OpenMP::OpenMP_CXX PROPERTIES IMPORTED_GLOBAL TRUE)
+      target_link_libraries(gapstiff_dem INTERFACE OpenMP::OpenMP_CXX)
+      set(GAPSTIFF_DEM_OPENMP ON)
+    endif()
   endif()
+  if(GAPSTIFF_WITH_CHOLMOD)
+    include(GapstiffCholmod)
+    if(GAPSTIFF_CHOLMOD_FOUND)
+      target_link_libraries(gapstiff_dem INTERFACE SuiteSparse::CHOLMOD)
+      target_compile_definitions(gapstiff_dem INTERFACE GAPSTIFF_HAVE_CHOLMOD=1)
+      set(GAPSTIFF_DEM_CHOLMOD ON)
+    endif()
+  endif()
+  message(STATUS "gapstiff: DEM component (OpenMP ${GAPSTIFF_DEM_OPENMP}, CHOLMOD ${GAPSTIFF_DEM_CHOLMOD})")
 endif()
 
 # --- gapstiff::calibration: fits with Ceres (header-only, links Ceres) -----------------------
 if(GAPSTIFF_BUILD_CALIBRATION)
   find_package(Ceres 2.1 REQUIRED)
+  # the JSON report (calibration/report.hpp)
+  find_package(nlohmann_json 3 REQUIRED)
   add_library(gapstiff_calibration INTERFACE)
   add_library(gapstiff::calibration ALIAS gapstiff_calibration)
   set_target_properties(gapstiff_calibration PROPERTIES EXPORT_NAME calibration)
-  target_link_libraries(gapstiff_calibration INTERFACE gapstiff_core Ceres::ceres)
+  target_link_libraries(gapstiff_calibration INTERFACE gapstiff_core Ceres::ceres
+                        nlohmann_json::nlohmann_json)
   # Under AddressSanitizer Eigen stops assuming that malloc is 16-byte aligned and switches to its
   # own aligned allocator; Debian's libceres was built without ASan and frees Eigen storage with
   # plain free() ("attempting free on address which was not malloc()-ed"). ASan's malloc is
@@ -102,6 +124,7 @@ if(GAPSTIFF_INSTALL)
     COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
   install(FILES "${PROJECT_BINARY_DIR}/gapstiffConfig.cmake"
                 "${PROJECT_BINARY_DIR}/gapstiffConfigVersion.cmake"
+                "${PROJECT_SOURCE_DIR}/cmake/GapstiffCholmod.cmake"
           DESTINATION "${GAPSTIFF_CMAKE_DIR}")
 endif()
 

@@ -114,20 +114,22 @@ struct Outcome {
   [[nodiscard]] bool ok() const noexcept { return diagnostic.ok(); }
 };
 
-namespace detail {
-
-/// Checks every element of x: finite, and within [lo, hi] with open or closed ends. `allowed`
-/// describes the range for the message; bound_name/bound name a data-dependent end.
+/// The checks the library's entry points make, for callers that validate their own inputs the
+/// same way (an FE adapter's material constants, say), with the same messages.
+///
+/// Checks every element of x (a scalar or an Eigen array): finite, and within [lo, hi] with open
+/// or closed ends. `allowed` describes the range for the message; bound_name/bound name a
+/// data-dependent end.
 template <class T>
 Diagnostic check_range(const char* quantity, const T& x, long double lo, bool lo_closed,
                        long double hi, bool hi_closed, const char* allowed,
                        Status out_of_range_status = Status::out_of_range,
                        const char* bound_name = nullptr, double bound = 0.0) noexcept {
-  using W = mixture_real_t<element_t<T>>;
+  using W = detail::mixture_real_t<detail::element_t<T>>;
   const W lo_w = static_cast<W>(lo);
   const W hi_w = static_cast<W>(hi);
   Diagnostic d;
-  all_elements(x, [&](long i, W v) {
+  detail::all_elements(x, [&](long i, W v) {
     Status s = Status::ok;
     if (!std::isfinite(v)) {
       s = Status::not_finite;
@@ -141,21 +143,26 @@ Diagnostic check_range(const char* quantity, const T& x, long double lo, bool lo
   return d;
 }
 
+namespace detail {
 inline constexpr long double inf = std::numeric_limits<long double>::infinity();
+}  // namespace detail
 
+/// x finite and > 0.
 template <class T>
 Diagnostic check_positive(const char* quantity, const T& x) noexcept {
-  return check_range(quantity, x, 0.0L, false, inf, false, "finite and > 0");
+  return check_range(quantity, x, 0.0L, false, detail::inf, false, "finite and > 0");
 }
 
+/// x finite and >= 0.
 template <class T>
 Diagnostic check_non_negative(const char* quantity, const T& x) noexcept {
-  return check_range(quantity, x, 0.0L, true, inf, false, "finite and >= 0");
+  return check_range(quantity, x, 0.0L, true, detail::inf, false, "finite and >= 0");
 }
 
+/// x finite.
 template <class T>
 Diagnostic check_finite(const char* quantity, const T& x) noexcept {
-  return check_range(quantity, x, -inf, false, inf, false, "finite");
+  return check_range(quantity, x, -detail::inf, false, detail::inf, false, "finite");
 }
 
 /// The first failing diagnostic of a list, or ok.
@@ -165,6 +172,13 @@ Diagnostic first_failure(const D&... ds) noexcept {
   (void)((ds.ok() ? false : (out = ds, true)) || ...);
   return out;
 }
+
+namespace detail {
+using gapstiff::check_finite;
+using gapstiff::check_non_negative;
+using gapstiff::check_positive;
+using gapstiff::check_range;
+using gapstiff::first_failure;
 
 /// Checks that every element of a result is finite (overflow of valid inputs) and, for a
 /// modulus, positive (underflow to zero).

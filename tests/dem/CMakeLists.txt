@@ -6,12 +6,10 @@ gapstiff_add_catch_test(dem_tests
   LIBS gapstiff::dem
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 
-# the static (contact-network) probe of issue 5; CHOLMOD through Eigen when SuiteSparse is found
 find_package(Threads REQUIRED)
 gapstiff_add_catch_test(dem_static_probe_tests
   SOURCES test_static_probe.cpp
   LIBS gapstiff::dem Threads::Threads
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
-gapstiff_use_cholmod(dem_static_probe_tests)
 
 include(lammps.cmake)

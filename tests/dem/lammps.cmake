@@ -9,7 +9,6 @@ if(GAPSTIFF_LMP)
   message(STATUS "gapstiff: LAMMPS found (${GAPSTIFF_LMP}): LAMMPS comparison tests enabled")
   gapstiff_add_catch_test(lammps_run_tests SOURCES test_lammps_run.cpp LIBS gapstiff::dem)
   target_compile_definitions(lammps_run_tests PRIVATE GAPSTIFF_LMP="${GAPSTIFF_LMP}")
-  gapstiff_use_cholmod(lammps_run_tests)
 else()
   message(STATUS "gapstiff: LAMMPS (lmp) not found: LAMMPS comparison tests are skipped "
                  "(Debian: apt-get install lammps)")

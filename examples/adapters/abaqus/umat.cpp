@@ -148,10 +148,10 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
         return;
       }
     }
-    gapstiff::Diagnostic d = gapstiff::detail::first_failure(
+    gapstiff::Diagnostic d = gapstiff::first_failure(
         gapstiff::check_parameters(par), gapstiff::check_mixture(mix),
-        gapstiff::detail::check_range("nu (PROPS(9))", nu, -1.0L, false, 0.5L, false, "(-1, 0.5)"),
-        gapstiff::detail::check_positive("e0 (PROPS(10))", e0));
+        gapstiff::check_range("nu (PROPS(9))", nu, -1.0L, false, 0.5L, false, "(-1, 0.5)"),
+        gapstiff::check_positive("e0 (PROPS(10))", e0));
     if (!d.ok()) {
       refuse(call, "invalid PROPS: " + d.message(), DDSDDE, ntens, 1.0, 1.0, PNEWDT);
       return;

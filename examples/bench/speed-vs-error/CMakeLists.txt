@@ -36,8 +36,6 @@ set_target_properties(gapstiff_speed_vs_error_rows PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(gapstiff_speed_vs_error_rows PRIVATE gapstiff::core gapstiff::dem)
-# the DEM rows time the static probe with CHOLMOD too when SuiteSparse is there (optional)
-gapstiff_use_cholmod(gapstiff_speed_vs_error_rows)
 # ceres/jet.h (header only) for the Jet rows of the model
 target_include_directories(gapstiff_speed_vs_error_rows PRIVATE
   $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -2,8 +2,6 @@
 add_executable(gapstiff-dem-series main.cpp)
 target_link_libraries(gapstiff-dem-series PRIVATE gapstiff::dem CLI11::CLI11)
 gapstiff_set_warnings(gapstiff-dem-series)
-# the static probe's direct solver is CHOLMOD (supernodal) when SuiteSparse is found
-gapstiff_use_cholmod(gapstiff-dem-series)
 if(GAPSTIFF_INSTALL)
   install(TARGETS gapstiff-dem-series RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

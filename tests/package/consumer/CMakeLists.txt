@@ -1,6 +1,10 @@
-# Uses an installed gapstiff through find_package.
+# Uses an installed gapstiff through find_package, with every component.
 cmake_minimum_required(VERSION 3.21)
 project(gapstiff_consumer LANGUAGES CXX)
-find_package(gapstiff 0.1 CONFIG REQUIRED COMPONENTS core)
+find_package(gapstiff 0.1 CONFIG REQUIRED COMPONENTS core dem calibration)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE gapstiff::core)
+add_executable(consumer_dem dem.cpp)
+target_link_libraries(consumer_dem PRIVATE gapstiff::dem)
+add_executable(consumer_calibration calibration.cpp)
+target_link_libraries(consumer_calibration PRIVATE gapstiff::calibration)
