@@ -10,12 +10,11 @@ gapstiff_add_catch_test(dem_tests
 target_compile_definitions(dem_tests PRIVATE
   GAPSTIFF_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/examples/data")
 
-# the static (contact-network) probe; CHOLMOD through Eigen when SuiteSparse is found
+# the static (contact-network) probe (CHOLMOD comes with gapstiff::dem where it was found)
 find_package(Threads REQUIRED)
 gapstiff_add_catch_test(dem_static_probe_tests
   SOURCES test_static_probe.cpp
   LIBS gapstiff::dem Threads::Threads
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
-gapstiff_use_cholmod(dem_static_probe_tests)
 
 include(lammps.cmake)
