@@ -81,6 +81,9 @@ TEST_CASE("update_contact: overlap, normal, Hertz force and the stiffnesses of E
   const ContactStiffness k = law.stiffness(cf.Rs, c.delta);
   CHECK(k.kn == f.stiffness.kn);
   CHECK(k.kt == f.stiffness.kt);
+  const ContactStiffness closed = hm.stiffness(cf.Rs, c.delta);
+  CHECK(closed.kn == Approx(k.kn).epsilon(1e-14));
+  CHECK(closed.kt == Approx(k.kt).epsilon(1e-14));
 }
 
 TEST_CASE("update_contact: a pair apart has a negative overlap and loses its history") {

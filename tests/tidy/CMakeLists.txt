@@ -1,22 +1,23 @@
 set_property(DIRECTORY PROPERTY LABELS tidy)
-# Every public header, instantiated for every scalar type, compiled with the strictest warning
-# set (-Wconversion -Wshadow on top of the project's): the headers must stay clean under it.
-add_executable(all_headers all_headers.cpp)
-target_link_libraries(all_headers PRIVATE gapstiff::core)
-gapstiff_set_warnings(all_headers)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(all_headers PRIVATE -Wconversion -Wsign-conversion -Wshadow -Werror)
-endif()
+# gapstiff_add_header_check(<name> <source> <library>): a translation unit that includes a
+# component's headers and instantiates their templates, compiled with the strictest warning set
+# (-Wconversion -Wsign-conversion -Wshadow on top of the project's, as errors) and run as a test.
+function(gapstiff_add_header_check name source library)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${library})
+  gapstiff_set_warnings(${name})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${name} PRIVATE -Wconversion -Wsign-conversion -Wshadow -Werror)
+  endif()
+endfunction()
+
+# Every public header of the core and io, instantiated for every scalar type.
+gapstiff_add_header_check(all_headers all_headers.cpp gapstiff::core)
 add_test(NAME headers:instantiate-all COMMAND all_headers)
 
-# The same for every header of the DEM kernel (include/gapstiff/dem/, with its linalg/).
+# Every header of the DEM kernel (include/gapstiff/dem/, with its linalg/).
 if(TARGET gapstiff::dem)
-  add_executable(dem_headers dem_headers.cpp)
-  target_link_libraries(dem_headers PRIVATE gapstiff::dem)
-  gapstiff_set_warnings(dem_headers)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(dem_headers PRIVATE -Wconversion -Wsign-conversion -Wshadow -Werror)
-  endif()
+  gapstiff_add_header_check(dem_headers dem_headers.cpp gapstiff::dem)
   add_test(NAME headers:instantiate-dem COMMAND dem_headers)
   set_tests_properties(headers:instantiate-dem PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endif()

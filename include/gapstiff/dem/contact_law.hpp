@@ -8,8 +8,10 @@
 /// The tangential force is incremental (dFt = kt du_t), rotated with the contact frame and capped
 /// by Coulomb's |Ft| <= mu Fn (the Eq. 6 model of PFC, "hertz" with a Coulomb slider).
 ///
-/// `HertzMindlin` gives the closed forms of one contact (for time steps, energies and tests);
-/// `ContactLaw` is the same law in the form the kernel evaluates per contact: `update_contact`
+/// `HertzMindlin` gives the closed forms of one contact (time steps, energies, the static probe's
+/// tangents, tests); `ContactLaw` is the same law in the form the step evaluates per contact, its
+/// coefficients 2M / (1 - nu) and 4M / (2 - nu) taken once (the two forms round differently in the
+/// last bit; a test holds them within 1e-14): `update_contact`
 /// (the step's force update of one sphere pair: normal, overlap, forces, stiffnesses, sliding),
 /// `contact_action` (the force and arm a touching contact gives one of its bodies: the gather and
 /// the stress measurements) and `contact_branch` / `contact_arm` (the geometry the static probe's
@@ -46,6 +48,11 @@ struct Material {
   }
 };
 
+/// The tangent stiffnesses of Eq. (6) at one overlap, N/m.
+struct ContactStiffness {
+  double kn = 0.0, kt = 0.0;
+};
+
 /// Eq. (6): closed-form Hertz-Mindlin quantities for one contact.
 struct HertzMindlin {
   double M = 10.0e9;
@@ -68,6 +75,10 @@ struct HertzMindlin {
   [[nodiscard]] double tangential_stiffness(double Rstar, double delta) const noexcept {
     return 4.0 * M * std::sqrt(Rstar * delta) / (2.0 - nu);
   }
+  /// kn and kt together (the static probe's tangents).
+  [[nodiscard]] ContactStiffness stiffness(double Rstar, double delta) const noexcept {
+    return {normal_stiffness(Rstar, delta), tangential_stiffness(Rstar, delta)};
+  }
   /// Elastic energy stored by the normal spring, the integral of Fn: 8 M sqrt(R*) d^2.5/(15(1-nu)).
   [[nodiscard]] double normal_energy(double Rstar, double delta) const noexcept {
     return 8.0 * M * std::sqrt(Rstar) * delta * delta * std::sqrt(delta) / (15.0 * (1.0 - nu));
@@ -85,11 +96,6 @@ struct HertzMindlin {
 };
 
 using Vector3 = std::array<double, 3>;
-
-/// The tangent stiffnesses of Eq. (6) at one overlap, N/m.
-struct ContactStiffness {
-  double kn = 0.0, kt = 0.0;
-};
 
 /// Where the two spheres of a pair are and how their bodies move, for one force update.
 struct PairKinematics {

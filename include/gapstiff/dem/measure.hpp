@@ -245,7 +245,8 @@ struct ContactGeometry {
 };
 
 /// The geometry of contact c at the last force update (its overlap, normal and forces) with the
-/// branch between the present body centres, the arms (contact_arm) and kn, kt (ContactLaw).
+/// branch between the present body centres (contact_branch), the arms (contact_arm) and the
+/// tangents kn, kt of Eq. (6) (HertzMindlin::stiffness).
 inline ContactGeometry contact_geometry(const Simulation& sim, const Contact& c) {
   ContactGeometry g;
   const auto& B = sim.bodies;
@@ -270,7 +271,7 @@ inline ContactGeometry contact_geometry(const Simulation& sim, const Contact& c)
   g.fn = c.fn;
   if (c.delta > 0) {
     const ContactStiffness k =
-        ContactLaw(sim.material)
+        HertzMindlin(sim.material)
             .stiffness(HertzMindlin::effective_radius(S.radius[c.a], S.radius[c.b]), c.delta);
     g.kn = k.kn;
     g.kt = k.kt;

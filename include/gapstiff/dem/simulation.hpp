@@ -323,13 +323,12 @@ class Simulation {
   /// Elastic energy of the contacts: Hertz normal plus the tangential spring |Ft|^2 / (2 kt).
   [[nodiscard]] double elastic_energy() const {
     const HertzMindlin hm(material);
-    const ContactLaw law(material);
     double e = 0.0;
     for (const auto& c : neighbors.pairs) {
       if (c.delta <= 0.0) continue;
       const double Rs = HertzMindlin::effective_radius(spheres.radius[c.a], spheres.radius[c.b]);
       e += hm.normal_energy(Rs, c.delta);
-      const double kt = law.stiffness(Rs, c.delta).kt;
+      const double kt = hm.tangential_stiffness(Rs, c.delta);
       e += 0.5 * (c.ft[0] * c.ft[0] + c.ft[1] * c.ft[1] + c.ft[2] * c.ft[2]) / kt;
     }
     return e;
