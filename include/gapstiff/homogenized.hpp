@@ -14,12 +14,15 @@
 /// - `try_shear_modulus(p, m, state)`: noexcept; returns Outcome{value, diagnostic}.
 /// - `shear_modulus_unchecked(p, m, state)`: the branch-free kernel (for callers that validated
 ///   the state already, and for ceres::Jet residuals).
-/// Every one works with T = float, double, long double, ceres::Jet or an Eigen array of states.
+/// Every one works with T = float, double, long double, ceres::Jet or an Eigen array of states;
+/// arrays that the caller owns are read in place as a StateView and evaluated into an ArrayView
+/// (`shear_modulus(p, m, view, out)`, no allocation).
 #pragma once
 
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "gapstiff/detail/packet_log.hpp"
 #include "gapstiff/detail/scalar.hpp"
@@ -110,7 +113,10 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
   Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;
-  const T phi_a = coarse_volume_fraction_unchecked(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
+  // states viewed in place (StateView) are read through their plain array type here
+  using Plain = detail::plain_t<T>;
+  const Plain phi_a =
+      coarse_volume_fraction_unchecked<Plain>(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
   return check_coarse_fraction(phi_a, p.phi_tilde);
 }
 
@@ -209,17 +215,16 @@ struct type_tag {
   using type = V;
 };
 
+/// The results go to o (s.e.size() values).
 template <class T, class Kernel>
-T blockwise(const State<T>& s, Kernel&& kernel) {
+void blockwise(const State<T>& s, typename T::Scalar* o, Kernel&& kernel) {
   using Scalar = typename T::Scalar;
   using Block = Eigen::Array<Scalar, array_block, 1>;
   using Tail = Eigen::Array<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, array_block, 1>;
-  T out(s.e.rows(), s.e.cols());
   const Eigen::Index n = s.e.size();
   const Scalar* e = s.e.data();
   const Scalar* s3 = s.sigma3.data();
   const Scalar* mu = s.mu_sigma.data();
-  Scalar* o = out.data();
   Eigen::Index i = 0;
   for (; i + array_block <= n; i += array_block) {
     using Map = Eigen::Map<const Block>;
@@ -231,6 +236,13 @@ T blockwise(const State<T>& s, Kernel&& kernel) {
     Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(o + i, r) =
         kernel(type_tag<Tail>{}, Map(e + i, r), Map(s3 + i, r), Map(mu + i, r));
   }
+}
+
+/// The same into a new array of the states' shape.
+template <class T, class Kernel>
+T blockwise(const State<T>& s, Kernel&& kernel) {
+  T out(s.e.rows(), s.e.cols());
+  blockwise(s, out.data(), std::forward<Kernel>(kernel));
   return out;
 }
 
@@ -342,23 +354,41 @@ inline constexpr bool is_dynamic_array_v = [] {
 }();
 }  // namespace detail
 
+/// Eq. (12)+(17), unchecked, for states read in place, into caller memory: out(i) = G (Pa) of
+/// state i, with no allocation (precondition: out and the three views have the same length).
+/// Doubles go through the packet kernel, other scalars block by block.
+template <class Scalar, class S>
+void shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const StateView<Scalar>& s,
+                             ArrayView<Scalar> out) {
+  eigen_assert(out.size() == s.e.size() && s.sigma3.size() == s.e.size() &&
+               s.mu_sigma.size() == s.e.size());
+  if constexpr (detail::double_packets_v && std::is_same_v<Scalar, double> &&
+                std::is_floating_point_v<S>) {
+    const detail::ShearModulusPackets<Scalar> kernel(p.template cast<double>(), m);
+    if (kernel.usable()) {
+      kernel(s.e.data(), s.sigma3.data(), s.mu_sigma.data(), out.data(), s.e.size());
+      return;
+    }
+  }
+  detail::blockwise(s, out.data(), [&](auto tag, const auto& e, const auto& s3, const auto& mu) {
+    return detail::shear_modulus_terms<typename decltype(tag)::type>(p, m, e, s3, mu);
+  });
+}
+
 /// Eq. (12)+(17), unchecked: G (Pa). See detail::shear_modulus_kernel for the arithmetic; arrays
-/// of states are evaluated block by block.
+/// of states are evaluated in place, as for a StateView.
 template <class T, class S>
 T shear_modulus_unchecked(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   if constexpr (detail::is_dynamic_array_v<T>) {
-    if constexpr (detail::double_packets_v && std::is_same_v<typename T::Scalar, double> &&
-                  std::is_floating_point_v<S>) {
-      const detail::ShearModulusPackets<typename T::Scalar> kernel(p.template cast<double>(), m);
-      if (kernel.usable()) {
-        T out(s.e.rows(), s.e.cols());
-        kernel(s.e.data(), s.sigma3.data(), s.mu_sigma.data(), out.data(), s.e.size());
-        return out;
-      }
-    }
-    return detail::blockwise(s, [&](auto tag, const auto& e, const auto& s3, const auto& mu) {
-      return detail::shear_modulus_terms<typename decltype(tag)::type>(p, m, e, s3, mu);
-    });
+    using Scalar = typename T::Scalar;
+    const Eigen::Index n = s.e.size();
+    T out(s.e.rows(), s.e.cols());
+    shear_modulus_unchecked(p, m,
+                            StateView<Scalar>{ConstArrayView<Scalar>(s.e.data(), n),
+                                              ConstArrayView<Scalar>(s.sigma3.data(), n),
+                                              ConstArrayView<Scalar>(s.mu_sigma.data(), n)},
+                            ArrayView<Scalar>(out.data(), n));
+    return out;
   } else {
     return detail::shear_modulus_kernel(p, m, s);
   }
@@ -415,6 +445,17 @@ T shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
   return g;
 }
 
+/// Eq. (12)+(17) for states read in place, into caller memory (out of the states' length): the
+/// checked array path without allocation, for arrays an FE code or numpy owns. Throws
+/// gapstiff::invalid_state like shear_modulus, naming the element; out is unspecified then.
+template <class Scalar, class S>
+void shear_modulus(const Parameters<S>& p, const Mixture& m, const StateView<Scalar>& s,
+                   ArrayView<Scalar> out) {
+  throw_if_invalid(check_inputs(p, m, s));
+  shear_modulus_unchecked(p, m, s, out);
+  throw_if_invalid(detail::check_modulus("G", out));
+}
+
 /// ln G (ln Pa), checked like shear_modulus.
 template <class T, class S>
 T log_shear_modulus(const Parameters<S>& p, const Mixture& m, const State<T>& s) {
@@ -446,6 +487,17 @@ Outcome<T> try_shear_modulus(const Parameters<S>& p, const Mixture& m, const Sta
   T g = shear_modulus_unchecked(p, m, s);
   d = detail::check_modulus("G", g);
   return Outcome<T>{std::move(g), d};
+}
+
+/// The non-throwing form of shear_modulus(p, m, view, out): the diagnostic, out unspecified
+/// unless it is ok.
+template <class Scalar, class S>
+Diagnostic try_shear_modulus(const Parameters<S>& p, const Mixture& m, const StateView<Scalar>& s,
+                             ArrayView<Scalar> out) noexcept {
+  const Diagnostic d = check_inputs(p, m, s);
+  if (!d.ok()) return d;
+  shear_modulus_unchecked(p, m, s, out);
+  return detail::check_modulus("G", out);
 }
 
 template <class T, class S>

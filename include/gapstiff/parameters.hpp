@@ -47,6 +47,12 @@ struct Mixture {
   std::optional<double> e_max_a{};
 };
 
+/// n values in caller memory, read or written in place (an FE code's arrays, a numpy buffer).
+template <class Scalar>
+using ArrayView = Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
+template <class Scalar>
+using ConstArrayView = Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
+
 /// Where the soil is: overall void ratio e, overall effective confining stress sigma3 (Pa), and
 /// the stress ratio mu_sigma = sigma3_m / sigma3 of the matrix (Eq. 12; 1 for lab data, where the
 /// matrix stress is unknown and its effect is absorbed in eta).
@@ -62,5 +68,11 @@ struct State {
   State(T e_, T sigma3_, T mu_sigma_)
       : e(std::move(e_)), sigma3(std::move(sigma3_)), mu_sigma(std::move(mu_sigma_)) {}
 };
+
+/// States read in place from caller memory: e, sigma3 and mu_sigma as views of the same length
+/// (built with all three; the homogenized model evaluates them into an ArrayView without
+/// allocating).
+template <class Scalar>
+using StateView = State<ConstArrayView<Scalar>>;
 
 }  // namespace gapstiff

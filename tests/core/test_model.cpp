@@ -287,3 +287,76 @@ TEST_CASE("Checked arrays accept exactly the states the element-wise checks acce
     CHECK((accepted > 0 && accepted < 80));  // the scan crossed the pole
   }
 }
+
+TEST_CASE("Views: states read in place from caller memory, G written in place, refusals by index",
+          "[model][eigen][view]") {
+  // The states sit in the middle of larger buffers (every offset, so any alignment); G goes into
+  // the middle of another with guard values around it, which must stay untouched.
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const Preset& p = presets::gonzalez_hurtado_newson;
+  const Mixture m{0.4, p.rho_f, p.rho_a};
+  const double guard = -12345.0;
+  for (int offset = 0; offset < 9; ++offset) {
+    for (int n : {0, 1, 3, 8, 19, 300}) {
+      std::vector<double> e(n + 2 * offset + 1), s3(e.size()), mu(e.size());
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        e[i] = 0.45 + 0.4 * U(rng);
+        s3[i] = std::pow(10.0, 3.0 + 4.0 * U(rng));
+        mu[i] = 0.5 + U(rng);
+      }
+      std::vector<double> out(e.size() + 2, guard);
+      const StateView<double> view{ConstArrayView<double>(e.data() + offset, n),
+                                   ConstArrayView<double>(s3.data() + offset, n),
+                                   ConstArrayView<double>(mu.data() + offset, n)};
+      shear_modulus(p.parameters, m, view, ArrayView<double>(out.data() + offset + 1, n));
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const auto k = static_cast<long>(i) - offset - 1;
+        CAPTURE(offset, n, i);
+        if (k < 0 || k >= n) {
+          REQUIRE(out[i] == guard);
+          continue;
+        }
+        const auto j = static_cast<std::size_t>(k + offset);
+        const ReferenceState s{e[j], m.psi_a, m.rho_f, m.rho_a, s3[j], mu[j]};
+        const ref_real ref = ref_shear_modulus(p.parameters, s);
+        const double L =
+            std::abs(std::log(static_cast<double>(ref) / (p.parameters.A * p.parameters.sigma_r)));
+        REQUIRE(std::abs(relative_error(out[i], ref)) <=
+                3.0 * (condition_number(p.parameters, s) + L) * eps);
+      }
+      // the float path over the same states
+      std::vector<float> ef(e.begin(), e.end()), s3f(s3.begin(), s3.end()),
+          muf(mu.begin(), mu.end());
+      std::vector<float> outf(e.size());
+      const Parameters<float> pf = p.parameters.cast<float>();
+      shear_modulus(pf, m,
+                    StateView<float>{ConstArrayView<float>(ef.data() + offset, n),
+                                     ConstArrayView<float>(s3f.data() + offset, n),
+                                     ConstArrayView<float>(muf.data() + offset, n)},
+                    ArrayView<float>(outf.data() + offset, n));
+      for (int k = 0; k < n; ++k) {
+        const auto j = static_cast<std::size_t>(k + offset);
+        const ReferenceState s{ef[j], m.psi_a, m.rho_f, m.rho_a, s3f[j], muf[j]};
+        REQUIRE(std::abs(relative_error(outf[j], ref_shear_modulus(p.parameters, s))) < 1e-5);
+      }
+    }
+  }
+  // A refusal names the element of the view, as for an owned array.
+  std::vector<double> e(40, 0.6), s3(40, 1e5), mu(40, 1.0), out(40);
+  s3[37] = -2.0;
+  const StateView<double> view{ConstArrayView<double>(e.data() + 5, 35),
+                               ConstArrayView<double>(s3.data() + 5, 35),
+                               ConstArrayView<double>(mu.data() + 5, 35)};
+  const Diagnostic d = try_shear_modulus(p.parameters, m, view, ArrayView<double>(out.data(), 35));
+  REQUIRE(d.message() == "gapstiff: sigma3[32] = -2 is out of range; allowed: finite and > 0");
+  REQUIRE_THROWS_WITH(shear_modulus(p.parameters, m, view, ArrayView<double>(out.data(), 35)),
+                      d.message());
+  // phi_a beyond phi_tilde is found by the element-wise checks behind the one-pass test
+  e[20] = 0.01;
+  s3[37] = 1e5;
+  const Diagnostic pole = try_shear_modulus(p.parameters, Mixture{0.9, p.rho_f, p.rho_a}, view,
+                                            ArrayView<double>(out.data(), 35));
+  REQUIRE(pole.status == Status::aggregate_sustained);
+  REQUIRE(pole.index == 15);
+}

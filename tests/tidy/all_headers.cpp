@@ -34,6 +34,23 @@ int main() try {
   const Eigen::ArrayXd e = Eigen::ArrayXd::Constant(4, 0.5);
   const Eigen::ArrayXd s3 = Eigen::ArrayXd::Constant(4, 1e5);
   sum += instantiate(p, gapstiff::State<Eigen::ArrayXd>{e, s3}).sum();
+  // states read in place, G written in place (double and float)
+  Eigen::ArrayXd g(4);
+  const gapstiff::StateView<double> view{gapstiff::ConstArrayView<double>(e.data(), 4),
+                                         gapstiff::ConstArrayView<double>(s3.data(), 4),
+                                         gapstiff::ConstArrayView<double>(e.data(), 4)};
+  gapstiff::shear_modulus(p, gapstiff::Mixture{0.2}, view,
+                          gapstiff::ArrayView<double>(g.data(), 4));
+  sum += g.sum();
+  const Eigen::ArrayXf ef = e.cast<float>();
+  Eigen::ArrayXf gf(4);
+  const gapstiff::StateView<float> view_f{gapstiff::ConstArrayView<float>(ef.data(), 4),
+                                          gapstiff::ConstArrayView<float>(ef.data(), 4),
+                                          gapstiff::ConstArrayView<float>(ef.data(), 4)};
+  sum += static_cast<double>(gapstiff::try_shear_modulus(p.cast<float>(), gapstiff::Mixture{0.2},
+                                                         view_f,
+                                                         gapstiff::ArrayView<float>(gf.data(), 4))
+                                 .ok());
   sum += gapstiff::mixture_law_ratio(gapstiff::MixtureLaw::self_consistent, 0.2, 0.25);
   sum += gapstiff::isotropic_tangent(1e8, 2e8)(3, 3);
   return std::isfinite(sum) ? 0 : 1;

@@ -60,6 +60,18 @@ struct element<T, std::enable_if_t<is_eigen_array_v<T>>> {
 template <class T>
 using element_t = typename element<T>::type;
 
+/// The type that holds a value of T: T itself, or the plain array of an Eigen map or expression.
+template <class T, class = void>
+struct plain {
+  using type = T;
+};
+template <class T>
+struct plain<T, std::enable_if_t<is_eigen_array_v<T>>> {
+  using type = typename T::PlainObject;
+};
+template <class T>
+using plain_t = typename plain<T>::type;
+
 /// The plain value of a scalar, for validity checks and messages: the value itself for
 /// floating-point types (long double stays long double, float widens to double), the scalar part
 /// for a Jet (nested Jets too). Checks run in double unless the scalar is long double.
