@@ -91,21 +91,24 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
     }
   }
   if constexpr (detail::is_eigen_array_v<T>) {
-    if constexpr (std::is_same_v<typename T::Scalar, double>) {
-      // Fast path for arrays of double states: the parameters and the mixture once, then one
-      // pass over the states without temporaries; phi_a is formed as coarse_volume_fraction
-      // forms it, so both paths accept the same states. Only a failure runs the checks below,
+    using Scalar = typename T::Scalar;
+    if constexpr (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>) {
+      // Fast path for arrays of double or float states: the parameters and the mixture once,
+      // then one pass over the states without temporaries; phi_a is formed as
+      // coarse_volume_fraction forms it (in the states' type) and compared as the checks below
+      // compare it, so both paths accept the same states. Only a failure runs the checks below,
       // which name the first offending element.
       if (check_parameters(p).ok() && check_mixture(m).ok()) {
-        const double share = aggregate_solid_share_unchecked(m.psi_a, m.rho_f, m.rho_a);
+        const auto share = Scalar(aggregate_solid_share_unchecked(m.psi_a, m.rho_f, m.rho_a));
         const auto phi_tilde = static_cast<double>(detail::scalar_part(p.phi_tilde));
-        const double infinity = std::numeric_limits<double>::infinity();
+        const auto infinity = std::numeric_limits<Scalar>::infinity();
         const auto& e = s.e;
         const auto& s3 = s.sigma3;
         const auto& mu = s.mu_sigma;
-        const bool valid = (e > 0.0 && e < infinity && s3 > 0.0 && s3 < infinity && mu > 0.0 &&
-                            mu < infinity && share / (1.0 + e) < phi_tilde)
-                               .all();
+        const bool valid =
+            (e > Scalar(0) && e < infinity && s3 > Scalar(0) && s3 < infinity && mu > Scalar(0) &&
+             mu < infinity && (share / (Scalar(1) + e)).template cast<double>() < phi_tilde)
+                .all();
         if (valid) return Diagnostic{};
       }
     }
@@ -115,7 +118,7 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
   using W = detail::mixture_real_t<T>;
   // states viewed in place (StateView) are read through their plain array type here
   using Plain = detail::plain_t<T>;
-  const Plain phi_a =
+  const auto phi_a =
       coarse_volume_fraction_unchecked<Plain>(s.e, W(m.psi_a), W(m.rho_f), W(m.rho_a));
   return check_coarse_fraction(phi_a, p.phi_tilde);
 }
@@ -206,10 +209,14 @@ namespace detail {
 /// stay in L1 cache instead of streaming whole-array temporaries through memory.
 inline constexpr Eigen::Index array_block = 256;
 
-/// Applies kernel(e, sigma3, mu_sigma) -> Block, the three inputs maps of one block of the
-/// states (read in place: copying them cost 13 % of the G kernel), over a dynamic-size Eigen
-/// array of states in blocks of fixed size (no allocation per block), then the remainder. The
-/// kernel's first argument names its value type: type_tag<Block>, then type_tag<Tail>.
+/// Applies kernel(e, sigma3, mu_sigma) -> Block over a dynamic-size Eigen array of states, in
+/// blocks of fixed size (no allocation per block): a whole block's inputs are maps of the states
+/// (read in place: copying them cost 13 % of the G kernel), the remainder is copied into arrays
+/// padded with ones to whole packets. Every block is evaluated into aligned storage of whole
+/// packets and then copied out: Eigen computes a misaligned head or a tail short of a packet with
+/// scalar functions, whose rounding differs, and a state's value must not depend on its place in
+/// the array or on the alignment of the memory. The kernel's first argument names its value
+/// type: type_tag<Block>, or type_tag<Tail> for the remainder.
 template <class V>
 struct type_tag {
   using type = V;
@@ -221,6 +228,7 @@ void blockwise(const State<T>& s, typename T::Scalar* o, Kernel&& kernel) {
   using Scalar = typename T::Scalar;
   using Block = Eigen::Array<Scalar, array_block, 1>;
   using Tail = Eigen::Array<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, array_block, 1>;
+  using Values = Eigen::Array<Scalar, Eigen::Dynamic, 1>;
   const Eigen::Index n = s.e.size();
   const Scalar* e = s.e.data();
   const Scalar* s3 = s.sigma3.data();
@@ -228,13 +236,20 @@ void blockwise(const State<T>& s, typename T::Scalar* o, Kernel&& kernel) {
   Eigen::Index i = 0;
   for (; i + array_block <= n; i += array_block) {
     using Map = Eigen::Map<const Block>;
-    Eigen::Map<Block>(o + i) = kernel(type_tag<Block>{}, Map(e + i), Map(s3 + i), Map(mu + i));
+    const Block g = kernel(type_tag<Block>{}, Map(e + i), Map(s3 + i), Map(mu + i));
+    Eigen::Map<Block>(o + i) = g;
   }
   if (i < n) {
+    constexpr Eigen::Index packet = Eigen::internal::packet_traits<Scalar>::size;
     const Eigen::Index r = n - i;
-    using Map = Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>>;
-    Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(o + i, r) =
-        kernel(type_tag<Tail>{}, Map(e + i, r), Map(s3 + i, r), Map(mu + i, r));
+    const Eigen::Index padded = (r + packet - 1) / packet * packet;
+    const auto pad = [&](const Scalar* x) {
+      Tail t = Tail::Ones(padded);
+      t.head(r) = Eigen::Map<const Values>(x + i, r);
+      return t;
+    };
+    const Tail g = kernel(type_tag<Tail>{}, pad(e), pad(s3), pad(mu));
+    Eigen::Map<Values>(o + i, r) = g.head(r);
   }
 }
 

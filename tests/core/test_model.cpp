@@ -360,3 +360,96 @@ TEST_CASE("Views: states read in place from caller memory, G written in place, r
   REQUIRE(pole.status == Status::aggregate_sustained);
   REQUIRE(pole.index == 15);
 }
+
+TEST_CASE("Checked float arrays accept exactly the states the element-wise checks accept",
+          "[model][errors][eigen]") {
+  // The float states' one-pass test forms phi_a in float as the detailed checks do; scan e ulp
+  // by ulp (of float) across the pole, alone and among valid neighbours.
+  for (const Preset& p : presets::table2) {
+    const Parameters<float> q = p.parameters.cast<float>();
+    const Mixture m{0.9, p.rho_f, p.rho_a};
+    const double share = aggregate_solid_share_unchecked(m.psi_a, m.rho_f, m.rho_a);
+    float e = static_cast<float>(share / static_cast<double>(q.phi_tilde) - 1.0);
+    for (int k = 0; k < 40; ++k) e = std::nextafter(e, 0.0F);
+    int accepted = 0;
+    for (int k = 0; k < 80; ++k, e = std::nextafter(e, 1.0F)) {
+      const Eigen::ArrayXf one = Eigen::ArrayXf::Constant(1, e);
+      const float phi = coarse_volume_fraction_unchecked(one, m.psi_a, m.rho_f, m.rho_a)(0);
+      const bool below = phi < q.phi_tilde;
+      accepted += below;
+      CAPTURE(p.key, k, e, phi, below);
+      const Eigen::ArrayXf s3 = Eigen::ArrayXf::Constant(1, 1e5F);
+      CHECK(check_inputs(q, m, State<Eigen::ArrayXf>{one, s3}).ok() == below);
+      Eigen::ArrayXf many = Eigen::ArrayXf::Constant(9, 2.0F * e + 0.5F);
+      many(4) = e;
+      const Diagnostic d =
+          check_inputs(q, m, State<Eigen::ArrayXf>{many, Eigen::ArrayXf::Constant(9, 1e5F)});
+      CHECK(d.ok() == below);
+      if (!below) CHECK(d.index == 4);
+    }
+    CHECK((accepted > 0 && accepted < 80));
+  }
+}
+
+TEST_CASE("Array paths: a state's value does not depend on its place or the memory's alignment",
+          "[model][eigen][view]") {
+  // The same states as one array, reversed, at every offset of a buffer (misaligned inputs and
+  // outputs) and one at a time: bit-identical results, for the float path, the double packet
+  // kernel, and ln G (Eigen's array functions, block by block).
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const Preset& p = presets::ruan_et_al;
+  const Mixture m{0.3, p.rho_f, p.rho_a};
+  const int n = 307;  // a whole block of 256 and a remainder of 51: not whole packets
+  std::vector<double> e(n), s3(n), mu(n);
+  for (int i = 0; i < n; ++i) {
+    e[static_cast<std::size_t>(i)] = 0.4 + 0.6 * U(rng);
+    s3[static_cast<std::size_t>(i)] = std::pow(10.0, 3.0 + 4.0 * U(rng));
+    mu[static_cast<std::size_t>(i)] = 0.5 + U(rng);
+  }
+  const auto check = [&](auto scalar, auto evaluate) {
+    using S = decltype(scalar);
+    const std::vector<S> es(e.begin(), e.end()), s3s(s3.begin(), s3.end()),
+        mus(mu.begin(), mu.end());
+    std::vector<S> whole(n);
+    evaluate(es.data(), s3s.data(), mus.data(), whole.data(), n);
+    for (int offset = 1; offset < 17; ++offset) {
+      std::vector<S> ein(n + 17), s3in(n + 17), muin(n + 17), out(n + 17);
+      std::copy(es.begin(), es.end(), ein.begin() + offset);
+      std::copy(s3s.begin(), s3s.end(), s3in.begin() + offset);
+      std::copy(mus.begin(), mus.end(), muin.begin() + offset);
+      evaluate(ein.data() + offset, s3in.data() + offset, muin.data() + offset,
+               out.data() + 17 - offset, n);
+      for (int i = 0; i < n; ++i) {
+        CAPTURE(offset, i);
+        REQUIRE(out[static_cast<std::size_t>(17 - offset + i)] ==
+                whole[static_cast<std::size_t>(i)]);
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      S one;
+      const auto k = static_cast<std::size_t>(i);
+      evaluate(&es[k], &s3s[k], &mus[k], &one, 1);
+      CAPTURE(i);
+      REQUIRE(one == whole[k]);
+    }
+  };
+  const auto G = [&](const auto* x, const auto* y, const auto* z, auto* out, int len) {
+    using S = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
+    const auto q = p.parameters.cast<S>();
+    shear_modulus(q, m,
+                  StateView<S>{ConstArrayView<S>(x, len), ConstArrayView<S>(y, len),
+                               ConstArrayView<S>(z, len)},
+                  ArrayView<S>(out, len));
+  };
+  check(0.0F, G);
+  check(0.0, G);
+  check(0.0, [&](const double* x, const double* y, const double* z, double* out, int len) {
+    const Eigen::ArrayXd lg =
+        log_shear_modulus(p.parameters, m,
+                          State<Eigen::ArrayXd>{Eigen::Map<const Eigen::ArrayXd>(x, len),
+                                                Eigen::Map<const Eigen::ArrayXd>(y, len),
+                                                Eigen::Map<const Eigen::ArrayXd>(z, len)});
+    Eigen::Map<Eigen::ArrayXd>(out, len) = lg;
+  });
+}
