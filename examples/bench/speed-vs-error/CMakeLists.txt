@@ -7,28 +7,14 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
 # The model and DEM rows: a shared library with hidden symbols, built with the machine's vector
-# units: AVX-512 (F, DQ, VL, BW: Eigen 3.4's 8-wide double log and exp need all four; with F alone
-# its log is slower than AVX2's) where the CPU has them, else AVX2 + FMA. It cannot share a
-# binary with libceres (built for SSE2): Eigen's AVX builds allocate 32- or 64-byte-aligned
-# storage with its own allocator and libceres frees with plain free() (see vectorised_rows.hpp).
+# units (cmake/GapstiffVectorFlags.cmake). It cannot share a binary with libceres (built for
+# SSE2): see there and vectorised_rows.hpp.
 set(GAPSTIFF_BENCHMARK_FLAGS "" CACHE STRING
     "Extra compile flags for the model and DEM rows of the speed-vs-error program")
 set(_vector_flags "${GAPSTIFF_BENCHMARK_FLAGS}")
-if("${_vector_flags}" STREQUAL "" AND EXISTS /proc/cpuinfo)
-  file(READ /proc/cpuinfo cpuinfo)
-  if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma ")
-    set(_vector_flags "-mavx2;-mfma")
-    if(cpuinfo MATCHES " avx512f " AND cpuinfo MATCHES " avx512dq " AND
-       cpuinfo MATCHES " avx512vl " AND cpuinfo MATCHES " avx512bw ")
-      list(APPEND _vector_flags -mavx512f -mavx512dq -mavx512vl -mavx512bw)
-      if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-        # GCC 12 warns inside its own avx512fintrin.h (the deliberately undefined __Y of
-        # _mm512_undefined_pd "is used uninitialized", GCC bug 105593, fixed in 13). Only this
-        # benchmark library is built so; the tests build the same headers with every warning on.
-        list(APPEND _vector_flags -Wno-uninitialized -Wno-maybe-uninitialized)
-      endif()
-    endif()
-  endif()
+if("${_vector_flags}" STREQUAL "")
+  include(GapstiffVectorFlags)
+  gapstiff_vector_flags(_vector_flags)
 endif()
 add_library(gapstiff_speed_vs_error_rows SHARED vectorised_rows.cpp)
 set_target_properties(gapstiff_speed_vs_error_rows PROPERTIES
