@@ -13,6 +13,9 @@ option(GAPSTIFF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in tests a
 option(GAPSTIFF_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(GAPSTIFF_WITH_OPENMP "The DEM component uses OpenMP when it is found" ON)
 option(GAPSTIFF_WITH_CHOLMOD "The DEM's static probe uses CHOLMOD when it is found" ON)
+option(GAPSTIFF_BUILD_PYTHON
+       "Build the Python module (examples/adapters/python) when pybind11, the Python headers and numpy are found"
+       ON)
 
 if(PROJECT_IS_TOP_LEVEL)
   # Explicit -std=c++17 on every compile line (compile_commands.json feeds clang-tidy, whose

@@ -1,0 +1,77 @@
+"""gapstiff: the small-strain shear modulus of gap-graded granular soils.
+
+The C++ library's model (Shi, Nie, Zhao & Gao, the homogenization equation, Eqs. 1-17) on
+numbers and numpy arrays:
+
+>>> import gapstiff
+>>> gapstiff.shear_modulus(0.517, 100e3, psi_a=0.289, preset="dem-spherical")  # Pa
+
+Arrays broadcast together like numpy's ufuncs; float64 goes through the library's vectorised
+double kernel, float32 through its float path. Invalid input raises InvalidState (a ValueError)
+with the library's message.
+"""
+
+import sys as _sys
+
+from ._gapstiff import (
+    A_printed_to_SI,
+    Evaluation,
+    InvalidState,
+    Mixture,
+    Parameters,
+    Preset,
+    ShearModulusGradient,
+    __version__,
+    aggregate_solid_share,
+    coarse_mass_fraction,
+    coarse_volume_fraction,
+    coarse_volume_fraction_from_void_ratios,
+    coarse_volume_fraction_from_volumes,
+    densest_packing_fraction,
+    evaluate,
+    matrix_shear_modulus,
+    matrix_sustained_limit,
+    matrix_void_ratio,
+    matrix_void_ratio_from_fraction,
+    packing_fraction,
+    presets,
+    shear_modulus,
+    shear_modulus_gradient,
+    solid_volume_ratio,
+    structure_variable,
+    units,
+    void_ratio_after_volumetric_strain,
+    void_ratio_from_matrix,
+)
+
+_sys.modules[__name__ + ".units"] = units
+
+__all__ = [
+    "A_printed_to_SI",
+    "Evaluation",
+    "InvalidState",
+    "Mixture",
+    "Parameters",
+    "Preset",
+    "ShearModulusGradient",
+    "aggregate_solid_share",
+    "coarse_mass_fraction",
+    "coarse_volume_fraction",
+    "coarse_volume_fraction_from_void_ratios",
+    "coarse_volume_fraction_from_volumes",
+    "densest_packing_fraction",
+    "evaluate",
+    "matrix_shear_modulus",
+    "matrix_sustained_limit",
+    "matrix_void_ratio",
+    "matrix_void_ratio_from_fraction",
+    "packing_fraction",
+    "presets",
+    "shear_modulus",
+    "shear_modulus_gradient",
+    "solid_volume_ratio",
+    "structure_variable",
+    "units",
+    "void_ratio_after_volumetric_strain",
+    "void_ratio_from_matrix",
+]
