@@ -1,5 +1,6 @@
 # Benchmarks: each prints its figures as ratios against a baseline measured in the same run.
 add_subdirectory(fe)
+add_subdirectory(python)
 if(TARGET gapstiff::calibration)
   add_subdirectory(calibration)
 endif()
