@@ -2,7 +2,7 @@
 // form, and (where the package was built with it) the definition that enables CHOLMOD.
 #include <cmath>
 #include <cstdio>
-#include <gapstiff/dem/contact.hpp>
+#include <gapstiff/dem/contact_law.hpp>
 
 int main() {
   const gapstiff::dem::HertzMindlin hm(10e9, 0.15);
