@@ -7,7 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <gapstiff/io/atomic_file.hpp>
 #include <sstream>
@@ -58,7 +58,7 @@ TEST_CASE("Atomic write replaces the file whole", "[io][atomic]") {
   CHECK(slurp(path) == "new contents\n");
   CHECK_THROWS_WITH(gapstiff::io::write_file_atomically(dir + "/no-such-dir/x.csv", "x"),
                     Catch::Contains("no-such-dir/x.csv"));
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("SIGKILL during a write leaves the previous file and nothing else", "[io][atomic]") {
@@ -93,5 +93,5 @@ TEST_CASE("SIGKILL during a write leaves the previous file and nothing else", "[
   }
   // The test is only meaningful if some kills landed during the write.
   CHECK(killed_mid_write > 0);
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }

@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
       std::printf("\npicture: %s\n", plot.c_str());
     }
     return 0;
-  } catch (const gapstiff::io::write_error& ex) {
+  } catch (const gapstiff::output_error& ex) {
     std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";
     return 1;
   } catch (const std::exception& ex) {

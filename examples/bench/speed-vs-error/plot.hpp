@@ -109,7 +109,7 @@ inline void write_plot(const std::vector<Row>& rows, const std::string& path) {
       path, [&](const std::string& out) { return speed_vs_error_script(rows, out); });
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw gapstiff::io::write_error("gapstiff: cannot rename a temporary file onto '" + path + "'");
+    throw gapstiff::output_error("cannot rename a temporary file onto '" + path + "'");
   }
 }
 

@@ -276,8 +276,8 @@ int main(int argc, char** argv) {
       if (!plot_tmp.empty()) staged.emplace_back(plot_tmp, plot);
       for (const auto& t : staged) {
         if (std::rename(t.first.c_str(), t.second.c_str()) != 0) {
-          throw gapstiff::io::write_error("gapstiff: cannot rename '" + t.first + "' to '" +
-                                          t.second + "': " + std::strerror(errno));
+          throw gapstiff::output_error("cannot rename '" + t.first + "' to '" + t.second +
+                                       "': " + std::strerror(errno));
         }
       }
     } catch (const std::exception& e) {
@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
     return fail(input + ": error: " + e.what(), exit_bad_input);
   } catch (const gapstiff::invalid_state& e) {
     return fail(input + ": error: " + e.what(), exit_bad_input);
-  } catch (const gapstiff::io::write_error& e) {
+  } catch (const gapstiff::output_error& e) {
     return fail(e.what(), exit_output_failed);
   }
 }

@@ -274,7 +274,7 @@ inline bool gnuplot_available() {
 
 /// Renders the script that make_script(output_name) returns to a temporary file next to
 /// `output` and returns its name (the caller renames it into place once every other output is
-/// ready). Throws io::write_error on failure.
+/// ready). Throws output_error on failure.
 template <class MakeScript>
 std::string render_script_to_temporary(const std::string& output, MakeScript&& make_script) {
   const std::string ext = plot_format(output) == PlotFormat::svg ? ".svg" : ".png";
@@ -286,7 +286,7 @@ std::string render_script_to_temporary(const std::string& output, MakeScript&& m
   std::remove(tmp_script.c_str());
   if (rc != 0 || ::access(tmp_out.c_str(), R_OK) != 0) {
     std::remove(tmp_out.c_str());
-    throw io::write_error("gapstiff: gnuplot failed to draw '" + output + "' (exit status " +
+    throw output_error("gnuplot failed to draw '" + output + "' (exit status " +
                           std::to_string(rc) + ")");
   }
   return tmp_out;
