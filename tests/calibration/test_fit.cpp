@@ -116,7 +116,7 @@ TEST_CASE("fit_matrix then fit_structure is the two-stage fit, fit_joint is the 
   const cal::FitResult j1 = cal::calibrate(d, o);
   const cal::FitResult j2 = cal::fit_joint(d);
   CHECK(j1.parameters[3].value == j2.parameters[3].value);
-  CHECK_THROWS_AS(cal::fit_structure(d, cal::FitResult{}), cal::CalibrationError);
+  CHECK_THROWS_AS(cal::fit_structure(d, cal::FitResult{}), gapstiff::input_error);
 }
 
 TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", "[fit][linear]") {
@@ -414,5 +414,5 @@ TEST_CASE("reports: text, JSON and residual CSV carry the results", "[report]") 
   const std::string script = cal::gnuplot_script(d, r, "fit.svg", "t");
   CHECK_THAT(script, Contains("set terminal svg"));
   CHECK_THAT(script, Contains("$C2 << EOD"));  // three stress levels, three curves
-  CHECK_THROWS_AS(cal::plot_format("fit.pdf"), cal::CalibrationError);
+  CHECK_THROWS_AS(cal::plot_format("fit.pdf"), gapstiff::input_error);
 }

@@ -1,5 +1,5 @@
 // CSV reader: accepted syntax, every refused input (file, line, column, reason), and a seeded
-// mutation fuzz (the reader either returns valid data or throws InputError, nothing else).
+// mutation fuzz (the reader either returns valid data or throws input_error, nothing else).
 #include <cmath>
 #include <random>
 #include <string>
@@ -13,8 +13,8 @@
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using Catch::Matchers::WithinRel;
+using gapstiff::input_error;
 using gapstiff::calibration::Dataset;
-using gapstiff::calibration::InputError;
 using gapstiff::calibration::parse_csv;
 using gapstiff::calibration::read_csv;
 
@@ -28,10 +28,10 @@ struct Failure {
 Failure failure_of(const std::string& text) {
   try {
     (void)parse_csv(text, "t.csv");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     return {e.line(), e.column(), e.reason(), e.what()};
   }
-  FAIL("no InputError for:\n" << text);
+  FAIL("no input_error for:\n" << text);
   return {};
 }
 
@@ -99,14 +99,14 @@ TEST_CASE("missing and empty files are refused with file, line, column", "[reade
   try {
     (void)read_csv("/nonexistent/dir/data.csv");
     FAIL("no error");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     CHECK_THAT(std::string(e.what()),
                Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
   }
   try {
     (void)read_csv("/tmp");
     FAIL("no error");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     CHECK_THAT(e.reason(), Contains("is a directory"));
   }
   CHECK_THAT(failure_of("").reason, Contains("empty file"));
@@ -208,7 +208,7 @@ TEST_CASE("quoting defects", "[reader][bad]") {
   CHECK(d.rows[0].sigma3 == 100e3);
 }
 
-TEST_CASE("fuzz: mutated files give valid data or one InputError", "[reader][fuzz]") {
+TEST_CASE("fuzz: mutated files give valid data or one input_error", "[reader][fuzz]") {
   const std::string base =
       "\xEF\xBB\xBF# c\r\ngroup,e,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a,mu_sigma,e_min_a\r\n"
       "\"a,b\",0.6,0.1,100,50,2650,2600,1,0.35\r\n"
@@ -251,7 +251,7 @@ TEST_CASE("fuzz: mutated files give valid data or one InputError", "[reader][fuz
         REQUIRE(m.mu_sigma > 0.0);
         REQUIRE(m.line >= 1);
       }
-    } catch (const InputError& e) {
+    } catch (const input_error& e) {
       ++refused;
       const std::string w = e.what();
       REQUIRE(w.rfind("f.csv:", 0) == 0);

@@ -1,5 +1,5 @@
 // libFuzzer target: the calibration CSV reader (gapstiff/calibration/dataset.hpp) on arbitrary
-// bytes. It returns valid measurements or throws one InputError whose one-line message starts
+// bytes. It returns valid measurements or throws one input_error whose one-line message starts
 // with the file name and carries a line and a column >= 1; nothing else.
 #include <cmath>
 #include <cstdint>
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                       m.line >= 1 && std::isfinite(m.e_m()) && std::isfinite(m.phi_a());
       if (!ok) std::abort();
     }
-  } catch (const gapstiff::calibration::InputError& e) {
+  } catch (const gapstiff::input_error& e) {
     const std::string w = e.what();
     if (w.rfind("fuzz.csv:", 0) != 0 || w.find('\n') != std::string::npos || e.line() < 1 ||
         e.column() < 1) {

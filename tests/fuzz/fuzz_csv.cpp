@@ -1,5 +1,5 @@
 // libFuzzer target: the CSV reader on arbitrary bytes. It returns a table or throws
-// gapstiff::io::input_error with a message naming the file; nothing else.
+// gapstiff::input_error with a message naming the file; nothing else.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -16,12 +16,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         try {
           const double v = gapstiff::io::parse_number(t, row, c);
           if (!(v == v) || v - v != 0.0) std::abort();  // parse_number never returns NaN or inf
-        } catch (const gapstiff::io::input_error& e) {
+        } catch (const gapstiff::input_error& e) {
           if (std::string(e.what()).rfind("fuzz.csv:", 0) != 0) std::abort();
         }
       }
     }
-  } catch (const gapstiff::io::input_error& e) {
+  } catch (const gapstiff::input_error& e) {
     if (std::string(e.what()).rfind("fuzz.csv", 0) != 0) std::abort();
   }
   return 0;

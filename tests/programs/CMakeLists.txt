@@ -20,9 +20,9 @@ gapstiff_expect_refusal(evaluate:refuses-tension "sigma3 = -100000 is out of ran
   ${evaluate} --e 0.5 --psi-a 0.2 --sigma3-kPa -100)
 gapstiff_expect_refusal(evaluate:refuses-unknown-preset "unknown preset 'nope'"
   ${evaluate} --preset nope --e 0.5 --psi-a 0.2 --sigma3-kPa 100)
-gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: cannot open"
+gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: error: cannot open"
   ${evaluate} --states no-such-file.csv)
-gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:2: not a number in column 'psi_a': 'x'"
+gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:2: error: not a number in column 'psi_a': 'x'"
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/bad-cell.csv")
 gapstiff_expect_refusal(evaluate:refuses-missing-column "missing required column 'psi_a'"
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/missing-column.csv")
@@ -50,14 +50,14 @@ if(TARGET gapstiff_speed_vs_error)
     set_tests_properties(speed_vs_error:plot PROPERTIES LABELS "cli" TIMEOUT 60)
   endif()
   gapstiff_expect_refusal(speed_vs_error:refuses-missing-gnuplot
-    "--plot out.svg: gnuplot \\(/nonexistent/gnuplot\\) not found"
+    "--plot: error: 'out.svg': gnuplot \\(/nonexistent/gnuplot\\) not found"
     ${CMAKE_COMMAND} -E env GAPSTIFF_GNUPLOT=/nonexistent/gnuplot
     ${speed} --sections calibration --cal-rows 30 --plot out.svg)
   gapstiff_expect_refusal(speed_vs_error:refuses-plot-format
-    "--plot out.png: the picture must be an .svg file"
+    "--plot: error: 'out.png': the picture must be an .svg file"
     ${speed} --sections calibration --cal-rows 30 --plot out.png)
   gapstiff_expect_refusal(speed_vs_error:refuses-unknown-section
-    "--sections model,fe: unknown section 'fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
+    "--sections: error: unknown section 'fe' in 'model,fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
     ${speed} --sections model,fe)
   foreach(t refuses-missing-gnuplot refuses-plot-format refuses-unknown-section)
     set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <gapstiff/errors.hpp>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -36,8 +37,9 @@ std::vector<std::string> parse_sections(const std::string& list) {
     bool known = false;
     for (const char* k : known_sections) known = known || name == k;
     if (!known) {
-      throw std::invalid_argument("--sections " + list + ": unknown section '" + name +
-                                  "' (allowed: a comma-separated list of model, calibration, dem)");
+      throw gapstiff::input_error("--sections", "unknown section '" + name + "' in '" + list +
+                                                    "' (allowed: a comma-separated list of model, "
+                                                    "calibration, dem)");
     }
     out.push_back(name);
     start = comma + 1;
@@ -141,7 +143,7 @@ int main(int argc, char** argv) {
   } catch (const gapstiff::output_error& ex) {
     std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";
     return 1;
-  } catch (const std::exception& ex) {
+  } catch (const std::exception& ex) {  // input_error and the model's invalid_state
     std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";
     return 2;
   }

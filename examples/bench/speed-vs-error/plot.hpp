@@ -88,18 +88,18 @@ inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std
   return s;
 }
 
-/// Throws std::invalid_argument unless `path` ends in .svg; std::runtime_error if gnuplot does not
-/// run (the message says how to install it or point $GAPSTIFF_GNUPLOT at it).
+/// Throws input_error (--plot) unless `path` ends in .svg and gnuplot runs (the message says how
+/// to install it or point $GAPSTIFF_GNUPLOT at it).
 inline void check_plot_request(const std::string& path) {
   const std::string ext = ".svg";
   if (path.size() < ext.size() || path.compare(path.size() - ext.size(), ext.size(), ext) != 0) {
-    throw std::invalid_argument("--plot " + path + ": the picture must be an .svg file");
+    throw gapstiff::input_error("--plot", "'" + path + "': the picture must be an .svg file");
   }
   if (!gapstiff::calibration::gnuplot_available()) {
-    throw std::runtime_error("--plot " + path + ": gnuplot (" +
-                             gapstiff::calibration::gnuplot_command() +
-                             ") not found: install it (Debian: apt-get install gnuplot-nox) or "
-                             "set GAPSTIFF_GNUPLOT to its path");
+    throw gapstiff::input_error(
+        "--plot", "'" + path + "': gnuplot (" + gapstiff::calibration::gnuplot_command() +
+                      ") not found: install it (Debian: apt-get install gnuplot-nox) or "
+                      "set GAPSTIFF_GNUPLOT to its path");
   }
 }
 

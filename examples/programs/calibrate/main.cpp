@@ -295,10 +295,8 @@ int main(int argc, char** argv) {
                 << ".gp (data + script) instead of the picture\n";
     }
     return 0;
-  } catch (const cal::InputError& e) {
+  } catch (const gapstiff::input_error& e) {
     return fail(e.what(), exit_bad_input);
-  } catch (const cal::CalibrationError& e) {
-    return fail(input + ": error: " + e.what(), exit_bad_input);
   } catch (const gapstiff::invalid_state& e) {
     return fail(input + ": error: " + e.what(), exit_bad_input);
   } catch (const gapstiff::output_error& e) {

@@ -8,6 +8,7 @@
 // mu_sigma, rho_f, rho_a, e_max_a. Exit codes: 0 ok, 2 bad input (one-line message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <gapstiff/errors.hpp>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/csv.hpp>
 #include <iostream>
@@ -42,13 +43,15 @@ Parameters<double> apply(const Preset& preset, const ParameterOverrides& o) {
   return p;
 }
 
-const Preset& preset_or_throw(const std::string& key, const std::string& where) {
+/// The preset `key`, or input_error naming `source` (and its line, 0 for an option).
+const Preset& preset_or_throw(const std::string& key, const std::string& source,
+                              std::size_t line = 0) {
   const Preset* p = presets::find(key);
   if (p == nullptr) {
     std::string known;
     for (const Preset& q : presets::table2)
       known += (known.empty() ? "" : ", ") + std::string(q.key);
-    throw std::invalid_argument(where + "unknown preset '" + key + "' (known: " + known + ")");
+    throw input_error(source, line, 0, "unknown preset '" + key + "' (known: " + known + ")");
   }
   return *p;
 }
@@ -59,8 +62,8 @@ std::vector<Row> read_states(const std::string& file, const Preset& default_pres
   auto need = [&](const char* name) {
     const long c = t.column(name);
     if (c < 0)
-      throw io::input_error(file, t.header_line, 0,
-                            std::string("missing required column '") + name + "'");
+      throw input_error(file, t.header_line, 0,
+                        std::string("missing required column '") + name + "'");
     return c;
   };
   const long c_e = need("e");
@@ -72,26 +75,23 @@ std::vector<Row> read_states(const std::string& file, const Preset& default_pres
         std::pair{"sigma3_MPa", units::MPa}}) {
     const long c = t.column(name);
     if (c < 0) continue;
-    if (c_sigma >= 0)
-      throw io::input_error(file, t.header_line, c + 1, "more than one sigma3 column");
+    if (c_sigma >= 0) throw input_error(file, t.header_line, c + 1, "more than one sigma3 column");
     c_sigma = c;
     sigma_unit = unit;
   }
   if (c_sigma < 0) {
-    throw io::input_error(
-        file, t.header_line, 0,
-        "missing a confining-stress column (sigma3_Pa, sigma3_kPa or sigma3_MPa)");
+    throw input_error(file, t.header_line, 0,
+                      "missing a confining-stress column (sigma3_Pa, sigma3_kPa or sigma3_MPa)");
   }
   const long c_label = t.column("label"), c_preset = t.column("preset"),
              c_mu = t.column("mu_sigma");
   const long c_rf = t.column("rho_f"), c_ra = t.column("rho_a"), c_emax = t.column("e_max_a");
-  if (t.rows.empty())
-    throw io::input_error(file, t.header_line, 0, "no data rows after the header");
+  if (t.rows.empty()) throw input_error(file, t.header_line, 0, "no data rows after the header");
   std::vector<Row> rows;
   for (const io::CsvRecord& r : t.rows) {
-    const std::string where = file + ":" + std::to_string(r.line) + ": ";
     const Preset& preset =
-        c_preset >= 0 ? preset_or_throw(r.fields[c_preset], where) : default_preset;
+        c_preset >= 0 ? preset_or_throw(r.fields[static_cast<std::size_t>(c_preset)], file, r.line)
+                      : default_preset;
     Mixture m{io::parse_number(t, r, c_psi), o.rho_f.value_or(preset.rho_f),
               o.rho_a.value_or(preset.rho_a), o.e_max_a};
     if (c_rf >= 0) m.rho_f = io::parse_number(t, r, c_rf);
@@ -103,7 +103,7 @@ std::vector<Row> read_states(const std::string& file, const Preset& default_pres
                        &preset, apply(preset, o), m, s});
     // Refuse an invalid row here, naming its line.
     const Diagnostic d = check_inputs(rows.back().parameters, m, s);
-    if (!d.ok()) throw std::invalid_argument(where + d.message());
+    if (!d.ok()) throw input_error(file, r.line, 0, d.message());
   }
   return rows;
 }
@@ -173,16 +173,19 @@ int main(int argc, char** argv) {
     return app.exit(ex) == 0 ? 0 : 2;
   }
   try {
-    const Preset& preset = preset_or_throw(preset_key, "--preset: ");
+    const Preset& preset = preset_or_throw(preset_key, "--preset");
     std::vector<Row> rows;
     if (!states_file.empty()) {
       if (e || psi_a || sigma3_kPa)
-        throw std::invalid_argument("give either --states or --e/--psi-a/--sigma3-kPa, not both");
+        throw input_error("--states",
+                          "give either --states FILE or --e/--psi-a/--sigma3-kPa, not both");
       rows = read_states(states_file, preset, o);
     } else {
       if (!e || !psi_a || !sigma3_kPa) {
-        throw std::invalid_argument(
-            "one state needs --e, --psi-a and --sigma3-kPa (or give --states FILE)");
+        throw input_error(!e       ? "--e"
+                          : !psi_a ? "--psi-a"
+                                   : "--sigma3-kPa",
+                          "one state needs --e, --psi-a and --sigma3-kPa (or give --states FILE)");
       }
       Mixture m{*psi_a, o.rho_f.value_or(preset.rho_f), o.rho_a.value_or(preset.rho_a), o.e_max_a};
       rows.push_back(Row{"command line", &preset, apply(preset, o), m,

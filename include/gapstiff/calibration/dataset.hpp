@@ -12,8 +12,9 @@
 ///   ratio, Eq. 12; default 1), `e_max_a` (loosest void ratio of the aggregates, flags phi_hat),
 ///   `e_min_a` (densest void ratio of the aggregates, gives phi_tilde = 1/(1 + e_min_a); must be
 ///   the same on every row), `group` (free text, e.g. a test series).
-/// Every defect is reported by throwing `InputError`, whose one-line message names the file, the
-/// line, the column and the reason: `data.csv:7:3: error: column 'G_MPa': not a number: "abc"`.
+/// Every defect is reported by throwing `gapstiff::input_error` (errors.hpp), whose one-line
+/// message names the file, the line, the column and the reason:
+/// `data.csv:7:3: error: column 'G_MPa': not a number: "abc"`.
 #pragma once
 
 #include <algorithm>
@@ -32,55 +33,11 @@
 #include <system_error>
 #include <vector>
 
+#include "gapstiff/errors.hpp"
 #include "gapstiff/phase.hpp"
 #include "gapstiff/units.hpp"
 
 namespace gapstiff::calibration {
-
-/// The text with control characters escaped (\n, \r, \t, \xHH), so a message stays on one line.
-inline std::string one_line(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
-      const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[u >> 4];
-      out += hex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-/// A defect in an input file. `what()` is one line: "FILE:LINE:COLUMN: error: REASON".
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string file, std::size_t line, std::size_t column, const std::string& reason)
-      : std::runtime_error(one_line(file) + ":" + std::to_string(line) + ":" +
-                           std::to_string(column) + ": error: " + one_line(reason)),
-        file_(std::move(file)),
-        line_(line),
-        column_(column),
-        reason_(one_line(reason)) {}
-  [[nodiscard]] const std::string& file() const noexcept { return file_; }
-  [[nodiscard]] std::size_t line() const noexcept { return line_; }
-  [[nodiscard]] std::size_t column() const noexcept { return column_; }
-  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
-
- private:
-  std::string file_;
-  std::size_t line_;
-  std::size_t column_;
-  std::string reason_;
-};
 
 /// One test, in SI.
 struct Measurement {
@@ -197,19 +154,19 @@ inline std::vector<Record> split_records(const std::string& file, std::string_vi
           cell.text.push_back(text[k]);
           ++k;
         }
-        if (!closed) throw InputError(file, open_line, open_col, "unterminated quoted field");
+        if (!closed) throw input_error(file, open_line, open_col, "unterminated quoted field");
         while (k < n && (text[k] == ' ' || text[k] == '\t')) ++k;
         if (k < n && text[k] == '\r' && k + 1 < n && text[k + 1] == '\n') ++k;
         if (k < n && text[k] != ',' && text[k] != '\n') {
-          throw InputError(file, line, k - line_start + 1,
-                           "unexpected character after the closing quote of a quoted field");
+          throw input_error(file, line, k - line_start + 1,
+                            "unexpected character after the closing quote of a quoted field");
         }
       } else {
         std::size_t start = i;
         while (k < n && text[k] != ',' && text[k] != '\n') {
           if (text[k] == '"') {
-            throw InputError(file, line, k - line_start + 1,
-                             "quote inside an unquoted field (quote the whole field)");
+            throw input_error(file, line, k - line_start + 1,
+                              "quote inside an unquoted field (quote the whole field)");
           }
           ++k;
         }
@@ -217,7 +174,7 @@ inline std::vector<Record> split_records(const std::string& file, std::string_vi
         if (stop > start && text[stop - 1] == '\r') --stop;  // CRLF
         cell.text = trim(text.substr(start, stop - start));
         if (cell.text.find('\r') != std::string::npos) {
-          throw InputError(file, line, cell.column, "stray carriage return inside a field");
+          throw input_error(file, line, cell.column, "stray carriage return inside a field");
         }
       }
       rec.push_back(std::move(cell));
@@ -258,7 +215,7 @@ inline const char* known_columns() {
 
 inline double parse_number(const std::string& file, const Cell& c, const std::string& name) {
   if (c.text.empty()) {
-    throw InputError(file, c.line, c.column, "column '" + name + "': empty cell");
+    throw input_error(file, c.line, c.column, "column '" + name + "': empty cell");
   }
   const char* first = c.text.data();
   const char* last = first + c.text.size();
@@ -266,16 +223,16 @@ inline double parse_number(const std::string& file, const Cell& c, const std::st
   double v = 0.0;
   const auto res = std::from_chars(first, last, v);
   if (res.ec == std::errc::result_out_of_range) {
-    throw InputError(file, c.line, c.column,
-                     "column '" + name + "': number out of range: \"" + c.text + "\"");
+    throw input_error(file, c.line, c.column,
+                      "column '" + name + "': number out of range: \"" + c.text + "\"");
   }
   if (res.ec != std::errc() || res.ptr != last) {
-    throw InputError(file, c.line, c.column,
-                     "column '" + name + "': not a number: \"" + c.text + "\"");
+    throw input_error(file, c.line, c.column,
+                      "column '" + name + "': not a number: \"" + c.text + "\"");
   }
   if (!std::isfinite(v)) {
-    throw InputError(file, c.line, c.column,
-                     "column '" + name + "': not a finite number: \"" + c.text + "\"");
+    throw input_error(file, c.line, c.column,
+                      "column '" + name + "': not a finite number: \"" + c.text + "\"");
   }
   return v;
 }
@@ -288,11 +245,11 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
   using detail::Cell;
   using detail::Column;
   if (text.empty() || (text.size() == 3 && static_cast<unsigned char>(text[0]) == 0xEF)) {
-    throw InputError(file, 1, 1, "empty file (expected a header row)");
+    throw input_error(file, 1, 1, "empty file (expected a header row)");
   }
   std::vector<detail::Record> records = detail::split_records(file, text);
   if (records.empty()) {
-    throw InputError(file, 1, 1, "no header row (the file has only comments or blank lines)");
+    throw input_error(file, 1, 1, "no header row (the file has only comments or blank lines)");
   }
   const detail::Record& header = records.front();
 
@@ -308,7 +265,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     const std::string& name = cell.text;
     Binding b{Column::group, 1.0, name};
     if (name.empty()) {
-      throw InputError(file, cell.line, cell.column, "empty column name in the header");
+      throw input_error(file, cell.line, cell.column, "empty column name in the header");
     } else if (!options.only_columns.empty() &&
                std::find(options.only_columns.begin(), options.only_columns.end(), name) ==
                    options.only_columns.end()) {
@@ -329,14 +286,14 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       else if (name == "sigma3_MPa")
         b.scale = units::MPa;
       else if (name == "sigma3")
-        throw InputError(file, cell.line, cell.column,
-                         "column 'sigma3' has no unit suffix (use sigma3_Pa, sigma3_kPa or "
-                         "sigma3_MPa)");
+        throw input_error(file, cell.line, cell.column,
+                          "column 'sigma3' has no unit suffix (use sigma3_Pa, sigma3_kPa or "
+                          "sigma3_MPa)");
       else
-        throw InputError(file, cell.line, cell.column,
-                         "column '" + name + "': unknown unit suffix '" +
-                             name.substr(std::min<std::size_t>(7, name.size())) +
-                             "' (use sigma3_Pa, sigma3_kPa or sigma3_MPa)");
+        throw input_error(file, cell.line, cell.column,
+                          "column '" + name + "': unknown unit suffix '" +
+                              name.substr(std::min<std::size_t>(7, name.size())) +
+                              "' (use sigma3_Pa, sigma3_kPa or sigma3_MPa)");
     } else if (name == "G" || name.rfind("G_", 0) == 0) {
       b.what = Column::G;
       if (name == "G_Pa")
@@ -346,12 +303,12 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       else if (name == "G_GPa")
         b.scale = units::GPa;
       else if (name == "G")
-        throw InputError(file, cell.line, cell.column,
-                         "column 'G' has no unit suffix (use G_Pa, G_MPa or G_GPa)");
+        throw input_error(file, cell.line, cell.column,
+                          "column 'G' has no unit suffix (use G_Pa, G_MPa or G_GPa)");
       else
-        throw InputError(file, cell.line, cell.column,
-                         "column '" + name + "': unknown unit suffix '" + name.substr(2) +
-                             "' (use G_Pa, G_MPa or G_GPa)");
+        throw input_error(file, cell.line, cell.column,
+                          "column '" + name + "': unknown unit suffix '" + name.substr(2) +
+                              "' (use G_Pa, G_MPa or G_GPa)");
     } else if (name == "rho_f") {
       b.what = Column::rho_f;
     } else if (name == "rho_a") {
@@ -369,13 +326,13 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       if (header.size() == 1 && name.find(';') != std::string::npos) {
         reason = "the header has no commas; fields must be separated by ',' (found ';')";
       }
-      throw InputError(file, cell.line, cell.column, reason);
+      throw input_error(file, cell.line, cell.column, reason);
     }
     auto& slot = index[static_cast<int>(b.what)];
     if (slot) {
-      throw InputError(file, cell.line, cell.column,
-                       "duplicate column '" + name + "' (already given as '" + columns[*slot].name +
-                           "' in column " + std::to_string(*slot + 1) + ")");
+      throw input_error(file, cell.line, cell.column,
+                        "duplicate column '" + name + "' (already given as '" +
+                            columns[*slot].name + "' in column " + std::to_string(*slot + 1) + ")");
     }
     slot = c;
     columns.push_back(b);
@@ -388,7 +345,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
       return b.name == wanted && b.what != Column::ignored;
     });
     if (!found) {
-      throw InputError(
+      throw input_error(
           file, header.front().line, end_col,
           "column '" + wanted + "' (asked for by the column selection) is not in the header");
     }
@@ -396,26 +353,26 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
   for (const auto& b : columns) ignored += b.what == Column::ignored ? 1 : 0;
   if (has(Column::psi_a) && has(Column::phi_a)) {
     const Cell& cell = header[*index[static_cast<int>(Column::phi_a)]];
-    throw InputError(file, cell.line, cell.column,
-                     "duplicate column: both psi_a and phi_a are given (give one of them)");
+    throw input_error(file, cell.line, cell.column,
+                      "duplicate column: both psi_a and phi_a are given (give one of them)");
   }
   auto require = [&](Column c, const char* what) {
     if (!has(c)) {
-      throw InputError(file, header.front().line, end_col,
-                       std::string("missing required column ") + what +
-                           " (known: " + detail::known_columns() + ")");
+      throw input_error(file, header.front().line, end_col,
+                        std::string("missing required column ") + what +
+                            " (known: " + detail::known_columns() + ")");
     }
   };
   require(Column::e, "'e'");
   if (!has(Column::psi_a) && !has(Column::phi_a)) {
-    throw InputError(file, header.front().line, end_col,
-                     "missing required column 'psi_a' or 'phi_a'");
+    throw input_error(file, header.front().line, end_col,
+                      "missing required column 'psi_a' or 'phi_a'");
   }
   require(Column::sigma3, "'sigma3_<unit>' (sigma3_Pa, sigma3_kPa or sigma3_MPa)");
   require(Column::G, "'G_<unit>' (G_Pa, G_MPa or G_GPa)");
   if (records.size() == 1) {
-    throw InputError(file, header.front().line + 1, 1,
-                     "header only: no data rows after the header");
+    throw input_error(file, header.front().line + 1, 1,
+                      "header only: no data rows after the header");
   }
 
   Dataset d;
@@ -436,7 +393,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     const detail::Record& rec = records[r];
     if (rec.size() != header.size()) {
       const Cell& last = rec.back();
-      throw InputError(
+      throw input_error(
           file, rec.front().line,
           rec.size() < header.size() ? last.column + last.text.size() : rec[header.size()].column,
           "expected " + std::to_string(header.size()) + " fields (as in the header), found " +
@@ -462,7 +419,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
         std::ostringstream os;
         os.precision(6);
         os << "column '" << b.name << "': value " << cell.text << " out of range (" << range << ")";
-        throw InputError(file, cell.line, cell.column, os.str());
+        throw input_error(file, cell.line, cell.column, os.str());
       };
       switch (b.what) {
         case Column::e:
@@ -506,11 +463,12 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
         case Column::e_min_a:
           if (!(v > 0.0)) refuse("e_min_a > 0");
           if (d.e_min_a && *d.e_min_a != v) {
-            throw InputError(file, cell.line, cell.column,
-                             "column 'e_min_a': " + cell.text + " differs from " +
-                                 e_min_cell->text + " on line " + std::to_string(e_min_cell->line) +
-                                 " (one aggregate, one densest packing: give the same value on "
-                                 "every row)");
+            throw input_error(file, cell.line, cell.column,
+                              "column 'e_min_a': " + cell.text + " differs from " +
+                                  e_min_cell->text + " on line " +
+                                  std::to_string(e_min_cell->line) +
+                                  " (one aggregate, one densest packing: give the same value on "
+                                  "every row)");
           }
           d.e_min_a = v;
           e_min_cell = cell;
@@ -527,7 +485,7 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
         std::ostringstream os;
         os << "column 'phi_a': value " << phi_cell->text << " impossible with e = " << e_cell->text
            << " (need phi_a (1 + e) < 1)";
-        throw InputError(file, phi_cell->line, phi_cell->column, os.str());
+        throw input_error(file, phi_cell->line, phi_cell->column, os.str());
       }
       m.psi_a = coarse_mass_fraction(*phi, m.e, m.rho_f, m.rho_a);
     }
@@ -536,19 +494,19 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
   return d;
 }
 
-/// Reads a CSV file (see parse_csv). Throws InputError for a missing or unreadable file too.
+/// Reads a CSV file (see parse_csv). Throws input_error for a missing or unreadable file too.
 inline Dataset read_csv(const std::string& path, const ReadOptions& options = {}) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, 1, 1, "is a directory, not a CSV file");
+    throw input_error(path, 1, 1, "is a directory, not a CSV file");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(path, 1, 1,
-                     std::string("cannot open file for reading (") + std::strerror(errno) + ")");
+    throw input_error(path, 1, 1,
+                      std::string("cannot open file for reading (") + std::strerror(errno) + ")");
   }
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, 1, 1, "read error");
+  if (in.bad()) throw input_error(path, 1, 1, "read error");
   return parse_csv(text, path, options);
 }
 

@@ -30,16 +30,11 @@
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/linear_start.hpp"
 #include "gapstiff/calibration/student_t.hpp"
+#include "gapstiff/errors.hpp"
 #include "gapstiff/homogenized.hpp"
 #include "gapstiff/parameters.hpp"
 
 namespace gapstiff::calibration {
-
-/// The data or the options cannot support the requested fit (one-line message).
-class CalibrationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 inline constexpr std::array<const char*, parameter_count> parameter_names{"A", "alpha", "n", "eta",
                                                                           "phi_tilde"};
@@ -290,6 +285,7 @@ struct Work {
   std::array<Estimate, parameter_count> est{};
   Values fallback{};  ///< value to hold a constant at if it turns out unidentifiable
   std::string fallback_name;
+  std::string source;  ///< the data's name, for refusals
   std::vector<std::string> warnings;
 };
 
@@ -297,10 +293,10 @@ struct Work {
 inline void fix_unidentifiable(Work& w, int k, const std::string& why) {
   const auto uk = static_cast<std::size_t>(k);
   if (!w.fallback[uk]) {
-    throw CalibrationError(std::string(parameter_names[uk]) +
-                           " cannot be identified from these data (" + why + "); give --fix " +
-                           parameter_names[uk] +
-                           "=VALUE or --preset KEY to hold it at a known value");
+    throw input_error(w.source, std::string(parameter_names[uk]) +
+                                    " cannot be identified from these data (" + why +
+                                    "); give --fix " + parameter_names[uk] +
+                                    "=VALUE or --preset KEY to hold it at a known value");
   }
   const double v = *w.fallback[uk];
   w.theta[uk] = k == ln_A ? std::log(v) : v;
@@ -417,9 +413,10 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
   int p_asked = 0;
   for (bool b : free) p_asked += b ? 1 : 0;
   if (rows.size() < static_cast<std::size_t>(p_asked)) {
-    throw CalibrationError("the " + name + " fit has fewer rows (" + std::to_string(rows.size()) +
-                           ") than free parameters (" + std::to_string(p_asked) +
-                           "); add data or fix parameters with --fix name=value");
+    throw input_error(w.source, "the " + name + " fit has fewer rows (" +
+                                    std::to_string(rows.size()) + ") than free parameters (" +
+                                    std::to_string(p_asked) +
+                                    "); add data or fix parameters with --fix name=value");
   }
   start(free);
   const Mask before = free;
@@ -439,9 +436,10 @@ inline StageReport run_stage(Work& w, Mask free, const std::vector<Measurement>&
     return rep;
   }
   if (rows.size() < static_cast<std::size_t>(p)) {
-    throw CalibrationError("the " + name + " fit has fewer rows (" + std::to_string(rows.size()) +
-                           ") than free parameters (" + std::to_string(p) +
-                           "); add data or fix parameters with --fix name=value");
+    throw input_error(w.source, "the " + name + " fit has fewer rows (" +
+                                    std::to_string(rows.size()) + ") than free parameters (" +
+                                    std::to_string(p) +
+                                    "); add data or fix parameters with --fix name=value");
   }
   Theta theta = w.theta;
   Problem prob = build_problem(rows, theta.data(), free, bounds, o);
@@ -528,11 +526,12 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
   result.stage = o.stage;
   result.loss = o.loss;
   result.confidence = o.confidence;
-  if (data.rows.empty()) throw CalibrationError(data.source + ": no data rows");
+  if (data.rows.empty()) throw input_error(data.source, "no data rows");
   std::vector<Measurement> matrix, mixture;
   for (const auto& m : data.rows) (m.is_matrix() ? matrix : mixture).push_back(m);
 
   Work w;
+  w.source = data.source;
   w.fallback = o.reference;
   w.fallback_name = o.reference_name.empty() ? "reference" : o.reference_name;
   for (std::size_t k = 0; k < parameter_count; ++k) {
@@ -551,7 +550,9 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
       w.est[k].status = EstimateStatus::fixed_by_user;
       w.est[k].note = "fixed by --fix";
     }
-    if (k == ln_A && !(v > 0.0)) throw CalibrationError("A must be > 0 (got " + fmt(v) + ")");
+    if (k == ln_A && !(v > 0.0)) {
+      throw input_error("A", "must be > 0 (got " + fmt(v) + " as a fixed or reference value)");
+    }
     w.theta[k] = k == ln_A ? std::log(v) : v;
     w.est[k].value = v;
   }
@@ -577,7 +578,8 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
     } else if (o.reference[phi_tilde_index]) {
       w.est[phi_tilde_index].note = "from " + w.fallback_name;
     } else {
-      throw CalibrationError(
+      throw input_error(
+          data.source,
           "phi_tilde (densest packing of the aggregates) is needed for the mixture rows: add an "
           "e_min_a column, or give --fix phi_tilde=VALUE, --preset KEY or --fit-phi-tilde");
     }
@@ -586,9 +588,9 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
     const double pt = w.theta[phi_tilde_index];
     for (const auto& m : mixture) {
       if (!(m.phi_a() < pt)) {
-        throw CalibrationError("line " + std::to_string(m.line) + ": phi_a = " + fmt(m.phi_a()) +
-                               " >= phi_tilde = " + fmt(pt) +
-                               ": aggregate-sustained, outside the model (matrix-sustained only)");
+        throw input_error(data.source, m.line, 0,
+                          "phi_a = " + fmt(m.phi_a()) + " >= phi_tilde = " + fmt(pt) +
+                              ": aggregate-sustained, outside the model (matrix-sustained only)");
       }
     }
   }
@@ -811,8 +813,8 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
 }  // namespace detail
 
 /// Calibrates the model on `data` (see the file comment): two-stage (matrix, then structure) or
-/// joint, as options.stage says. Throws CalibrationError when the data cannot support the fit
-/// (fewer rows than free parameters, an unidentifiable constant with no value to hold it at,
+/// joint, as options.stage says. Throws input_error naming the data when they cannot support the
+/// fit (fewer rows than free parameters, an unidentifiable constant with no value to hold it at,
 /// phi_tilde unknown, phi_a >= phi_tilde). A Ceres run that does not converge returns
 /// converged = false with the reason in `failure`; no estimates are filled.
 inline FitResult calibrate(const Dataset& data, const FitOptions& options = {}) {
@@ -827,9 +829,8 @@ inline FitResult fit_matrix(const Dataset& data, FitOptions options = {}) {
     if (r.is_matrix()) m.rows.push_back(r);
   }
   if (m.rows.empty()) {
-    throw CalibrationError(data.source +
-                           ": no rows without coarse fraction (psi_a = 0) for the "
-                           "matrix fit");
+    throw input_error(data.source,
+                      "no rows without coarse fraction (psi_a = 0) for the matrix fit");
   }
   options.stage = Stage::two_stage;
   return calibrate(m, options);
@@ -840,14 +841,17 @@ inline FitResult fit_matrix(const Dataset& data, FitOptions options = {}) {
 /// file); that fit's covariance is propagated into the intervals as in the two-stage fit.
 inline FitResult fit_structure(const Dataset& data, const FitResult& matrix,
                                FitOptions options = {}) {
-  if (!matrix.converged) throw CalibrationError("fit_structure: the matrix fit did not converge");
+  if (!matrix.converged) {
+    throw input_error("matrix fit", "did not converge (" + matrix.failure +
+                                        "): it cannot hold A, alpha and n for the structure fit");
+  }
   Dataset mix = data;
   mix.rows.clear();
   for (const auto& r : data.rows) {
     if (!r.is_matrix()) mix.rows.push_back(r);
   }
   if (mix.rows.empty()) {
-    throw CalibrationError(data.source + ": no mixture rows (psi_a > 0) for the structure fit");
+    throw input_error(data.source, "no mixture rows (psi_a > 0) for the structure fit");
   }
   for (std::size_t k = 0; k < 3; ++k) options.fixed[k].reset();
   return detail::calibrate_impl(mix, options, &matrix);

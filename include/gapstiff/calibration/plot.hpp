@@ -30,7 +30,7 @@ namespace gapstiff::calibration {
 
 enum class PlotFormat { svg, png };
 
-/// The format from a file name's extension, or throws CalibrationError.
+/// The format from a file name's extension, or throws input_error naming the file.
 inline PlotFormat plot_format(const std::string& path) {
   auto ends = [&](const char* ext) {
     const std::string e(ext);
@@ -42,8 +42,7 @@ inline PlotFormat plot_format(const std::string& path) {
   };
   if (ends(".svg")) return PlotFormat::svg;
   if (ends(".png")) return PlotFormat::png;
-  throw CalibrationError("--plot " + path +
-                         ": unknown picture format (use a .svg or .png file name)");
+  throw input_error(path, "unknown picture format (use a .svg or .png file name)");
 }
 
 namespace detail {
@@ -287,7 +286,7 @@ std::string render_script_to_temporary(const std::string& output, MakeScript&& m
   if (rc != 0 || ::access(tmp_out.c_str(), R_OK) != 0) {
     std::remove(tmp_out.c_str());
     throw output_error("gnuplot failed to draw '" + output + "' (exit status " +
-                          std::to_string(rc) + ")");
+                       std::to_string(rc) + ")");
   }
   return tmp_out;
 }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/errors.hpp"
 #include "gapstiff/homogenized.hpp"
 #include "gapstiff/presets.hpp"
 
@@ -41,7 +42,7 @@ struct DesignPoint {
   std::string group;
 };
 
-/// The design of a preset's dataset (see the file comment). Throws for an unknown key.
+/// The design of a preset's dataset (see the file comment). Throws input_error for an unknown key.
 inline std::vector<DesignPoint> paper_design(std::string_view key) {
   std::vector<DesignPoint> d;
   const double stresses_dem[3] = {50e3, 100e3, 200e3};
@@ -106,9 +107,9 @@ inline std::vector<DesignPoint> paper_design(std::string_view key) {
       }
     }
   } else {
-    throw std::invalid_argument(
-        "unknown preset '" + std::string(key) +
-        "' (dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al)");
+    throw input_error("preset", "unknown preset '" + std::string(key) +
+                                    "' (dem-spherical, dem-natural, gonzalez-hurtado-newson, "
+                                    "ruan-et-al)");
   }
   return d;
 }

@@ -16,26 +16,19 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/errors.hpp"
+
 namespace gapstiff::io {
 
-/// A refusal of an input file: "file:line:column: reason".
-class input_error : public std::runtime_error {
- public:
-  input_error(const std::string& file, long line, long column, const std::string& reason)
-      : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) +
-                           (column > 0 ? ":" + std::to_string(column) : std::string()) + ": " +
-                           reason) {}
-};
-
 struct CsvRecord {
-  long line = 0;  ///< 1-based line where the record starts
+  std::size_t line = 0;  ///< 1-based line where the record starts
   std::vector<std::string> fields;
 };
 
 struct CsvTable {
   std::string file;
   std::vector<std::string> header;  ///< trimmed column names
-  long header_line = 0;
+  std::size_t header_line = 0;
   std::vector<CsvRecord> rows;
 
   /// Index of a column, or -1.
@@ -56,12 +49,12 @@ inline std::string trim(const std::string& s) {
 }
 }  // namespace detail
 
-/// Splits CSV text into records. Throws input_error for an unterminated quoted field or text
-/// after a closing quote.
+/// Splits CSV text into records. Throws gapstiff::input_error for an unterminated quoted field or
+/// text after a closing quote.
 inline std::vector<CsvRecord> split_csv(const std::string& text, const std::string& file) {
   std::vector<CsvRecord> out;
   std::size_t i = 0;
-  long line = 1;
+  std::size_t line = 1;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // UTF-8 BOM
   const std::size_t n = text.size();
   while (i < n) {
@@ -83,7 +76,7 @@ inline std::vector<CsvRecord> split_csv(const std::string& text, const std::stri
     CsvRecord rec;
     rec.line = line;
     std::string field;
-    long column = 1;
+    std::size_t column = 1;
     bool end_of_record = false;
     while (!end_of_record) {
       field.clear();
@@ -91,7 +84,7 @@ inline std::vector<CsvRecord> split_csv(const std::string& text, const std::stri
       std::size_t j = i;
       while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
       if (j < n && text[j] == '"') {
-        const long quote_line = line;
+        const std::size_t quote_line = line;
         i = j + 1;
         bool closed = false;
         while (i < n) {
@@ -164,7 +157,7 @@ inline CsvTable parse_csv(const std::string& text, const std::string& file) {
   t.header_line = recs.front().line;
   for (std::size_t c = 0; c < recs.front().fields.size(); ++c) {
     const std::string name = detail::trim(recs.front().fields[c]);
-    const long col = static_cast<long>(c) + 1;
+    const std::size_t col = c + 1;
     if (name.empty()) throw input_error(file, t.header_line, col, "empty column name");
     for (const std::string& h : t.header) {
       if (h == name) throw input_error(file, t.header_line, col, "duplicate column '" + name + "'");
@@ -188,17 +181,18 @@ inline CsvTable read_csv(const std::string& file) { return parse_csv(read_text_f
 
 /// Parses a whole cell as a finite number; throws input_error naming the cell otherwise.
 inline double parse_number(const CsvTable& t, const CsvRecord& row, long column) {
-  const std::string& s = row.fields[static_cast<std::size_t>(column)];
-  const std::string where = "column '" + t.header[static_cast<std::size_t>(column)] + "'";
-  if (s.empty()) throw input_error(t.file, row.line, column + 1, "empty cell in " + where);
+  const auto index = static_cast<std::size_t>(column);
+  const std::string& s = row.fields[index];
+  const std::string where = "column '" + t.header[index] + "'";
+  if (s.empty()) throw input_error(t.file, row.line, index + 1, "empty cell in " + where);
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (end == s.c_str() || *end != '\0') {
-    throw input_error(t.file, row.line, column + 1, "not a number in " + where + ": '" + s + "'");
+    throw input_error(t.file, row.line, index + 1, "not a number in " + where + ": '" + s + "'");
   }
   if (!std::isfinite(v) || errno == ERANGE) {
-    throw input_error(t.file, row.line, column + 1,
+    throw input_error(t.file, row.line, index + 1,
                       "not a finite number in " + where + ": '" + s + "'");
   }
   return v;
