@@ -11,6 +11,8 @@ gapstiff_add_catch_test(calibration_fit_tests
   SOURCES test_fit.cpp test_compare.cpp
   LIBS gapstiff::calibration nlohmann_json::nlohmann_json
   PROPERTIES LABELS calibration)
+target_compile_definitions(calibration_fit_tests PRIVATE
+  GAPSTIFF_EXAMPLES_DATA="${PROJECT_SOURCE_DIR}/examples/data")
 
 
 if(TARGET gapstiff_calibrate)
@@ -59,6 +61,10 @@ if(TARGET gapstiff_calibrate)
   gapstiff_cli_case(dem-series-columns RC 0
                     ARGS "${_bundled}/dem-quick.csv|--columns|e,psi_a,sigma3_kPa,G_MPa,mu_sigma|--preset|dem-spherical|--json|out.json"
                     PRESENT "out.json")
+  # ... and read as it is, with no column selection.
+  gapstiff_cli_case(dem-series-no-columns RC 0
+                    ARGS "${_bundled}/dem-quick.csv|--preset|dem-spherical|--json|out.json"
+                    PRESENT "out.json")
   gapstiff_cli_case(dem-series-unknown-column RC 2 ONE_LINE
                     ARGS "${_bundled}/dem-quick.csv|--columns|e,psi_a,sigma3_kPa,G_kPa"
                     REGEX "column 'G_kPa' \\(asked for by the column selection\\) is not in the header"
@@ -69,7 +75,7 @@ if(TARGET gapstiff_calibrate)
                     PRESENT "fit.svg.gp" ABSENT "fit.svg")
   # Bad inputs: exit 2, one line naming file:line:column and the reason, no output at all.
   foreach(case
-      "missing-file|does-not-exist.csv:1:1: error: cannot open file"
+      "missing-file|does-not-exist.csv: error: cannot open file"
       "empty|empty.csv:1:1: error: empty file"
       "header-only|header-only.csv:2:1: error: header only"
       "missing-column|missing-column.csv:1:[0-9]+: error: missing required column 'psi_a' or 'phi_a'"

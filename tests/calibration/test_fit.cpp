@@ -416,3 +416,42 @@ TEST_CASE("reports: text, JSON and residual CSV carry the results", "[report]") 
   CHECK_THAT(script, Contains("$C2 << EOD"));  // three stress levels, three curves
   CHECK_THROWS_AS(cal::plot_format("fit.pdf"), gapstiff::input_error);
 }
+
+TEST_CASE("a gapstiff-dem-series file is read with no column selection as with one",
+          "[fit][dem-series]") {
+  const std::string file = std::string(GAPSTIFF_EXAMPLES_DATA) + "/dem-quick.csv";
+  const auto& P = gapstiff::presets::dem_spherical;
+  cal::ReadOptions whole;
+  whole.rho_f = P.rho_f;
+  whole.rho_a = P.rho_a;
+  cal::ReadOptions selected = whole;
+  selected.only_columns = {"e", "psi_a", "sigma3_kPa", "G_MPa", "mu_sigma"};
+  const cal::Dataset a = cal::read_csv(file, whole);
+  const cal::Dataset b = cal::read_csv(file, selected);
+  REQUIRE(a.rows.size() == 38);
+  REQUIRE(a.rows.size() == b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    CHECK(a.rows[i].e == b.rows[i].e);
+    CHECK(a.rows[i].psi_a == b.rows[i].psi_a);
+    CHECK(a.rows[i].sigma3 == b.rows[i].sigma3);
+    CHECK(a.rows[i].G == b.rows[i].G);
+    CHECK(a.rows[i].mu_sigma == b.rows[i].mu_sigma);
+    CHECK(a.rows[i].line == b.rows[i].line);
+  }
+  // psi_a is the one read (phi_a is the file's too): the first mixture row's mass fraction.
+  CHECK(a.rows[3].psi_a == 0.092664093);
+  CHECK(a.warnings == std::vector<std::string>{
+                          "41 column(s) of a gapstiff-dem-series file not read (its model inputs: "
+                          "e, psi_a, sigma3_kPa, G_MPa, mu_sigma)"});
+  FitOptions o;
+  const auto& q = P.parameters;
+  o.reference = {q.A, q.alpha, q.n, q.eta, q.phi_tilde};
+  o.reference_name = "preset dem-spherical";
+  const cal::FitResult ra = cal::calibrate(a, o);
+  const cal::FitResult rb = cal::calibrate(b, o);
+  REQUIRE(ra.converged);
+  for (int k = 0; k < cal::parameter_count; ++k) {
+    CHECK(ra.parameters[static_cast<std::size_t>(k)].value ==
+          rb.parameters[static_cast<std::size_t>(k)].value);
+  }
+}

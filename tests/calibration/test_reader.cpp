@@ -95,13 +95,24 @@ TEST_CASE("phi_a is converted to psi_a with the densities, and back exactly", "[
   CHECK(d3.warnings.size() == 1);
 }
 
+TEST_CASE("psi_a is read when phi_a is given too, and the file is told", "[reader]") {
+  const Dataset d = parse_csv(
+      "e,psi_a,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a\n0.6,0.2,0.9,100,50,2650,"
+      "2650\n",
+      "t.csv");
+  REQUIRE(d.rows.size() == 1);
+  CHECK(d.rows[0].psi_a == 0.2);  // phi_a = 0.9 (impossible with e = 0.6) is not read at all
+  REQUIRE(d.warnings.size() == 1);
+  CHECK_THAT(d.warnings[0], Contains("both psi_a and phi_a are given: psi_a is read"));
+}
+
 TEST_CASE("missing and empty files are refused with file, line, column", "[reader][bad]") {
   try {
     (void)read_csv("/nonexistent/dir/data.csv");
     FAIL("no error");
   } catch (const input_error& e) {
     CHECK_THAT(std::string(e.what()),
-               Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
+               Contains("/nonexistent/dir/data.csv: error: cannot open file for reading"));
   }
   try {
     (void)read_csv("/tmp");
@@ -142,8 +153,6 @@ TEST_CASE("header defects: missing, unknown, duplicate columns and unit suffixes
   CHECK_THAT(dup.reason, Contains("duplicate column 'G_MPa'"));
   CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,sigma3_MPa,G_MPa\n0.6,0,100,0.1,50\n").reason,
              Contains("duplicate column 'sigma3_MPa' (already given as 'sigma3_kPa'"));
-  CHECK_THAT(failure_of("e,psi_a,phi_a,sigma3_kPa,G_MPa\n0.6,0,0,100,50\n").reason,
-             Contains("both psi_a and phi_a"));
   CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,notes\n0.6,0,100,50,x\n").reason,
              Contains("unknown column 'notes'"));
   CHECK_THAT(failure_of("e;psi_a;sigma3_kPa;G_MPa\n0.6;0;100;50\n").reason, Contains("found ';'"));

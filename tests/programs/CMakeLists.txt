@@ -22,10 +22,19 @@ gapstiff_expect_refusal(evaluate:refuses-unknown-preset "unknown preset 'nope'"
   ${evaluate} --preset nope --e 0.5 --psi-a 0.2 --sigma3-kPa 100)
 gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: error: cannot open"
   ${evaluate} --states no-such-file.csv)
-gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:2: error: not a number in column 'psi_a': 'x'"
+gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:5: error: column 'psi_a': not a number: \"x\""
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/bad-cell.csv")
 gapstiff_expect_refusal(evaluate:refuses-missing-column "missing required column 'psi_a'"
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/missing-column.csv")
+# A column the states table does not know (a typo of mu_sigma) is refused by name, not ignored.
+gapstiff_expect_refusal(evaluate:refuses-unknown-column
+  "typo-column.csv:1:20: error: unknown column 'mu_sigm' \\(known: e, psi_a, sigma3_Pa"
+  ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/typo-column.csv")
+# A gapstiff-dem-series file is a table of states as it is: its inputs read, its other columns
+# known and not read (row 4: the first state of S1-psi8.1, psi_a 0.0927, e 0.5715 at 50 kPa).
+add_test(NAME evaluate:dem-series-states COMMAND ${evaluate} --states "${data}/dem-quick.csv")
+set_tests_properties(evaluate:dem-series-states PROPERTIES
+  PASS_REGULAR_EXPRESSION "row 4 +dem-spherical +0.0927 +50.0 +0.5715")
 gapstiff_expect_refusal(evaluate:refuses-incomplete-state "one state needs --e, --psi-a and --sigma3-kPa"
   ${evaluate} --e 0.5)
 

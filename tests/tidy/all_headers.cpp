@@ -5,7 +5,16 @@
 #include <cmath>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/atomic_file.hpp>
+#include <gapstiff/io/columns.hpp>
 #include <gapstiff/io/csv.hpp>
+#include <gapstiff/io/format.hpp>
+#include <gapstiff/io/gnuplot.hpp>
+#include <gapstiff/io/header.hpp>
+#include <gapstiff/io/output_set.hpp>
+#include <gapstiff/io/process.hpp>
+#include <gapstiff/io/read_file.hpp>
+#include <gapstiff/io/same_file.hpp>
+#include <gapstiff/io/state_table.hpp>
 
 namespace {
 template <class T, class S>

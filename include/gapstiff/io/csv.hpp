@@ -1,201 +1,280 @@
 /// @file
-/// A small strict CSV tokenizer for the example programs' input tables: RFC 4180 quoting
-/// (doubled quotes inside quoted fields), CRLF or LF line ends, a UTF-8 byte-order mark, blank
-/// lines and `#` comment lines skipped. Each record keeps the line it started on, so that errors
-/// can name file, line and column. Numbers are parsed strictly (the whole cell, finite).
+/// The one CSV reader of the project: a strict RFC 4180 tokenizer and a table with a header row.
+/// - quoted fields ("a, b", "" for a quote, line breaks inside quotes), CRLF or LF line ends, a
+///   UTF-8 byte-order mark; blank lines and lines whose first character (after blanks) is '#'
+///   are skipped; unquoted fields are trimmed of spaces and tabs;
+/// - refused, by file:line:column: an unterminated quoted field, text after a closing quote, a
+///   quote inside an unquoted field, a stray carriage return, an empty file or one with no
+///   header, an empty or duplicate column name, a header with no rows after it, a row whose field
+///   count differs from the header's;
+/// - numbers are whole cells, finite, parsed by std::from_chars (a leading '+' allowed).
+/// The column names' meaning (units, schema) is bound by header.hpp.
 #pragma once
 
-#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
+#include <cstddef>
 #include <optional>
-#include <sstream>
-#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/read_file.hpp"
 
 namespace gapstiff::io {
 
-struct CsvRecord {
-  std::size_t line = 0;  ///< 1-based line where the record starts
-  std::vector<std::string> fields;
+/// One field: its text (without the quotes; trimmed when unquoted) and where it starts.
+struct CsvCell {
+  std::string text;
+  std::size_t line;    ///< 1-based line
+  std::size_t column;  ///< 1-based character column
+  bool quoted;
 };
 
-struct CsvTable {
-  std::string file;
-  std::vector<std::string> header;  ///< trimmed column names
-  std::size_t header_line = 0;
-  std::vector<CsvRecord> rows;
-
-  /// Index of a column, or -1.
-  [[nodiscard]] long column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<long>(i);
-    }
-    return -1;
-  }
+/// One record: its fields, and the line it starts on.
+struct CsvRecord {
+  std::vector<CsvCell> cells;
+  [[nodiscard]] std::size_t line() const { return cells.empty() ? 0 : cells.front().line; }
 };
 
 namespace detail {
-inline std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-}  // namespace detail
 
-/// Splits CSV text into records. Throws gapstiff::input_error for an unterminated quoted field or
-/// text after a closing quote.
-inline std::vector<CsvRecord> split_csv(const std::string& text, const std::string& file) {
-  std::vector<CsvRecord> out;
-  std::size_t i = 0;
-  std::size_t line = 1;
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // UTF-8 BOM
+inline bool is_blank(char c) noexcept { return c == ' ' || c == '\t'; }
+
+inline std::string_view trim(std::string_view s) noexcept {
+  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+/// Reads a quoted field starting at text[k] == '"' into `cell`; returns the index after it.
+inline std::size_t read_quoted(std::string_view text, std::size_t k, const std::string& source,
+                               std::size_t& line, std::size_t& line_start, CsvCell& cell) {
   const std::size_t n = text.size();
-  while (i < n) {
-    // Skip blank and comment lines.
-    if (text[i] == '\n') {
-      ++line;
-      ++i;
-      continue;
-    }
-    if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') {
-      ++line;
-      i += 2;
-      continue;
-    }
-    if (text[i] == '#') {
-      while (i < n && text[i] != '\n') ++i;
-      continue;
-    }
-    CsvRecord rec;
-    rec.line = line;
-    std::string field;
-    std::size_t column = 1;
-    bool end_of_record = false;
-    while (!end_of_record) {
-      field.clear();
-      // Leading spaces before a quote are allowed.
-      std::size_t j = i;
-      while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
-      if (j < n && text[j] == '"') {
-        const std::size_t quote_line = line;
-        i = j + 1;
-        bool closed = false;
-        while (i < n) {
-          if (text[i] == '"') {
-            if (i + 1 < n && text[i + 1] == '"') {
-              field += '"';
-              i += 2;
-              continue;
-            }
-            closed = true;
-            ++i;
-            break;
-          }
-          if (text[i] == '\n') ++line;
-          field += text[i++];
-        }
-        if (!closed) {
-          throw input_error(file, quote_line, column, "unterminated quoted field");
-        }
-        while (i < n && (text[i] == ' ' || text[i] == '\t')) ++i;
-        if (i < n && text[i] != ',' && text[i] != '\n' && text[i] != '\r') {
-          throw input_error(file, line, column, "text after the closing quote of a field");
-        }
-      } else {
-        while (i < n && text[i] != ',' && text[i] != '\n' && text[i] != '\r') field += text[i++];
-        field = detail::trim(field);
-      }
-      rec.fields.push_back(field);
-      if (i >= n) {
-        end_of_record = true;
-        break;
-      }
-      if (text[i] == ',') {
-        ++i;
-        ++column;
+  cell.quoted = true;
+  cell.column = k - line_start + 1;
+  const std::size_t open_line = line;
+  ++k;
+  for (;;) {
+    if (k >= n) throw input_error(source, open_line, cell.column, "unterminated quoted field");
+    if (text[k] == '"') {
+      if (k + 1 < n && text[k + 1] == '"') {
+        cell.text.push_back('"');
+        k += 2;
         continue;
       }
-      if (text[i] == '\r') {
-        if (i + 1 < n && text[i + 1] == '\n')
-          ++i;
-        else
-          throw input_error(file, line, column, "stray carriage return");
-      }
-      ++i;  // '\n'
+      ++k;
+      break;
+    }
+    if (text[k] == '\n') {
       ++line;
-      end_of_record = true;
+      line_start = k + 1;
     }
-    out.push_back(std::move(rec));
+    cell.text.push_back(text[k]);
+    ++k;
   }
-  return out;
+  while (k < n && is_blank(text[k])) ++k;
+  if (k < n && text[k] == '\r' && k + 1 < n && text[k + 1] == '\n') ++k;
+  if (k < n && text[k] != ',' && text[k] != '\n') {
+    throw input_error(source, line, k - line_start + 1,
+                      "unexpected character after the closing quote of a quoted field");
+  }
+  return k;
 }
 
-/// Reads a whole file; throws input_error naming it when it cannot be read.
-inline std::string read_text_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw input_error(file, 0, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw input_error(file, 0, 0, "read error");
-  return ss.str();
+/// Reads an unquoted field from text[start] into `cell`; returns the index of its end.
+inline std::size_t read_unquoted(std::string_view text, std::size_t start,
+                                 const std::string& source, std::size_t line,
+                                 std::size_t line_start, CsvCell& cell) {
+  const std::size_t n = text.size();
+  std::size_t k = start;
+  while (k < n && text[k] != ',' && text[k] != '\n') {
+    if (text[k] == '"') {
+      throw input_error(source, line, k - line_start + 1,
+                        "quote inside an unquoted field (quote the whole field)");
+    }
+    ++k;
+  }
+  std::size_t stop = k;
+  if (stop > start && text[stop - 1] == '\r' && (k >= n || text[k] == '\n')) --stop;  // CRLF
+  const std::string_view field = trim(text.substr(start, stop - start));
+  if (field.find('\r') != std::string_view::npos) {
+    throw input_error(source, line, cell.column, "stray carriage return inside a field");
+  }
+  cell.text.assign(field);
+  return k;
 }
 
-/// Parses CSV text with a header row (`file` names it in messages). Refuses an empty file, a header
-/// with empty or duplicate names, and rows whose field count differs from the header's.
-inline CsvTable parse_csv(const std::string& text, const std::string& file) {
+}  // namespace detail
+
+/// Splits CSV text into records (see the file comment); `source` names it in messages.
+inline std::vector<CsvRecord> split_csv(std::string_view text, const std::string& source) {
+  std::vector<CsvRecord> records;
+  std::size_t i = 0;
+  std::size_t line = 1;
+  std::size_t line_start = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") {
+    i = 3;
+    line_start = 3;
+  }
+  const std::size_t n = text.size();
+  while (i < n) {
+    // At the start of a line: skip blank and comment lines.
+    std::size_t j = i;
+    while (j < n && detail::is_blank(text[j])) ++j;
+    if (j == n || text[j] == '\n' || (text[j] == '\r' && j + 1 < n && text[j + 1] == '\n') ||
+        text[j] == '#') {
+      while (j < n && text[j] != '\n') ++j;
+      i = j + 1;
+      ++line;
+      line_start = i;
+      continue;
+    }
+    CsvRecord record;
+    for (;;) {
+      CsvCell cell{{}, line, i - line_start + 1, false};
+      std::size_t k = i;
+      while (k < n && detail::is_blank(text[k])) ++k;
+      k = k < n && text[k] == '"' ? detail::read_quoted(text, k, source, line, line_start, cell)
+                                  : detail::read_unquoted(text, i, source, line, line_start, cell);
+      record.cells.push_back(std::move(cell));
+      i = k + 1;
+      if (k >= n || text[k] == '\n') {
+        ++line;
+        line_start = i;
+        break;
+      }
+    }
+    records.push_back(std::move(record));
+  }
+  return records;
+}
+
+/// A CSV file with a header row: the names (trimmed) and the data rows, each as long as the
+/// header.
+struct CsvTable {
+  std::string source;  ///< the file name, for messages
+  CsvRecord header;
+  std::vector<CsvRecord> rows;
+
+  /// The header's names.
+  [[nodiscard]] std::vector<std::string_view> names() const {
+    std::vector<std::string_view> out;
+    out.reserve(header.cells.size());
+    for (const CsvCell& c : header.cells) out.emplace_back(c.text);
+    return out;
+  }
+  /// The index of the column named `name`, if there is one.
+  [[nodiscard]] std::optional<std::size_t> column(std::string_view name) const {
+    for (std::size_t c = 0; c < header.cells.size(); ++c) {
+      if (header.cells[c].text == name) return c;
+    }
+    return std::nullopt;
+  }
+  /// The character column just after the header's last name (where a missing column would go).
+  [[nodiscard]] std::size_t header_end_column() const {
+    const CsvCell& last = header.cells.back();
+    return last.column + last.text.size();
+  }
+};
+
+/// Parses CSV text with a header row (see the file comment); `source` names it in messages.
+inline CsvTable parse_csv(std::string_view text, const std::string& source) {
+  if (text.empty() || text == "\xEF\xBB\xBF") {
+    throw input_error(source, 1, 1, "empty file (expected a header row)");
+  }
+  std::vector<CsvRecord> records = split_csv(text, source);
+  if (records.empty()) {
+    throw input_error(source, 1, 1, "no header row (the file has only comments or blank lines)");
+  }
   CsvTable t;
-  t.file = file;
-  std::vector<CsvRecord> recs = split_csv(text, file);
-  if (recs.empty()) throw input_error(file, 0, 0, "empty file: expected a header row");
-  t.header_line = recs.front().line;
-  for (std::size_t c = 0; c < recs.front().fields.size(); ++c) {
-    const std::string name = detail::trim(recs.front().fields[c]);
-    const std::size_t col = c + 1;
-    if (name.empty()) throw input_error(file, t.header_line, col, "empty column name");
-    for (const std::string& h : t.header) {
-      if (h == name) throw input_error(file, t.header_line, col, "duplicate column '" + name + "'");
+  t.source = source;
+  t.header = std::move(records.front());
+  std::unordered_map<std::string_view, std::size_t> seen;
+  seen.reserve(t.header.cells.size());
+  for (std::size_t c = 0; c < t.header.cells.size(); ++c) {
+    const CsvCell& cell = t.header.cells[c];
+    if (cell.text.empty()) {
+      throw input_error(source, cell.line, cell.column, "empty column name in the header");
     }
-    t.header.push_back(name);
+    const auto [it, inserted] = seen.emplace(cell.text, c);
+    if (!inserted) {
+      throw input_error(source, cell.line, cell.column,
+                        "duplicate column '" + cell.text + "' (already given as field " +
+                            std::to_string(it->second + 1) + ")");
+    }
   }
-  for (std::size_t r = 1; r < recs.size(); ++r) {
-    if (recs[r].fields.size() != t.header.size()) {
-      throw input_error(file, recs[r].line, 0,
-                        "expected " + std::to_string(t.header.size()) +
-                            " fields (as the header), found " +
-                            std::to_string(recs[r].fields.size()));
+  if (records.size() == 1) {
+    throw input_error(source, t.header.line() + 1, 1, "header only: no data rows after the header");
+  }
+  const std::size_t width = t.header.cells.size();
+  t.rows.reserve(records.size() - 1);
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    CsvRecord& rec = records[r];
+    if (rec.cells.size() != width) {
+      const CsvCell& last = rec.cells.back();
+      throw input_error(
+          source, rec.line(),
+          rec.cells.size() < width ? last.column + last.text.size() : rec.cells[width].column,
+          "expected " + std::to_string(width) + " fields (as in the header), found " +
+              std::to_string(rec.cells.size()));
     }
-    t.rows.push_back(std::move(recs[r]));
+    t.rows.push_back(std::move(rec));
   }
   return t;
 }
 
-/// Reads and parses a CSV file (see parse_csv).
-inline CsvTable read_csv(const std::string& file) { return parse_csv(read_text_file(file), file); }
+/// Reads and parses a CSV file (read_file.hpp, then parse_csv).
+inline CsvTable read_csv(const std::string& path) { return parse_csv(read_file(path), path); }
 
-/// Parses a whole cell as a finite number; throws input_error naming the cell otherwise.
-inline double parse_number(const CsvTable& t, const CsvRecord& row, long column) {
-  const auto index = static_cast<std::size_t>(column);
-  const std::string& s = row.fields[index];
-  const std::string where = "column '" + t.header[index] + "'";
-  if (s.empty()) throw input_error(t.file, row.line, index + 1, "empty cell in " + where);
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0') {
-    throw input_error(t.file, row.line, index + 1, "not a number in " + where + ": '" + s + "'");
+/// A whole cell as a finite number; throws input_error naming the cell and `column_name`.
+inline double parse_number(const CsvCell& c, const std::string& source,
+                           std::string_view column_name) {
+  const std::string where = "column '" + std::string(column_name) + "': ";
+  if (c.text.empty()) throw input_error(source, c.line, c.column, where + "empty cell");
+  const char* first = c.text.data();
+  const char* last = first + c.text.size();
+  if (*first == '+') ++first;  // from_chars refuses a leading '+'
+  double v = 0.0;
+  const auto res = std::from_chars(first, last, v);
+  if (res.ec == std::errc::result_out_of_range) {
+    throw input_error(source, c.line, c.column, where + "number out of range: \"" + c.text + "\"");
   }
-  if (!std::isfinite(v) || errno == ERANGE) {
-    throw input_error(t.file, row.line, index + 1,
-                      "not a finite number in " + where + ": '" + s + "'");
+  if (res.ec != std::errc() || res.ptr != last) {
+    throw input_error(source, c.line, c.column, where + "not a number: \"" + c.text + "\"");
+  }
+  if (!std::isfinite(v)) {
+    throw input_error(source, c.line, c.column, where + "not a finite number: \"" + c.text + "\"");
   }
   return v;
+}
+
+/// `text` as a quoted CSV field ("" for a quote), whatever it holds.
+inline std::string csv_quoted(std::string_view text) {
+  std::string q;
+  q.reserve(text.size() + 2);
+  q += '"';
+  for (const char c : text) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  q += '"';
+  return q;
+}
+
+/// A CSV field written so that parse_csv reads it back as `text`: quoted (with ""
+/// for a quote) when it holds a comma, a quote, a line break, leading or trailing blanks, or
+/// starts with '#'; as it is otherwise.
+inline std::string csv_field(std::string_view text) {
+  const bool quote = text.find_first_of(",\"\n\r") != std::string_view::npos ||
+                     (!text.empty() && (detail::is_blank(text.front()) ||
+                                        detail::is_blank(text.back()) || text.front() == '#'));
+  if (!quote) return std::string(text);
+  return csv_quoted(text);
 }
 
 }  // namespace gapstiff::io

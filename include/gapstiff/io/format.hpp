@@ -5,7 +5,8 @@
 /// - format_or_dash(x, d): the same, "-" where x is not finite (a table's empty cell);
 /// - format_fixed(x, d, w): d decimals (%*.*f): 3.14159, 2 -> "3.14";
 /// - format_exponent(x, d, w): d decimals in exponent form (%*.*e): 1234.5, 2 -> "1.23e+03";
-/// - format_duration(s): seconds with a unit chosen for them: "12.35 ns", "4.20 us", "2.00 s".
+/// - format_duration(s): seconds with a unit chosen for them: "12.35 ns", "4.20 us", "2.00 s";
+/// - pad_right(t, w), pad_left(t, w): text aligned in a column of w characters.
 /// w is a minimum width (right-aligned), 0 for none.
 #pragma once
 
@@ -29,14 +30,12 @@ inline std::string printf_double(char conversion, int width, int precision, doub
         return std::snprintf(out, size, "%*.*g", width, precision, x);
     }
   };
-  char buffer[128];
-  const int n = print(buffer, sizeof buffer);
+  const int n = print(nullptr, 0);
   if (n < 0) return {};
-  if (static_cast<std::size_t>(n) < sizeof buffer) return std::string(buffer, buffer + n);
-  std::string big(static_cast<std::size_t>(n) + 1, '\0');
-  print(big.data(), big.size());
-  big.resize(static_cast<std::size_t>(n));
-  return big;
+  std::string out(static_cast<std::size_t>(n) + 1, '\0');
+  print(out.data(), out.size());
+  out.resize(static_cast<std::size_t>(n));
+  return out;
 }
 }  // namespace detail
 
@@ -58,6 +57,18 @@ inline std::string format_fixed(double x, int decimals, int width = 0) {
 /// x in exponent form with `decimals` digits after the point (printf %.*e).
 inline std::string format_exponent(double x, int decimals, int width = 0) {
   return detail::printf_double('e', width, decimals, x);
+}
+
+/// `text` padded with spaces on the right to `width` characters (left-aligned in a column).
+inline std::string pad_right(std::string text, std::size_t width) {
+  if (text.size() < width) text.append(width - text.size(), ' ');
+  return text;
+}
+
+/// `text` padded with spaces on the left to `width` characters (right-aligned in a column).
+inline std::string pad_left(std::string text, std::size_t width) {
+  if (text.size() < width) text.insert(0, width - text.size(), ' ');
+  return text;
 }
 
 /// A duration in seconds, in ns, us, ms or s with two decimals ("12.35 ns").
