@@ -40,13 +40,22 @@ T matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const T& 
   return matrix_shear_modulus_unchecked(p, e_m, sigma3, detail::ones_like(e_m));
 }
 
+/// Eq. (10) for a given value F of the void-ratio function (Eq. 11 or another, see
+/// void_ratio_functions.hpp): G_m = A sigma_r F (mu_sigma sigma3 / sigma_r)^n. Unchecked.
+template <class T, class S>
+T matrix_shear_modulus_of_f_unchecked(const Parameters<S>& p, const T& F, const T& sigma3,
+                                      const T& mu_sigma) {
+  using std::pow;
+  const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
+  return T((p.A * p.sigma_r) * (F * stress_term));
+}
+
 /// Eqs. (10)-(11) from two powers (the slower three-power reference form, see homogenized.hpp).
 template <class T, class S>
 T matrix_shear_modulus_from_powers_unchecked(const Parameters<S>& p, const T& e_m, const T& sigma3,
                                              const T& mu_sigma) {
-  using std::pow;
-  const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
-  return T((p.A * p.sigma_r) * (void_ratio_function_unchecked(e_m, p.alpha) * stress_term));
+  return matrix_shear_modulus_of_f_unchecked(p, void_ratio_function_unchecked(e_m, p.alpha), sigma3,
+                                             mu_sigma);
 }
 
 /// ln G_m of Eqs. (10)-(11): ln(A sigma_r) - alpha ln e_m + n ln(mu_sigma sigma3 / sigma_r).
@@ -61,11 +70,16 @@ T log_matrix_shear_modulus_unchecked(const Parameters<S>& p, const T& e_m, const
 // Checked versions.
 
 namespace detail {
+/// alpha finite and >= 0 (the exponent of Eq. 11).
+template <class S>
+Diagnostic check_alpha(const S& alpha) noexcept {
+  return check_range("alpha", alpha, 0.0L, true, inf, false, "finite and >= 0");
+}
+
 /// A > 0, alpha >= 0, 0 <= n <= 1, sigma_r > 0 (the parameters Eqs. 10-11 use).
 template <class S>
 Diagnostic check_matrix_parameters(const Parameters<S>& p) noexcept {
-  return first_failure(check_positive("A", p.A),
-                       check_range("alpha", p.alpha, 0.0L, true, inf, false, "finite and >= 0"),
+  return first_failure(check_positive("A", p.A), check_alpha(p.alpha),
                        check_range("n", p.n, 0.0L, true, 1.0L, true, "[0, 1]"),
                        check_positive("sigma_r", p.sigma_r));
 }
@@ -73,9 +87,8 @@ Diagnostic check_matrix_parameters(const Parameters<S>& p) noexcept {
 
 template <class T, class S>
 T void_ratio_function(const T& e_m, const S& alpha) {
-  throw_if_invalid(detail::first_failure(
-      detail::check_positive("e_m", e_m),
-      detail::check_range("alpha", alpha, 0.0L, true, detail::inf, false, "finite and >= 0")));
+  throw_if_invalid(
+      detail::first_failure(detail::check_positive("e_m", e_m), detail::check_alpha(alpha)));
   T f = void_ratio_function_unchecked(e_m, alpha);
   throw_if_invalid(detail::check_result("f(e_m)", f));
   return f;

@@ -8,6 +8,7 @@
 ///     beta = 2 (4 - 5 nu) / (15 (1 - nu)),
 /// and c = G_a / G_m the stiffness contrast (rigid aggregates: c -> infinity):
 ///
+/// - matrix only:                        G/G_m = 1 (the aggregates float and add nothing).
 /// - Voigt (parallel, uniform strain):   G/G_m = 1 - phi + phi c.            Rigid: infinite.
 /// - Reuss (series, uniform stress):      G/G_m = 1 / (1 - phi + phi / c).    Rigid: 1 / (1 - phi).
 /// - Hashin-Shtrikman lower bound (Hashin & Shtrikman 1963; the matrix is the softer phase):
@@ -47,7 +48,8 @@ enum class MixtureLaw {
   reuss,               ///< series bound
   hashin_shtrikman_lower,
   mori_tanaka,
-  self_consistent  ///< rigid spheres only; diverges at phi_a = 0.5
+  self_consistent,  ///< rigid spheres only; diverges at phi_a = 0.5
+  matrix_only  ///< G = G_m: the inclusions add nothing (xi = 1, the structure variable at eta = 0)
 };
 
 inline const char* to_string(MixtureLaw m) noexcept {
@@ -64,6 +66,8 @@ inline const char* to_string(MixtureLaw m) noexcept {
       return "mori-tanaka";
     case MixtureLaw::self_consistent:
       return "self-consistent";
+    case MixtureLaw::matrix_only:
+      return "matrix-only";
   }
   return "unknown";
 }
@@ -192,6 +196,7 @@ inline double mixture_law_ratio(MixtureLaw law, double phi, double nu,
     case MixtureLaw::self_consistent:
       r = self_consistent_rigid_ratio_unchecked(phi, nu);
       break;
+    case MixtureLaw::matrix_only:
     case MixtureLaw::structure_variable:
       break;
   }

@@ -5,14 +5,16 @@
 /// the others are the classical alternatives a user coming from the lab literature picks instead.
 /// Each is templated like the core; the checked evaluator enforces each function's valid range.
 ///
-/// | function                  | F(e)                    | valid           | source |
-/// |---------------------------|-------------------------|-----------------|--------|
-/// | power_law                 | e^-alpha                | e > 0           | the paper, Eq. (11) |
-/// | hardin_richart_round      | (2.17 - e)^2 / (1 + e)  | 0 < e < 2.17    | Hardin & Richart
-/// (1963), round-grained Ottawa sand | | hardin_richart_angular    | (2.97 - e)^2 / (1 + e)  | 0 <
-/// e < 2.97    | Hardin & Richart (1963), angular crushed quartz | | hardin_1978               | 1
-/// / (0.3 + 0.7 e^2)     | e > 0           | Hardin (1978), "The nature of stress-strain behavior
-/// of soils" |
+/// | function               | F(e)                   | valid        | source                        |
+/// |------------------------|------------------------|--------------|-------------------------------|
+/// | power_law              | e^-alpha               | e > 0        | the paper, Eq. (11) (hardin)  |
+/// | hardin_richart_round   | (2.17 - e)^2 / (1 + e) | 0 < e < 2.17 | Hardin & Richart (1963) [1]   |
+/// | hardin_richart_angular | (2.97 - e)^2 / (1 + e) | 0 < e < 2.97 | Hardin & Richart (1963) [2]   |
+/// | hardin_1978            | 1 / (0.3 + 0.7 e^2)    | e > 0        | Hardin (1978) [3]             |
+///
+/// [1] round-grained Ottawa sand; [2] angular crushed quartz; [3] "The nature of stress-strain
+/// behavior of soils". The power law is hardin.hpp's F (void_ratio_function_unchecked(e, alpha)),
+/// called here, not written again.
 ///
 /// A is not comparable across functions (F differs in size: F(0.6) = 2.73, 1.54, 3.49, 1.81).
 #pragma once
@@ -66,7 +68,6 @@ inline double void_ratio_limit(VoidRatioFunction f) noexcept {
 /// F(e), unchecked (alpha is used by the power law only).
 template <class T, class S>
 T void_ratio_function_unchecked(VoidRatioFunction f, const T& e, const S& alpha) {
-  using std::pow;
   using E = detail::element_t<T>;
   switch (f) {
     case VoidRatioFunction::hardin_richart_round: {
@@ -81,16 +82,14 @@ T void_ratio_function_unchecked(VoidRatioFunction f, const T& e, const S& alpha)
       return T(E(1) / (E(0.3) + E(0.7) * e * e));
     case VoidRatioFunction::power_law:
     default:
-      return T(pow(e, -alpha));
+      return void_ratio_function_unchecked(e, alpha);  // Eq. (11), hardin.hpp
   }
 }
 
 /// Checks 0 < e < limit(F) (and alpha >= 0 for the power law).
 template <class T, class S>
 Diagnostic check_void_ratio_function(VoidRatioFunction f, const T& e, const S& alpha) noexcept {
-  const Diagnostic d = has_alpha(f) ? detail::check_range("alpha", alpha, 0.0L, true, detail::inf,
-                                                          false, "finite and >= 0")
-                                    : Diagnostic{};
+  const Diagnostic d = has_alpha(f) ? detail::check_alpha(alpha) : Diagnostic{};
   if (!d.ok()) return d;
   switch (f) {
     case VoidRatioFunction::hardin_richart_round:
@@ -118,9 +117,8 @@ T void_ratio_function(VoidRatioFunction f, const T& e, const S& alpha) {
 template <class T, class S>
 T matrix_shear_modulus_unchecked(VoidRatioFunction f, const Parameters<S>& p, const T& e_m,
                                  const T& sigma3, const T& mu_sigma) {
-  using std::pow;
-  const T stress_term = pow(T(mu_sigma * sigma3 / p.sigma_r), p.n);
-  return T((p.A * p.sigma_r) * (void_ratio_function_unchecked(f, e_m, p.alpha) * stress_term));
+  return matrix_shear_modulus_of_f_unchecked(p, void_ratio_function_unchecked(f, e_m, p.alpha),
+                                             sigma3, mu_sigma);
 }
 
 /// Eq. (10) with the void-ratio function f, checked.

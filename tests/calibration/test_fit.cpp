@@ -127,24 +127,17 @@ TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", 
   CHECK(lin.rank == 4);
   // Ceres from a poor start, plain loss, no bounds active.
   cal::Theta theta = start;
-  const FitOptions o;
-  const auto bounds = cal::detail::physical_bounds(d.rows);
-  auto prob = cal::detail::build_problem(d.rows, theta.data(), free, bounds, o);
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  so.max_num_iterations = 200;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, prob.problem.get(), &summary);
-  REQUIRE(summary.termination_type == ceres::CONVERGENCE);
-  CHECK(summary.iterations.size() > 2);  // it had to work
+  std::vector<cal::LogResidual> residuals;
+  for (const auto& m : d.rows) residuals.emplace_back(m);
+  const cal::SolveReport solved = cal::solve_least_squares<cal::parameter_count>(
+      residuals, theta, free, cal::physical_bounds(d.rows), cal::LossKind::none, 0.1, 200);
+  REQUIRE(solved.converged);
+  CHECK(solved.iterations > 1);  // it had to work
   for (int k = 0; k < 4; ++k) {
     CHECK_THAT(theta[static_cast<std::size_t>(k)],
                WithinAbs(lin.theta[static_cast<std::size_t>(k)], 1e-9));
   }
-  CHECK_THAT(2.0 * summary.final_cost, WithinRel(lin.rss, 1e-10));
+  CHECK_THAT(2.0 * solved.cost, WithinRel(lin.rss, 1e-10));
   // And the stage-1 (matrix) problem too: three columns on the pure-fines rows.
   std::vector<cal::Measurement> matrix;
   for (const auto& m : d.rows) {
@@ -444,8 +437,7 @@ TEST_CASE("a gapstiff-dem-series file is read with no column selection as with o
                           "41 column(s) of a gapstiff-dem-series file not read (its model inputs: "
                           "e, psi_a, sigma3_kPa, G_MPa, mu_sigma)"});
   FitOptions o;
-  const auto& q = P.parameters;
-  o.reference = {q.A, q.alpha, q.n, q.eta, q.phi_tilde};
+  o.reference = cal::given_values(P.parameters);
   o.reference_name = "preset dem-spherical";
   const cal::FitResult ra = cal::calibrate(a, o);
   const cal::FitResult rb = cal::calibrate(b, o);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <gapstiff/gapstiff.hpp>
 #include <limits>
+#include <string>
 
 using namespace gapstiff;
 
@@ -16,6 +17,16 @@ TEST_CASE("Every law gives G = G_m at phi_a = 0", "[models][mixture]") {
   for (MixtureLaw law : classical) CHECK(mixture_law_ratio(law, 0.0, 0.25) == 1.0);
   CHECK(mixture_law_ratio(MixtureLaw::voigt, 0.0, 0.25, 300.0) == 1.0);
   CHECK(structure_variable(0.0, 2.8, 0.74) == 1.0);
+}
+
+TEST_CASE("Matrix only: the inclusions add nothing, the structure variable at eta = 0",
+          "[models][mixture]") {
+  for (const double phi : {0.0, 0.2, 0.45, 0.9}) {
+    CHECK(mixture_law_ratio(MixtureLaw::matrix_only, phi, 0.25) == 1.0);
+    CHECK(structure_variable(phi * 0.7, 0.0, 0.74) == 1.0);
+  }
+  CHECK_THROWS_AS(mixture_law_ratio(MixtureLaw::matrix_only, 1.0, 0.25), invalid_state);
+  CHECK(std::string(to_string(MixtureLaw::matrix_only)) == "matrix-only");
 }
 
 TEST_CASE("Hand-derived points", "[models][mixture]") {

@@ -16,9 +16,12 @@ TEST_CASE("Void-ratio functions at e = 0.6 (hand-computed)", "[models][void-rati
         Approx(1.0 / 0.552).epsilon(1e-15));
   CHECK(void_ratio_function(VoidRatioFunction::power_law, 0.6, 3.9) ==
         Approx(std::exp(3.9 * 0.51082562376599068)).epsilon(1e-14));
-  // The power law is the paper's Eq. (11) without A.
+  // The power law is the paper's Eq. (11) without A, and G_m with it is Eq. (10) written out.
   CHECK(void_ratio_function(VoidRatioFunction::power_law, 0.6, 3.9) ==
         void_ratio_function(0.6, 3.9));
+  const Parameters<double> p{140.0, 3.9, 0.37, 2.8, 0.74, 100e3};
+  CHECK(matrix_shear_modulus(VoidRatioFunction::power_law, p, 0.6, 200e3, 0.9) ==
+        Approx(140.0 * 100e3 * std::pow(0.6, -3.9) * std::pow(0.9 * 2.0, 0.37)).epsilon(1e-14));
 }
 
 TEST_CASE("Hardin & Richart (1963): G = 2630 (2.17 - e)^2 / (1 + e) sqrt(sigma) in psi",

@@ -13,6 +13,7 @@
 #include <gapstiff/calibration/fit.hpp>
 #include <gapstiff/calibration/linear_start.hpp>
 #include <gapstiff/calibration/synthetic.hpp>
+#include <gapstiff/io/format.hpp>
 #include <limits>
 #include <random>
 #include <string>
@@ -100,7 +101,7 @@ inline void calibration_rows(std::vector<Row>& rows, const CalibrationRowSetting
   const auto& P = gapstiff::presets::dem_spherical;
   const char* kind = "max |p / p_true - 1|, p = A, alpha, n, eta";
   const std::string robust = std::string(cal::to_string(cs.robust)) + " loss (scale " +
-                             cal::detail::fmt(cs.loss_scale, 3) + " in ln G)";
+                             gapstiff::io::format_significant(cs.loss_scale, 3) + " in ln G)";
   for (const std::size_t N : cs.rows) {
     cal::Dataset clean = cal::synthesize(P, calibration_design(N, cs.seed), cs.noise, cs.seed + 1);
     cal::Dataset dirty = clean;

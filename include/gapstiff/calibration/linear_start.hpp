@@ -11,29 +11,19 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/units.hpp"
 
 namespace gapstiff::calibration {
 
-/// Index of each constant in the parameter vector theta = (ln A, alpha, n, eta, phi_tilde).
-enum ParameterIndex : int {
-  ln_A = 0,
-  alpha_index = 1,
-  n_index = 2,
-  eta_index = 3,
-  phi_tilde_index = 4
-};
-inline constexpr int parameter_count = 5;
-using Theta = std::array<double, parameter_count>;
-using Mask = std::array<bool, parameter_count>;
-
 /// The regressors of one row for a given phi_tilde: x = (1, -ln e_m, ln(mu sigma3/sigma_r), L).
 struct LinearRow {
-  double x[4];
+  std::array<double, 4> x;
   double y;  ///< ln G - ln sigma_r
 };
 
@@ -55,26 +45,27 @@ struct LinearSolution {
   int rank = 0;      ///< numerical rank of the design for the free columns
 };
 
-/// Least squares over the free ones among (ln A, alpha, n, eta) (mask entries 0..3) for the
-/// phi_tilde in theta[4], the fixed ones held at their theta values. Exact (QR).
-inline LinearSolution linear_least_squares(const std::vector<Measurement>& rows, const Theta& theta,
-                                           const Mask& free,
-                                           double sigma_r = units::reference_stress) {
+/// Least squares over the free ones among (ln A, alpha, n, eta) (mask entries 0..3) on the rows'
+/// regressors, the fixed ones held at their theta values. Exact (column-pivoting QR).
+inline LinearSolution linear_least_squares(const std::vector<LinearRow>& rows, const Theta& theta,
+                                           const Mask& free) {
   std::vector<int> cols;
   for (int k = 0; k < 4; ++k) {
-    if (free[k]) cols.push_back(k);
+    if (free[static_cast<std::size_t>(k)]) cols.push_back(k);
   }
-  const Eigen::Index N = static_cast<Eigen::Index>(rows.size());
-  const Eigen::Index p = static_cast<Eigen::Index>(cols.size());
+  const auto N = static_cast<Eigen::Index>(rows.size());
+  const auto p = static_cast<Eigen::Index>(cols.size());
   Eigen::MatrixXd X(N, p);
   Eigen::VectorXd y(N);
   for (Eigen::Index i = 0; i < N; ++i) {
-    const LinearRow r = linear_row(rows[static_cast<std::size_t>(i)], theta[4], sigma_r);
+    const LinearRow& r = rows[static_cast<std::size_t>(i)];
     double rhs = r.y;
-    for (int k = 0; k < 4; ++k) {
+    for (std::size_t k = 0; k < 4; ++k) {
       if (!free[k]) rhs -= r.x[k] * theta[k];
     }
-    for (Eigen::Index j = 0; j < p; ++j) X(i, j) = r.x[cols[static_cast<std::size_t>(j)]];
+    for (Eigen::Index j = 0; j < p; ++j) {
+      X(i, j) = r.x[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])];
+    }
     y(i) = rhs;
   }
   LinearSolution s;
@@ -83,12 +74,24 @@ inline LinearSolution linear_least_squares(const std::vector<Measurement>& rows,
     s.rss = y.squaredNorm();
     return s;
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
   s.rank = static_cast<int>(qr.rank());
   const Eigen::VectorXd b = qr.solve(y);
-  for (Eigen::Index j = 0; j < p; ++j) s.theta[cols[static_cast<std::size_t>(j)]] = b(j);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    s.theta[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = b(j);
+  }
   s.rss = (y - X * b).squaredNorm();
   return s;
+}
+
+/// The same on measurements, with the phi_tilde in theta[4] (linear_row).
+inline LinearSolution linear_least_squares(const std::vector<Measurement>& rows, const Theta& theta,
+                                           const Mask& free,
+                                           double sigma_r = units::reference_stress) {
+  std::vector<LinearRow> lin;
+  lin.reserve(rows.size());
+  for (const Measurement& m : rows) lin.push_back(linear_row(m, theta[phi_tilde_index], sigma_r));
+  return linear_least_squares(lin, theta, free);
 }
 
 /// Profiles a free phi_tilde: solves the linear problem on a grid of phi_tilde in
@@ -100,10 +103,10 @@ inline LinearSolution profile_phi_tilde(const std::vector<Measurement>& rows, co
   best.rss = std::numeric_limits<double>::infinity();
   for (int g = 0; g < grid; ++g) {
     // Geometric spacing of the gap phi_tilde - lower, from 1e-3 (upper - lower) to (upper - lower).
-    const double t = static_cast<double>(g) / (grid - 1);
+    const double t = static_cast<double>(g) / static_cast<double>(grid - 1);
     const double gap = (upper - lower) * std::pow(1e-3, 1.0 - t);
     Theta th = theta;
-    th[4] = lower + gap;
+    th[phi_tilde_index] = lower + gap;
     LinearSolution s = linear_least_squares(rows, th, free, sigma_r);
     if (s.rss < best.rss) best = s;
   }

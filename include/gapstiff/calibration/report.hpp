@@ -5,34 +5,35 @@
 #pragma once
 
 #include <cmath>
-#include <cstdio>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/calibration/fit_options.hpp"
+#include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/parameter_vector.hpp"
+#include "gapstiff/io/columns.hpp"
+#include "gapstiff/io/csv.hpp"
+#include "gapstiff/io/format.hpp"
 #include "gapstiff/presets.hpp"
 
 namespace gapstiff::calibration {
 
 namespace detail {
 
-inline std::string num(double x, int sig = 4) {
-  if (!std::isfinite(x)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", sig, x);
-  return buf;
+/// A correlation as the report prints it: three decimals and a sign ("+0.081", "-0.998").
+inline std::string signed_correlation(double c) {
+  const std::string digits = io::format_fixed(c, 3);
+  return std::signbit(c) ? digits : "+" + digits;
 }
 
-inline std::string pad(std::string s, std::size_t w) {
-  if (s.size() < w) s.append(w - s.size(), ' ');
-  return s;
-}
-
-inline std::string lpad(std::string s, std::size_t w) {
-  if (s.size() < w) s.insert(0, w - s.size(), ' ');
-  return s;
+/// The name of a file without its folder.
+inline std::string file_name(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 }  // namespace detail
@@ -45,9 +46,13 @@ struct ReportContext {
 
 /// The text report (several lines, ends with a newline).
 inline std::string text_report(const Dataset& data, const FitResult& r, const ReportContext& ctx) {
-  using detail::lpad;
-  using detail::num;
-  using detail::pad;
+  const auto num = [](double x, int digits = 4) { return io::format_or_dash(x, digits); };
+  const auto pad = [](std::string text, std::size_t w) {
+    return io::pad_right(std::move(text), w);
+  };
+  const auto lpad = [](std::string text, std::size_t w) {
+    return io::pad_left(std::move(text), w);
+  };
   std::string out;
   const std::size_t nm = data.matrix_rows();
   out += "gapstiff-calibrate: " + ctx.input + "\n";
@@ -85,9 +90,8 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
                          : std::string("-");
     std::string ref;
     if (ctx.preset) {
-      const Parameters<double>& p = ctx.preset->parameters;
-      const double v[5] = {p.A, p.alpha, p.n, p.eta, p.phi_tilde};
-      ref = pad(num(v[row.k] * row.scale, 3), 9);
+      const double v = values_of(ctx.preset->parameters)[static_cast<std::size_t>(row.k)];
+      ref = pad(num(v * row.scale, 3), 9);
     }
     std::string status = to_string(e.status);
     if (!e.note.empty()) status += ": " + e.note;
@@ -103,12 +107,9 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
            pad(num(n, 2), 8) + num(pt, 2) + "\n";
   };
   const auto& P = r.parameters;
-  t2("this fit (" +
-         ctx.input.substr(ctx.input.find_last_of('/') == std::string::npos
-                              ? 0
-                              : ctx.input.find_last_of('/') + 1) +
-         ")",
-     P[3].value, P[0].value / A_printed_to_SI, P[1].value, P[2].value, P[4].value);
+  t2("this fit (" + detail::file_name(ctx.input) + ")", P[eta_index].value,
+     P[ln_A].value / A_printed_to_SI, P[alpha_index].value, P[n_index].value,
+     P[phi_tilde_index].value);
   if (ctx.preset) {
     const auto& p = ctx.preset->parameters;
     t2(std::string(ctx.preset->source), p.eta, ctx.preset->A_printed, p.alpha, p.n, p.phi_tilde);
@@ -127,13 +128,8 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
     for (int i : ci) {
       out += "  " + pad(i == ln_A ? "ln A" : parameter_names[static_cast<std::size_t>(i)], 11);
       for (int j : ci) {
-        char buf[32];
         const double c = r.correlation(i, j);
-        if (std::isfinite(c))
-          std::snprintf(buf, sizeof buf, "%+.3f", c);
-        else
-          std::snprintf(buf, sizeof buf, "-");
-        out += lpad(buf, 10);
+        out += lpad(std::isfinite(c) ? detail::signed_correlation(c) : std::string("-"), 10);
       }
       out += "\n";
     }
@@ -147,11 +143,9 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
          std::to_string(data.rows[g.max_relative_row].line) + ")\n";
   out += "\nSolver (Ceres, DENSE_QR, closed-form start)\n";
   for (const auto& s : r.stages) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "  %-10s %3d iterations, %.3f ms, dof %d, s = %s: ", s.name.c_str(), s.iterations,
-                  1e3 * s.seconds, s.dof, num(std::sqrt(s.s2), 3).c_str());
-    out += buf + s.termination + "\n";
+    out += "  " + pad(s.name, 10) + " " + lpad(std::to_string(s.iterations), 3) + " iterations, " +
+           io::format_fixed(1e3 * s.seconds, 3) + " ms, dof " + std::to_string(s.dof) +
+           ", s = " + num(std::sqrt(s.s2), 3) + ": " + s.termination + "\n";
   }
   if (!data.warnings.empty() || !r.warnings.empty()) {
     out += "\nWarnings\n";
@@ -254,25 +248,23 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
   return j;
 }
 
-/// Per-row residuals as CSV.
+/// Per-row residuals as CSV (io::residual_columns).
 inline std::string residual_csv(const Dataset& data, const FitResult& r) {
-  std::string out =
-      "line,group,e,e_m,psi_a,phi_a,sigma3_kPa,G_MPa,G_model_MPa,residual_ln,relative_error,used_"
-      "in\n";
-  char buf[512];
+  std::string out;
+  for (const io::Column& c : io::residual_columns) {
+    if (!out.empty()) out += ',';
+    out += c.name;
+  }
+  out += '\n';
+  const auto g10 = [](double x) { return io::format_significant(x, 10); };
+  const auto e6 = [](double x) { return io::format_exponent(x, 6); };
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const Measurement& m = data.rows[i];
     const RowResult& rr = r.rows[i];
-    std::string g = m.group;
-    if (g.find_first_of(",\"\n\r") != std::string::npos) {
-      std::string q = "\"";
-      for (char c : g) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      g = q + "\"";
-    }
-    std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6e,%.6e,", m.e,
-                  m.e_m(), m.psi_a, m.phi_a(), m.sigma3 / 1e3, m.G / 1e6, rr.G_model / 1e6,
-                  rr.residual_ln, rr.relative_error);
-    out += std::to_string(m.line) + "," + g + buf + rr.used_in + "\n";
+    out += std::to_string(m.line) + ',' + io::csv_field(m.group) + ',' + g10(m.e) + ',' +
+           g10(m.e_m()) + ',' + g10(m.psi_a) + ',' + g10(m.phi_a()) + ',' + g10(m.sigma3 / 1e3) +
+           ',' + g10(m.G / 1e6) + ',' + g10(rr.G_model / 1e6) + ',' + e6(rr.residual_ln) + ',' +
+           e6(rr.relative_error) + ',' + rr.used_in + '\n';
   }
   return out;
 }

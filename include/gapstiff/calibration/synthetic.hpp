@@ -21,7 +21,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -31,6 +30,8 @@
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/homogenized.hpp"
+#include "gapstiff/io/csv.hpp"
+#include "gapstiff/io/format.hpp"
 #include "gapstiff/presets.hpp"
 
 namespace gapstiff::calibration {
@@ -171,18 +172,9 @@ inline std::string to_csv(const Dataset& d, const std::vector<std::string>& comm
   out += "group,e,psi_a,sigma3_kPa,G_MPa,rho_f,rho_a";
   if (d.e_min_a) out += ",e_min_a";
   out += "\n";
-  char buf[64];
-  auto num = [&](double x) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    return std::string(buf);
-  };
+  auto num = [&](double x) { return io::format_significant(x, digits); };
   for (const auto& m : d.rows) {
-    std::string g = m.group;
-    if (g.find_first_of(",\"\n") != std::string::npos) {
-      std::string q = "\"";
-      for (char c : g) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      g = q + "\"";
-    }
+    const std::string g = io::csv_field(m.group);
     out += g + "," + num(m.e) + "," + num(m.psi_a) + "," + num(m.sigma3 / units::kPa) + "," +
            num(m.G / units::MPa) + "," + num(m.rho_f) + "," + num(m.rho_a);
     if (d.e_min_a) out += "," + num(*d.e_min_a);
