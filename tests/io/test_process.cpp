@@ -26,6 +26,17 @@ TEST_CASE("arguments reach the program unchanged, with no shell between", "[io][
   CHECK_FALSE(std::filesystem::exists("X"));
 }
 
+TEST_CASE("the child runs in the working folder asked for", "[io][process]") {
+  const gapstiff_test::TempDir dir;
+  ProgramOptions o;
+  o.working_directory = dir.path();
+  const auto run = run_program({"pwd"}, o);
+  REQUIRE(run.ok());
+  CHECK(run.output == dir.path() + "\n");
+  o.working_directory = dir / "missing";
+  CHECK_FALSE(run_program({"pwd"}, o).started);
+}
+
 TEST_CASE("standard input is fed and standard output read without deadlock", "[io][process]") {
   std::string big(5u << 20, '\0');
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>('a' + i % 23);

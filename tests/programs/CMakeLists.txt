@@ -72,3 +72,18 @@ if(TARGET gapstiff_speed_vs_error)
     set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")
   endforeach()
 endif()
+
+# The programs' outputs (injection, awkward paths, an output that is an input, --compare's
+# outputs): a Catch2 test that runs them through the library's argument-vector spawn.
+if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver AND TARGET gapstiff_speed_vs_error)
+  find_package(nlohmann_json 3 REQUIRED)
+  gapstiff_add_catch_test(program_output_tests SOURCES test_outputs.cpp
+    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs;cli" TIMEOUT 300)
+  target_compile_definitions(program_output_tests PRIVATE
+    GAPSTIFF_CALIBRATE="$<TARGET_FILE:gapstiff_calibrate>"
+    GAPSTIFF_UMAT_DRIVER="$<TARGET_FILE:gapstiff_umat_driver>"
+    GAPSTIFF_SPEED_VS_ERROR="$<TARGET_FILE:gapstiff_speed_vs_error>"
+    GAPSTIFF_EXAMPLES_DATA="${PROJECT_SOURCE_DIR}/examples/data")
+  add_dependencies(program_output_tests gapstiff_calibrate gapstiff_umat_driver
+                   gapstiff_speed_vs_error)
+endif()

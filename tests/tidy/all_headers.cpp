@@ -10,6 +10,7 @@
 #include <gapstiff/io/format.hpp>
 #include <gapstiff/io/gnuplot.hpp>
 #include <gapstiff/io/header.hpp>
+#include <gapstiff/io/named_preset.hpp>
 #include <gapstiff/io/output_set.hpp>
 #include <gapstiff/io/process.hpp>
 #include <gapstiff/io/read_file.hpp>

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <fstream>
 #include <gapstiff/errors.hpp>
+#include <gapstiff/io/output_set.hpp>
+#include <gapstiff/io/same_file.hpp>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "repeats per timing (the median is reported)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  app.add_option("--csv", csv, "also write the rows as CSV (atomically)");
+  app.add_option("--csv", csv, "also write the rows as CSV (with the picture: both or neither)");
   app.add_option("--plot", plot, "draw time against error (log-log) into FILE.svg (gnuplot)");
   app.add_option("--sections", sections, "comma-separated sections to run: model, calibration, dem")
       ->capture_default_str();
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> chosen = parse_sections(sections);
     if (!plot.empty()) speed_vs_error::check_plot_request(plot);
+    gapstiff::io::refuse_overlapping_files({}, {{"--csv", csv}, {"--plot", plot}});
     cal.robust = cal_loss == "cauchy" ? gapstiff::calibration::LossKind::cauchy
                                       : gapstiff::calibration::LossKind::huber;
     std::vector<speed_vs_error::Row> rows;
@@ -134,11 +137,11 @@ int main(int argc, char** argv) {
                                      "DEM REV size (static probe, fines at 100 kPa)");
       done("dem");
     }
-    if (!csv.empty()) speed_vs_error::write_csv(rows, csv);
-    if (!plot.empty()) {
-      speed_vs_error::write_plot(rows, plot);
-      std::printf("\npicture: %s\n", plot.c_str());
-    }
+    gapstiff::io::OutputSet outputs;  // written together, all or none
+    if (!csv.empty()) outputs.add(csv, speed_vs_error::rows_csv(rows));
+    if (!plot.empty()) outputs.add(plot, speed_vs_error::render_plot(rows, plot));
+    outputs.commit();
+    if (!plot.empty()) std::printf("\npicture: %s\n", plot.c_str());
     return 0;
   } catch (const gapstiff::output_error& ex) {
     std::cerr << "gapstiff-speed-vs-error: " << ex.what() << "\n";

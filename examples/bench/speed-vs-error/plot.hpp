@@ -1,13 +1,13 @@
 // The picture of the report: time per unit against error on log-log axes, one point set per
-// section, drawn by gnuplot into an SVG written atomically (gnuplot draws a temporary file in the
-// destination's folder, which is renamed over the destination).
+// section, drawn by gnuplot (started without a shell, the picture read from its standard output)
+// and written with the CSV, all or none.
 #pragma once
 
 #include <cmath>
-#include <cstdio>
-#include <gapstiff/calibration/plot.hpp>
+#include <gapstiff/errors.hpp>
+#include <gapstiff/io/format.hpp>
+#include <gapstiff/io/gnuplot.hpp>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,14 +26,7 @@ inline std::string section_label(const std::string& s) {
   return s;
 }
 
-/// A gnuplot single-quoted string's contents (quotes doubled; drawn with noenhanced).
-inline std::string gnuplot_text(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out;
-}
-
-/// The gnuplot script drawing `rows` into `output` (SVG).
+/// The gnuplot script drawing `rows` into `output` (SVG; standard output when empty).
 inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std::string& output) {
   std::vector<std::string> order;
   std::map<std::string, std::string> data;
@@ -49,9 +42,8 @@ inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std
       e = plot_error_floor;
       ++clamped;
     }
-    char line[96];
-    std::snprintf(line, sizeof line, "%.6e %.6e\n", r.seconds, e);
-    data[r.section] += line;
+    data[r.section] += gapstiff::io::format_exponent(r.seconds, 6) + " " +
+                       gapstiff::io::format_exponent(e, 6) + "\n";
   }
   std::string title = "gapstiff: time per unit against error";
   if (clamped > 0)
@@ -61,8 +53,8 @@ inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std
     title += " (" + std::to_string(skipped) + " rows without a finite error left out)";
   std::string s = "# gapstiff-speed-vs-error picture; run: gnuplot THIS_FILE\n";
   s += "set terminal svg size 1000,650 dynamic font 'sans,12'\n";
-  s += "set output '" + gnuplot_text(output) + "'\n";
-  s += "set title '" + gnuplot_text(title) + "' noenhanced\n";
+  s += gapstiff::io::gnuplot_set_output(output);
+  s += "set title " + gapstiff::io::gnuplot_string(title) + " noenhanced\n";
   s += "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n";
   s += "set xlabel 'median time per unit (s)'\n";
   s += "set ylabel 'error (each section''s own measure, see the tables)'\n";
@@ -79,8 +71,8 @@ inline std::string speed_vs_error_script(const std::vector<Row>& rows, const std
     for (std::size_t k = 0; k < order.size(); ++k) {
       if (k > 0) s += ", \\\n     ";
       s += "$S" + std::to_string(k) + " u 1:2 w p pt " + std::to_string(points[k % 5]) +
-           " ps 1.3 lc rgb '" + colors[k % 5] + "' title '" +
-           gnuplot_text(section_label(order[k])) + "'";
+           " ps 1.3 lc rgb '" + colors[k % 5] + "' title " +
+           gapstiff::io::gnuplot_string(section_label(order[k]));
     }
     s += "\n";
   }
@@ -95,22 +87,17 @@ inline void check_plot_request(const std::string& path) {
   if (path.size() < ext.size() || path.compare(path.size() - ext.size(), ext.size(), ext) != 0) {
     throw gapstiff::input_error("--plot", "'" + path + "': the picture must be an .svg file");
   }
-  if (!gapstiff::calibration::gnuplot_available()) {
-    throw gapstiff::input_error(
-        "--plot", "'" + path + "': gnuplot (" + gapstiff::calibration::gnuplot_command() +
-                      ") not found: install it (Debian: apt-get install gnuplot-nox) or "
-                      "set GAPSTIFF_GNUPLOT to its path");
+  if (!gapstiff::io::gnuplot_available()) {
+    throw gapstiff::input_error("--plot", "'" + path + "': gnuplot (" +
+                                              gapstiff::io::gnuplot_program() +
+                                              ") not found: install it (Debian: apt-get install "
+                                              "gnuplot-nox) or set GAPSTIFF_GNUPLOT to its path");
   }
 }
 
-/// Draws the picture into a temporary SVG next to `path` and renames it over `path`.
-inline void write_plot(const std::vector<Row>& rows, const std::string& path) {
-  const std::string tmp = gapstiff::calibration::render_script_to_temporary(
-      path, [&](const std::string& out) { return speed_vs_error_script(rows, out); });
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw gapstiff::output_error("cannot rename a temporary file onto '" + path + "'");
-  }
+/// The picture of `rows` for `path` (its bytes, drawn by gnuplot); throws output_error.
+inline std::string render_plot(const std::vector<Row>& rows, const std::string& path) {
+  return gapstiff::io::render_gnuplot(speed_vs_error_script(rows, ""), path);
 }
 
 }  // namespace speed_vs_error

@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <gapstiff/io/atomic_file.hpp>
+#include <gapstiff/io/csv.hpp>
+#include <gapstiff/io/format.hpp>
 #include <string>
 #include <vector>
 
@@ -37,19 +38,6 @@ double median_seconds(int repeats, F&& f, bool warm_up = true) {
   return t[t.size() / 2];
 }
 
-inline std::string format_time(double s) {
-  char buf[64];
-  if (s < 1e-6)
-    std::snprintf(buf, sizeof buf, "%.2f ns", s * 1e9);
-  else if (s < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.2f us", s * 1e6);
-  else if (s < 1.0)
-    std::snprintf(buf, sizeof buf, "%.2f ms", s * 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.2f s", s);
-  return buf;
-}
-
 /// A Markdown table cell: '|' escaped so it does not end the cell.
 inline std::string markdown_cell(const std::string& s) {
   std::string out;
@@ -67,21 +55,25 @@ inline void print_markdown(const std::vector<Row>& rows, const std::string& sect
       title.c_str());
   for (const Row& r : rows) {
     if (r.section != section) continue;
-    std::printf("| %s | %s | %s / %s | %.3g | %s |\n", markdown_cell(r.method).c_str(),
-                markdown_cell(r.setting).c_str(), format_time(r.seconds).c_str(), r.per.c_str(),
-                r.error, markdown_cell(r.error_kind).c_str());
+    std::printf("| %s | %s | %s / %s | %s | %s |\n", markdown_cell(r.method).c_str(),
+                markdown_cell(r.setting).c_str(), gapstiff::io::format_duration(r.seconds).c_str(),
+                r.per.c_str(), gapstiff::io::format_significant(r.error, 3).c_str(),
+                markdown_cell(r.error_kind).c_str());
   }
   std::fflush(stdout);
 }
 
-inline void write_csv(const std::vector<Row>& rows, const std::string& path) {
-  gapstiff::io::AtomicOutput out(path);
-  out.stream() << "section,method,setting,seconds,per,error,error_kind\n";
+/// The rows as CSV (section,method,setting,seconds,per,error,error_kind; the texts quoted).
+inline std::string rows_csv(const std::vector<Row>& rows) {
+  using gapstiff::io::csv_quoted;
+  using gapstiff::io::format_significant;
+  std::string out = "section,method,setting,seconds,per,error,error_kind\n";
   for (const Row& r : rows) {
-    out.stream() << r.section << ",\"" << r.method << "\",\"" << r.setting << "\"," << r.seconds
-                 << ',' << r.per << ',' << r.error << ",\"" << r.error_kind << "\"\n";
+    out += r.section + ',' + csv_quoted(r.method) + ',' + csv_quoted(r.setting) + ',' +
+           format_significant(r.seconds) + ',' + r.per + ',' + format_significant(r.error) + ',' +
+           csv_quoted(r.error_kind) + '\n';
   }
-  out.commit();
+  return out;
 }
 
 }  // namespace speed_vs_error

@@ -5,9 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <gapstiff/gapstiff.hpp>
-#include <gapstiff/io/atomic_file.hpp>
+#include <gapstiff/io/gnuplot.hpp>
+#include <gapstiff/io/output_set.hpp>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -71,6 +71,37 @@ void print_row(std::ostream& os, const Row& r) {
      << fmt("%9.5f", r.e) << fmt("%9.5f", r.phi_a) << fmt("%12.4f", r.G_secant / 1e6)
      << fmt("%12.4f", r.G_closed / 1e6) << fmt("%11.2e", (r.G_secant - r.G_closed) / r.G_closed)
      << fmt("%13.4f", r.G_closed_p / 1e6) << '\n';
+}
+
+/// The gnuplot script of the two panels: the data from `data` (a quoted file name or a
+/// datablock), the picture into `output` (standard output when empty).
+std::string paths_script(const std::string& data, const std::string& output,
+                         const std::string& preset, double psi_a) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1200,520 font ',10'\n"
+     << gapstiff::io::gnuplot_set_output(output)
+     << "set termoption noenhanced\nset multiplot layout 1,2\n"
+     << "set title 'G of libgapstiff_umat vs closed-form shear_modulus (" << preset
+     << ", psi_a = " << psi_a << ")'\n"
+     << "set xlabel \"sigma_3 [kPa]\"\nset ylabel 'G [MPa]'\nset logscale xy\nset xrange "
+        "[8:500]\nset key top left\n"
+     << "plot " << data
+     << " index 0 using 3:7 with lines lw 2 title \"closed form, "
+        "isotropic (e, p')\", \\\n"
+     << "     '' index 0 using 3:6 with points pt 6 ps 1.5 title 'UMAT, isotropic', \\\n"
+     << "     '' index 1 using 3:7 with lines lw 2 dt 2 title 'closed form, oedometric', \\\n"
+     << "     '' index 1 using 3:6 with points pt 4 title 'UMAT, oedometric', \\\n"
+     << "     '' index 2 using 3:7 with points pt 7 ps 1.5 title 'closed form, triaxial start', "
+        "\\\n"
+     << "     '' index 2 using 3:6 with points pt 2 ps 2 title 'UMAT q/(3 eps_s) at 1e-4'\n"
+     << "unset logscale\nset autoscale xy\nset title \"closed stress cycle at p' = 100 kPa: strain "
+        "path (does not close)\"\n"
+     << "set xlabel 'eps_v'\nset ylabel 'eps_s'\nset key bottom right\n"
+     << "plot " << data
+     << " index 3 using 1:2 with linespoints pt 7 ps 0.5 title "
+        "'UMAT'\n"
+     << "unset multiplot\nset output\n";
+  return gp.str();
 }
 
 }  // namespace
@@ -265,7 +296,7 @@ int main(int argc, char** argv) {
             << " J/m^3; zero for a hyperelastic law); strain residue eps_v = " << residue_eps_v
             << ", eps_s = " << residue_eps_s << "\n";
 
-  // --- data, script and picture (atomic) --------------------------------------------------------
+  // --- data, script and picture (written together, all or none) --------------------------------
   std::ostringstream dat;
   dat << "# gapstiff-umat-driver: path strain p'[kPa] sigma3[kPa] e phi_a G_secant[MPa] "
          "G_closed[MPa]\n";
@@ -283,51 +314,34 @@ int main(int argc, char** argv) {
         << ' ' << r.G_secant / 1e6 << ' ' << r.G_closed / 1e6 << '\n';
   dat << "\n\n" << cycle_data.str();  // index 3: eps_v eps_s p'[kPa] q[kPa]
   const std::string png = out + ".png";
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,520 font ',10'\n"
-     << "set output '" << png << ".tmp'\n"
-     << "set termoption noenhanced\nset multiplot layout 1,2\n"
-     << "set title 'G of libgapstiff_umat vs closed-form shear_modulus (" << preset->key
-     << ", psi_a = " << psi_a << ")'\n"
-     << "set xlabel \"sigma_3 [kPa]\"\nset ylabel 'G [MPa]'\nset logscale xy\nset xrange "
-        "[8:500]\nset key top left\n"
-     << "plot '" << out
-     << ".dat' index 0 using 3:7 with lines lw 2 title \"closed form, "
-        "isotropic (e, p')\", \\\n"
-     << "     '' index 0 using 3:6 with points pt 6 ps 1.5 title 'UMAT, isotropic', \\\n"
-     << "     '' index 1 using 3:7 with lines lw 2 dt 2 title 'closed form, oedometric', \\\n"
-     << "     '' index 1 using 3:6 with points pt 4 title 'UMAT, oedometric', \\\n"
-     << "     '' index 2 using 3:7 with points pt 7 ps 1.5 title 'closed form, triaxial start', "
-        "\\\n"
-     << "     '' index 2 using 3:6 with points pt 2 ps 2 title 'UMAT q/(3 eps_s) at 1e-4'\n"
-     << "unset logscale\nset autoscale xy\nset title \"closed stress cycle at p' = 100 kPa: strain "
-        "path (does not close)\"\n"
-     << "set xlabel 'eps_v'\nset ylabel 'eps_s'\nset key bottom right\n"
-     << "plot '" << out
-     << ".dat' index 3 using 1:2 with linespoints pt 7 ps 0.5 title "
-        "'UMAT'\n"
-     << "unset multiplot\nset output\n";
+  gapstiff::io::OutputSet outputs;
+  outputs.add(out + ".dat", dat.str());
+  outputs.add(out + ".gp", paths_script(gapstiff::io::gnuplot_string(out + ".dat"), png,
+                                        std::string(preset->key), psi_a));
+  bool plotted = false;
+  std::string no_picture;
   try {
-    gapstiff::io::write_file_atomically(out + ".dat", dat.str());
-    gapstiff::io::write_file_atomically(out + ".gp", gp.str());
+    if (!no_plot && gapstiff::io::gnuplot_available()) {
+      // The picture is drawn from the same script with the data inline and sent to gnuplot's
+      // standard output, then written with the data and the script, all or none.
+      const std::string inline_data = "$paths << EOD\n" + dat.str() + "EOD\n";
+      outputs.add(
+          png, gapstiff::io::render_gnuplot(
+                   inline_data + paths_script("$paths", "", std::string(preset->key), psi_a), png));
+      plotted = true;
+    } else if (!no_plot) {
+      no_picture = "gnuplot (" + gapstiff::io::gnuplot_program() +
+                   ") not found: the picture was NOT drawn; run 'gnuplot " + out +
+                   ".gp' once gnuplot is installed";
+    }
+    outputs.commit();
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
     return 1;
   }
   std::cout << "\nwrote " << out << ".dat and " << out << ".gp\n";
-  bool plotted = false;
-  if (!no_plot) {
-    const std::string cmd = "gnuplot '" + out + ".gp'";
-    if (std::system(cmd.c_str()) == 0 && std::rename((png + ".tmp").c_str(), png.c_str()) == 0) {
-      std::cout << "wrote " << png << '\n';
-      plotted = true;
-    } else {
-      std::cerr << "gapstiff-umat-driver: gnuplot failed; the data and script are written, run "
-                   "'gnuplot "
-                << out << ".gp' yourself\n";
-      std::remove((png + ".tmp").c_str());
-    }
-  }
+  if (plotted) std::cout << "wrote " << png << '\n';
+  if (!no_picture.empty()) std::cerr << "gapstiff-umat-driver: " << no_picture << '\n';
   if (!ok) {
     std::cerr << "gapstiff-umat-driver: the UMAT refused an increment (see the log above)\n";
     return 1;

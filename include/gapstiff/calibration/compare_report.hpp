@@ -120,7 +120,7 @@ inline std::string comparison_gnuplot_script(const Dataset& d,
                                              const std::vector<ModelScore>& scores,
                                              PlotFormat format, const std::string& output,
                                              const std::string& title, std::size_t count = 3) {
-  auto g = [](double x, int digits = 6) { return io::format_significant(x, digits); };
+  using detail::g;
   std::vector<int> level_of;
   const std::vector<double> levels = detail::stress_levels(d, level_of);
   std::vector<const ModelScore*> best;

@@ -8,30 +8,31 @@
 /// so points and curves compare like with like; the curve is
 /// G(phi_a) = A sigma_r e_ref^-alpha (sigma_level / sigma_r)^n (phi_tilde / (phi_tilde -
 /// phi_a))^eta. Output is a self-contained gnuplot script (data in datablocks) rendered by gnuplot
-/// to SVG or PNG (pngcairo). Where gnuplot is absent the script is still written so the user can
-/// run it.
+/// to SVG or PNG (pngcairo), started without a shell (io/gnuplot.hpp). Where gnuplot is absent
+/// the script is still written so the user can run it.
 #pragma once
-
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
-#include "gapstiff/calibration/fit.hpp"
-#include "gapstiff/io/atomic_file.hpp"
+#include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/parameter_vector.hpp"
+#include "gapstiff/errors.hpp"
+#include "gapstiff/io/format.hpp"
+#include "gapstiff/io/gnuplot.hpp"
 
 namespace gapstiff::calibration {
 
 enum class PlotFormat { svg, png };
 
-/// The format from a file name's extension, or throws input_error naming the file.
-inline PlotFormat plot_format(const std::string& path) {
+/// The format from a file name's extension (.svg or .png, any case), or nothing.
+inline std::optional<PlotFormat> plot_format_of(const std::string& path) {
   auto ends = [&](const char* ext) {
     const std::string e(ext);
     if (path.size() < e.size()) return false;
@@ -42,6 +43,12 @@ inline PlotFormat plot_format(const std::string& path) {
   };
   if (ends(".svg")) return PlotFormat::svg;
   if (ends(".png")) return PlotFormat::png;
+  return std::nullopt;
+}
+
+/// The format from a file name's extension, or throws input_error naming the file.
+inline PlotFormat plot_format(const std::string& path) {
+  if (const auto f = plot_format_of(path)) return *f;
   throw input_error(path, "unknown picture format (use a .svg or .png file name)");
 }
 
@@ -82,36 +89,29 @@ inline std::vector<double> stress_levels(const Dataset& d, std::vector<int>& lev
   return levels;
 }
 
-inline std::string gp_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "''";
-    else if (c == '\n' || c == '\r')
-      q += ' ';
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
-inline std::string g(double x, int sig = 6) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", sig, x);
-  return buf;
-}
-
 }  // namespace detail
 
-/// The gnuplot script that draws both panels into `output` (format from its extension).
-inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const std::string& output,
-                                  const std::string& title) {
-  using detail::g;
-  const PlotFormat fmt = plot_format(output);
-  const Parameters<double> p = r.model();
-  std::vector<int> level_of;
-  const std::vector<double> levels = detail::stress_levels(d, level_of);
-  // Reference matrix void ratio: median e_m of the pure fines (all rows if none).
+namespace detail {
+
+inline std::string g(double x, int digits = 6) { return io::format_significant(x, digits); }
+
+/// What both panels are drawn from: the fitted constants, the stress levels and each row's
+/// level, the reference matrix void ratio, the axes' ranges.
+struct PlotLayout {
+  Parameters<double> p;
+  std::vector<double> levels;       ///< Pa
+  std::vector<int> level_of;        ///< per row
+  double e_ref = 0.0;               ///< median e_m of the pure fines (all rows if none), 3 digits
+  bool structure = false;           ///< panel (b) against phi_a (else against e_m: pure fines only)
+  double phi_end = 0.0;             ///< panel (b)'s phi_a range
+  double lo = 1e300, hi = 0.0;      ///< panel (a)'s range, MPa
+  double e_lo = 1e300, e_hi = 0.0;  ///< panel (b)'s e_m range (pure fines)
+};
+
+inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
+  PlotLayout L;
+  L.p = r.model();
+  L.levels = stress_levels(d, L.level_of);
   std::vector<double> em;
   for (const auto& m : d.rows) {
     if (m.is_matrix()) em.push_back(m.e_m());
@@ -120,85 +120,77 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
     for (const auto& m : d.rows) em.push_back(m.e_m());
   }
   std::sort(em.begin(), em.end());
-  const double e_ref = std::stod(g(em[em.size() / 2], 3));
-  double max_phi = 0.0, lo = 1e300, hi = 0.0;
+  L.e_ref = std::stod(g(em[em.size() / 2], 3));
+  double max_phi = 0.0;
   for (std::size_t i = 0; i < d.rows.size(); ++i) {
     max_phi = std::max(max_phi, d.rows[i].phi_a());
-    lo = std::min({lo, d.rows[i].G, r.rows[i].G_model});
-    hi = std::max({hi, d.rows[i].G, r.rows[i].G_model});
+    L.lo = std::min({L.lo, d.rows[i].G, r.rows[i].G_model});
+    L.hi = std::max({L.hi, d.rows[i].G, r.rows[i].G_model});
   }
-  lo /= 1e6 * 1.12;
-  hi *= 1.12 / 1e6;
-  const bool structure = std::isfinite(r.parameters[eta_index].value) && max_phi > 0.0;
-  const double phi_end = structure ? std::min(1.12 * max_phi + 0.01, 0.97 * p.phi_tilde) : 0.0;
-  double e_lo = 1e300, e_hi = 0.0;
+  L.lo /= 1e6 * 1.12;
+  L.hi *= 1.12 / 1e6;
+  L.structure = std::isfinite(r.parameters[eta_index].value) && max_phi > 0.0;
+  L.phi_end = L.structure ? std::min(1.12 * max_phi + 0.01, 0.97 * L.p.phi_tilde) : 0.0;
   for (const auto& m : d.rows) {
-    e_lo = std::min(e_lo, m.e_m());
-    e_hi = std::max(e_hi, m.e_m());
+    L.e_lo = std::min(L.e_lo, m.e_m());
+    L.e_hi = std::max(L.e_hi, m.e_m());
   }
-  e_lo = 0.97 * e_lo;
-  e_hi = 1.03 * e_hi;
-  // Panel (b)'s ordinate: G normalised to e_ref (mixtures) and to the row's stress level.
-  auto normalised = [&](std::size_t i) {
-    const Measurement& m = d.rows[i];
-    const double lv = levels[static_cast<std::size_t>(level_of[i])];
-    const double void_factor = structure ? std::pow(m.e_m() / e_ref, p.alpha) : 1.0;
-    return m.G * void_factor * std::pow(lv / (m.mu_sigma * m.sigma3), p.n);
-  };
+  L.e_lo = 0.97 * L.e_lo;
+  L.e_hi = 1.03 * L.e_hi;
+  return L;
+}
+
+/// Panel (b)'s ordinate of row i: G normalised to e_ref (mixtures) and to the row's level.
+inline double normalised_G(const Dataset& d, const PlotLayout& L, std::size_t i) {
+  const Measurement& m = d.rows[i];
+  const double lv = L.levels[static_cast<std::size_t>(L.level_of[i])];
+  const double void_factor = L.structure ? std::pow(m.e_m() / L.e_ref, L.p.alpha) : 1.0;
+  return m.G * void_factor * std::pow(lv / (m.mu_sigma * m.sigma3), L.p.n);
+}
+
+inline const char* level_color(std::size_t l) {
   const char* colors[8] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                            "#E69F00", "#56B4E9", "#000000", "#999999"};
+  return colors[l % 8];
+}
 
+/// The data blocks: per stress level, $Ll (G_model G_measured phi_a G_normalised, MPa) and the
+/// fitted curve $Cl (G against phi_a, or against e_m for pure fines: the paper's Fig. 8).
+inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L) {
+  const Parameters<double>& p = L.p;
   std::string s;
-  s += "# gapstiff-calibrate: " + title + "\n";
-  s += "# Run: gnuplot THIS_FILE  (needs gnuplot >= 5 for datablocks)\n";
-  if (fmt == PlotFormat::svg) {
-    s += "set terminal svg size 1280,560 dynamic enhanced font 'Helvetica,15' background rgb "
-         "'white'\n";
-  } else {
-    s +=
-        "set terminal pngcairo size 1920,840 enhanced font 'Helvetica,21' background rgb 'white'\n";
-  }
-  s += "set output " + detail::gp_quote(output) + "\n";
-  s += "set encoding utf8\nset border lw 1.2\nset tics out nomirror\nset grid lc rgb '#dddddd' lw "
-       "1\n";
-  s += "set key top left reverse Left samplen 2 spacing 1.15 box lc rgb '#bbbbbb' opaque\n";
-  // Data: one block per stress level: G_model G_measured phi_a G_normalised (MPa).
-  for (std::size_t l = 0; l < levels.size(); ++l) {
+  for (std::size_t l = 0; l < L.levels.size(); ++l) {
     s += "$L" + std::to_string(l) + " << EOD\n";
     for (std::size_t i = 0; i < d.rows.size(); ++i) {
-      if (level_of[i] != static_cast<int>(l)) continue;
+      if (L.level_of[i] != static_cast<int>(l)) continue;
       const Measurement& m = d.rows[i];
       s += g(r.rows[i].G_model / 1e6, 8) + " " + g(m.G / 1e6, 8) + " " +
-           g(structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised(i) / 1e6, 8) + "\n";
+           g(L.structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised_G(d, L, i) / 1e6, 8) + "\n";
     }
     s += "EOD\n";
-    // The fitted curve of this level.
     s += "$C" + std::to_string(l) + " << EOD\n";
     const int steps = 200;
     for (int k = 0; k <= steps; ++k) {
-      if (structure) {
-        const double phi = phi_end * k / steps;
+      if (L.structure) {
+        const double phi = L.phi_end * k / steps;
         const double gm =
-            p.A * p.sigma_r * std::pow(e_ref, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+            p.A * p.sigma_r * std::pow(L.e_ref, -p.alpha) * std::pow(L.levels[l] / p.sigma_r, p.n);
         const double xi = std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta);
         s += g(phi, 8) + " " + g(gm * xi / 1e6, 8) + "\n";
-      } else {  // pure fines only: G against e_m (the paper's Fig. 8)
-        const double e = e_lo + (e_hi - e_lo) * k / steps;
+      } else {
+        const double e = L.e_lo + (L.e_hi - L.e_lo) * k / steps;
         const double gm =
-            p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(levels[l] / p.sigma_r, p.n);
+            p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(L.levels[l] / p.sigma_r, p.n);
         s += g(e, 8) + " " + g(gm / 1e6, 8) + "\n";
       }
     }
     s += "EOD\n";
   }
-  s += "set multiplot layout 1,2 title " + detail::gp_quote(title) + " noenhanced font ',16'\n";
-  // Panel (a).
-  s += "set title '(a) Measured against predicted'\n";
-  s += "set logscale xy\nset size square\n";
-  s += "set xrange [" + g(lo, 4) + ":" + g(hi, 4) + "]\nset yrange [" + g(lo, 4) + ":" + g(hi, 4) +
-       "]\n";
-  s += "set xlabel 'G predicted (MPa)'\nset ylabel 'G measured (MPa)'\n";
-  // 1-2-5 tick labels on the log axes.
+  return s;
+}
+
+/// 1-2-5 tick labels of a log axis from lo to hi (denser for a short range).
+inline std::string log_ticks(double lo, double hi) {
   std::string ticks;
   for (double dec = std::pow(10.0, std::floor(std::log10(lo))); dec <= hi; dec *= 10.0) {
     const std::vector<double> steps = hi / lo < 4.0 ? std::vector<double>{1, 1.5, 2, 3, 4, 5, 6, 8}
@@ -209,93 +201,102 @@ inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const st
       if (t >= lo && t <= hi) ticks += std::string(ticks.empty() ? "" : ", ") + g(t, 3);
     }
   }
+  return ticks;
+}
+
+/// Panel (a): measured against predicted, log-log, with the 1:1 line and +-10 % bands.
+inline std::string panel_measured_against_predicted(const PlotLayout& L) {
+  std::string s = "set title '(a) Measured against predicted'\n";
+  s += "set logscale xy\nset size square\n";
+  s += "set xrange [" + g(L.lo, 4) + ":" + g(L.hi, 4) + "]\nset yrange [" + g(L.lo, 4) + ":" +
+       g(L.hi, 4) + "]\n";
+  s += "set xlabel 'G predicted (MPa)'\nset ylabel 'G measured (MPa)'\n";
+  const std::string ticks = log_ticks(L.lo, L.hi);
   s += "set xtics (" + ticks + ")\nset ytics (" + ticks + ")\nset mxtics 10\nset mytics 10\n";
   s += "plot x w l lc rgb '#333333' lw 1.5 title '1:1', \\\n";
   s += "     1.1*x w l lc rgb '#888888' dt 2 lw 1.2 title '±10 %', 0.9*x w l lc rgb '#888888' dt 2 "
        "lw 1.2 notitle";
-  for (std::size_t l = 0; l < levels.size(); ++l) {
-    const std::string c = colors[l % 8];
-    s += ", \\\n     $L" + std::to_string(l) + " u 1:2 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" +
-         g(levels[l] / 1e3, 4) + " kPa'";
+  for (std::size_t l = 0; l < L.levels.size(); ++l) {
+    s += ", \\\n     $L" + std::to_string(l) + " u 1:2 w p pt 7 ps 1.5 lc rgb '" + level_color(l) +
+         "' title '" + g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  s += "\n";
-  // Panel (b).
-  // Keep the data readable: the curves rise to the pole at phi_tilde; clip them above the data.
+  return s + "\n";
+}
+
+/// Panel (b): G against phi_a with each level's curve (or against e_m for pure fines), the
+/// ordinate clipped above the data (the curves rise to the pole at phi_tilde).
+inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
+                                           const PlotLayout& L) {
   double top = 0.0;
-  for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised(i));
-  s += "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) +
-       "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
-  if (structure) {
-    s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(e_ref, 3) + "'\n";
+  for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised_G(d, L, i));
+  std::string s =
+      "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) +
+      "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
+  if (L.structure) {
+    s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(L.e_ref, 3) + "'\n";
     s += "set xlabel 'coarse volume fraction φ_a'\n";
-    s += "set ylabel 'G (e_m/" + g(e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
-    s += "set xrange [0:" + g(std::max(phi_end, 0.05), 3) + "]\n";
+    s += "set ylabel 'G (e_m/" + g(L.e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
+    s += "set xrange [0:" + g(std::max(L.phi_end, 0.05), 3) + "]\n";
   } else {
     s += "set title '(b) G against matrix void ratio (pure fines)'\n";
     s += "set xlabel 'matrix void ratio e_m'\n";
     s += "set ylabel 'G (σ_{level}/σ_3)^{n}  (MPa)'\n";
-    s += "set xrange [" + g(e_lo, 3) + ":" + g(e_hi, 3) + "]\n";
+    s += "set xrange [" + g(L.e_lo, 3) + ":" + g(L.e_hi, 3) + "]\n";
     s += "set key bottom left\n";  // the curves fall with e_m: the lower left is free
   }
   std::string model_title = "model";
-  if (structure) {
-    model_title += ", η = " + g(r.parameters[eta_index].value, 3) + ", φ̃_a = " + g(p.phi_tilde, 3);
+  if (L.structure) {
+    model_title +=
+        ", η = " + g(r.parameters[eta_index].value, 3) + ", φ̃_a = " + g(L.p.phi_tilde, 3);
   }
   s += "plot NaN w l lc rgb '#333333' lw 2 title '" + model_title + "'";
-  for (std::size_t l = 0; l < levels.size(); ++l) {
-    const std::string c = colors[l % 8];
+  for (std::size_t l = 0; l < L.levels.size(); ++l) {
+    const std::string c = level_color(l);
     const std::string li = std::to_string(l);
     s += ", \\\n     $C" + li + " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
     s += ", \\\n     $L" + li + " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" +
-         g(levels[l] / 1e3, 4) + " kPa'";
+         g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  s += "\nunset multiplot\nunset output\n";
+  return s + "\n";
+}
+
+}  // namespace detail
+
+/// The gnuplot script that draws both panels into `output`, or to gnuplot's standard output when
+/// `output` is empty (render_gnuplot); `format` is the picture's (plot_format of its name).
+inline std::string gnuplot_script(const Dataset& d, const FitResult& r, PlotFormat format,
+                                  const std::string& output, const std::string& title) {
+  const detail::PlotLayout L = detail::plot_layout(d, r);
+  std::string s = "# gapstiff-calibrate: " + title + "\n";
+  s += "# Run: gnuplot THIS_FILE  (needs gnuplot >= 5 for datablocks)\n";
+  s += format == PlotFormat::svg
+           ? "set terminal svg size 1280,560 dynamic enhanced font 'Helvetica,15' background rgb "
+             "'white'\n"
+           : "set terminal pngcairo size 1920,840 enhanced font 'Helvetica,21' background rgb "
+             "'white'\n";
+  s += io::gnuplot_set_output(output);
+  s += "set encoding utf8\nset border lw 1.2\nset tics out nomirror\nset grid lc rgb '#dddddd' lw "
+       "1\n";
+  s += "set key top left reverse Left samplen 2 spacing 1.15 box lc rgb '#bbbbbb' opaque\n";
+  s += detail::plot_data_blocks(d, r, L);
+  s += "set multiplot layout 1,2 title " + io::gnuplot_string(title) + " noenhanced font ',16'\n";
+  s += detail::panel_measured_against_predicted(L);
+  s += detail::panel_against_structure(d, r, L);
+  s += "unset multiplot\nunset output\n";
   return s;
 }
 
-/// The gnuplot command: $GAPSTIFF_GNUPLOT if set, else "gnuplot".
-inline std::string gnuplot_command() {
-  const char* env = std::getenv("GAPSTIFF_GNUPLOT");
-  return env && *env ? std::string(env) : std::string("gnuplot");
+/// The script gnuplot_script writes for `output` (format from its extension).
+inline std::string gnuplot_script(const Dataset& d, const FitResult& r, const std::string& output,
+                                  const std::string& title) {
+  return gnuplot_script(d, r, plot_format(output), output, title);
 }
 
-inline std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// True if the gnuplot command runs.
-inline bool gnuplot_available() {
-  const std::string cmd = shell_quote(gnuplot_command()) + " --version >/dev/null 2>&1";
-  return std::system(cmd.c_str()) == 0;
-}
-
-/// Renders the script that make_script(output_name) returns to a temporary file next to
-/// `output` and returns its name (the caller renames it into place once every other output is
-/// ready). Throws output_error on failure.
-template <class MakeScript>
-std::string render_script_to_temporary(const std::string& output, MakeScript&& make_script) {
-  const std::string ext = plot_format(output) == PlotFormat::svg ? ".svg" : ".png";
-  const std::string tmp_out = output + ".tmp-" + std::to_string(::getpid()) + ext;
-  const std::string tmp_script = output + ".tmp-" + std::to_string(::getpid()) + ".gp";
-  io::write_file_atomically(tmp_script, make_script(tmp_out));
-  const std::string cmd = shell_quote(gnuplot_command()) + " " + shell_quote(tmp_script) + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::remove(tmp_script.c_str());
-  if (rc != 0 || ::access(tmp_out.c_str(), R_OK) != 0) {
-    std::remove(tmp_out.c_str());
-    throw output_error("gnuplot failed to draw '" + output + "' (exit status " +
-                       std::to_string(rc) + ")");
-  }
-  return tmp_out;
-}
-
-/// The calibration picture rendered to a temporary file (see render_script_to_temporary).
-inline std::string render_plot_to_temporary(const Dataset& d, const FitResult& r,
-                                            const std::string& output, const std::string& title) {
-  return render_script_to_temporary(
-      output, [&](const std::string& out) { return gnuplot_script(d, r, out, title); });
+/// The calibration picture for `output` (its bytes, drawn by gnuplot: io::render_gnuplot; the
+/// caller writes them). Throws output_error naming `output` when gnuplot fails.
+inline std::string render_plot(const Dataset& d, const FitResult& r, const std::string& output,
+                               const std::string& title) {
+  return io::render_gnuplot(gnuplot_script(d, r, plot_format(output), "", title), output);
 }
 
 }  // namespace gapstiff::calibration

@@ -36,6 +36,7 @@ struct ProgramOptions {
   std::size_t max_output = std::size_t{1}
                            << 30;  ///< bytes of standard output kept; past it: killed
   std::size_t max_error = std::size_t{64} << 10;  ///< bytes of standard error kept (rest dropped)
+  std::string working_directory{};  ///< the child's working folder; empty: the caller's
 };
 
 /// How a program run ended.
@@ -205,6 +206,14 @@ inline ProgramRun run_program(const std::vector<std::string>& argv,
     ::posix_spawn_file_actions_adddup2(&setup.actions, in_child.get(), STDIN_FILENO);
     ::posix_spawn_file_actions_adddup2(&setup.actions, out_child.get(), STDOUT_FILENO);
     ::posix_spawn_file_actions_adddup2(&setup.actions, err_child.get(), STDERR_FILENO);
+    if (!options.working_directory.empty()) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 29))
+      ::posix_spawn_file_actions_addchdir_np(&setup.actions, options.working_directory.c_str());
+#else
+      run.start_error = "a working folder for the child is not supported on this system";
+      return run;
+#endif
+    }
     sigset_t all;
     sigset_t none;
     ::sigfillset(&all);

@@ -19,6 +19,7 @@
 #include "gapstiff/io/csv.hpp"
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/header.hpp"
+#include "gapstiff/io/named_preset.hpp"
 #include "gapstiff/io/read_file.hpp"
 #include "gapstiff/parameters.hpp"
 #include "gapstiff/presets.hpp"
@@ -42,18 +43,6 @@ inline Parameters<double> with_overrides(const Preset& preset, const ParameterOv
   if (o.eta) p.eta = *o.eta;
   if (o.phi_tilde) p.phi_tilde = *o.phi_tilde;
   return p;
-}
-
-/// The preset named `key`, or input_error naming `source` (and its line and column).
-inline const Preset& find_preset(std::string_view key, const std::string& source,
-                                 std::size_t line = 0, std::size_t column = 0) {
-  if (const Preset* p = presets::find(key)) return *p;
-  std::string known;
-  for (const Preset& q : presets::table2) {
-    known += (known.empty() ? "" : ", ") + std::string(q.key);
-  }
-  throw input_error(source, line, column,
-                    "unknown preset '" + std::string(key) + "' (known: " + known + ")");
 }
 
 /// One state with everything the model needs.

@@ -1,0 +1,206 @@
+/// @file
+/// A calibration run as gapstiff-calibrate makes it, from what its options say to its report and
+/// its output files, so that a program is option parsing over it: --fix and --preset turned into
+/// FitOptions, the outputs checked before any work (picture formats; no output is the input or
+/// another output), the data read, the fit or the model comparison, the text report, and every
+/// output (JSON, residuals, picture and its script) staged in one io::OutputSet to commit all or
+/// none.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gapstiff/calibration/compare.hpp"
+#include "gapstiff/calibration/compare_report.hpp"
+#include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/calibration/fit_options.hpp"
+#include "gapstiff/calibration/parameter_vector.hpp"
+#include "gapstiff/calibration/plot.hpp"
+#include "gapstiff/calibration/report.hpp"
+#include "gapstiff/diagnostic.hpp"
+#include "gapstiff/errors.hpp"
+#include "gapstiff/homogenized.hpp"
+#include "gapstiff/io/format.hpp"
+#include "gapstiff/io/gnuplot.hpp"
+#include "gapstiff/io/output_set.hpp"
+#include "gapstiff/io/same_file.hpp"
+#include "gapstiff/presets.hpp"
+
+namespace gapstiff::calibration {
+
+/// What one run is asked to do.
+struct RunRequest {
+  std::string input;  ///< the CSV file
+  ReadOptions read{};
+  FitOptions fit{};
+  const Preset* preset = nullptr;  ///< the Table 2 row shown beside the fit, if any
+  bool compare = false;            ///< rank every model (compare.hpp) instead of the fit
+  CompareOptions compare_options{};
+  std::string json{};       ///< output paths; empty: not asked for
+  std::string residuals{};  ///< (not with compare)
+  std::string plot{};       ///< FILE.svg or FILE.png; its gnuplot script goes to FILE.gp
+};
+
+/// What a run leaves: the text for standard output, the outputs to commit (all or none), and
+/// notes for standard error (a picture not drawn because gnuplot is missing).
+struct RunOutcome {
+  std::string report;
+  io::OutputSet outputs;
+  std::vector<std::string> notes;
+};
+
+/// "name=value" of --fix as (the constant's index, its value in SI): A in SI or A_paper in
+/// Table 2's MPa/kPa, alpha, n, eta, phi_tilde. Throws input_error("--fix") naming the
+/// defect: no '=', an unknown name, not a number, a value out of the physical range.
+inline std::pair<int, double> parse_fix(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) throw input_error("--fix", "'" + spec + "': expected name=value");
+  std::string name = spec.substr(0, eq);
+  const std::string value = spec.substr(eq + 1);
+  double scale = 1.0;
+  if (name == "A_paper") {
+    name = "A";
+    scale = A_printed_to_SI;
+  }
+  const int k = parameter_index(name);
+  if (k < 0) {
+    throw input_error("--fix", "'" + spec + "': unknown parameter '" + name +
+                                   "' (A, A_paper, alpha, n, eta, phi_tilde)");
+  }
+  double v = 0.0;
+  try {
+    std::size_t used = 0;
+    v = std::stod(value, &used);
+    if (used != value.size()) throw std::invalid_argument(value);
+  } catch (const std::exception&) {
+    throw input_error("--fix", "'" + spec + "': not a number: \"" + value + "\"");
+  }
+  // Checked as one constant among neutral others, by the core's parameter checks.
+  std::array<double, parameter_count> probe{100.0, 1.0, 0.5, 1.0, 0.5};
+  probe[static_cast<std::size_t>(k)] = v * scale;
+  if (!std::isfinite(v) || !check_parameters(parameters_of_values(probe, 1e5)).ok()) {
+    throw input_error("--fix", "'" + spec +
+                                   "': value out of the physical range (A > 0, alpha >= 0, "
+                                   "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)");
+  }
+  return {k, v * scale};
+}
+
+/// The preset as the run's reference (the values unidentifiable constants are held at) and, where
+/// the options give none, its particle densities.
+inline void use_preset(RunRequest& r, const Preset& preset) {
+  r.preset = &preset;
+  r.fit.reference = given_values(preset.parameters);
+  r.fit.reference_name = "preset " + std::string(preset.key);
+  if (!r.read.rho_f) r.read.rho_f = preset.rho_f;
+  if (!r.read.rho_a) r.read.rho_a = preset.rho_a;
+}
+
+/// The outputs' checks, before any work: the picture's format, and no output that is the input
+/// or another output (io/same_file.hpp). Throws input_error naming the option.
+inline void check_outputs(const RunRequest& r) {
+  if (!r.plot.empty() && !plot_format_of(r.plot)) {
+    throw input_error("--plot",
+                      "'" + r.plot + "': unknown picture format (use a .svg or .png file name)");
+  }
+  io::refuse_overlapping_files({{"the input", r.input}},
+                               {{"--json", r.json},
+                                {"--residuals", r.residuals},
+                                {"--plot", r.plot},
+                                {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"}});
+}
+
+namespace detail {
+
+/// Stages the picture's script and, where gnuplot runs, the picture it draws; returns whether
+/// it drew (without gnuplot only the script is written, for the user to run).
+template <class Script, class Render>
+bool stage_picture(io::OutputSet& outputs, const std::string& plot, Script&& script,
+                   Render&& render) {
+  outputs.add(plot + ".gp", script());
+  if (!io::gnuplot_available()) return false;
+  outputs.add(plot, render());
+  return true;
+}
+
+/// The model comparison's run.
+inline RunOutcome run_comparison(const RunRequest& r, const Dataset& data) {
+  CompareOptions co = r.compare_options;
+  if (const auto given = given_phi_tilde(data, r.fit)) co.phi_tilde = given->value;
+  const std::vector<ModelScore> scores = compare_models(data, co);
+  RunOutcome out;
+  out.report = comparison_report(r.input, data, scores, co);
+  if (!r.plot.empty()) {
+    const std::string title = detail::file_name(r.input) + ": the best three models by AIC";
+    const bool drawn = stage_picture(
+        out.outputs, r.plot, [&] { return comparison_gnuplot_script(data, scores, r.plot, title); },
+        [&] { return render_comparison_plot(data, scores, r.plot, title); });
+    out.report +=
+        drawn ? "\npicture: " + r.plot + " (gnuplot script: " + r.plot + ".gp)\n"
+              : "\ngnuplot not found: the picture was NOT drawn; run `gnuplot " + r.plot + ".gp`\n";
+  }
+  if (!r.json.empty()) {
+    out.outputs.add(r.json, comparison_json(r.input, data, scores, co).dump(2) + "\n");
+    out.report += "\njson: " + r.json + "\n";
+  }
+  return out;
+}
+
+/// The fit's run.
+inline RunOutcome run_fit(const RunRequest& r, const Dataset& data) {
+  const FitResult result = calibrate(data, r.fit);
+  require_converged(result, r.input);
+  const ReportContext ctx{r.input, r.preset};
+  RunOutcome out;
+  out.report = text_report(data, result, ctx);
+  std::vector<std::string> lines;
+  if (!r.plot.empty()) {
+    const std::string title = detail::file_name(r.input) + " - " + to_string(result.stage) +
+                              " fit, N = " + std::to_string(result.goodness.N) +
+                              ", RMSE ln G = " + io::format_fixed(result.goodness.rmse_ln, 3) +
+                              ", R² = " + io::format_fixed(result.goodness.r2_G, 4);
+    if (stage_picture(
+            out.outputs, r.plot, [&] { return gnuplot_script(data, result, r.plot, title); },
+            [&] { return render_plot(data, result, r.plot, title); })) {
+      lines.push_back("picture: " + r.plot + " (gnuplot script: " + r.plot + ".gp)");
+    } else {
+      lines.push_back("gnuplot (" + io::gnuplot_program() +
+                      ") not found: the picture was NOT drawn; run `gnuplot " + r.plot +
+                      ".gp` once gnuplot is installed");
+      out.notes.push_back("warning: gnuplot not found; wrote " + r.plot +
+                          ".gp (data + script) instead of the picture");
+    }
+  }
+  if (!r.json.empty()) {
+    out.outputs.add(r.json, json_report(data, result, ctx).dump(2) + "\n");
+    lines.push_back("json: " + r.json);
+  }
+  if (!r.residuals.empty()) {
+    out.outputs.add(r.residuals, residual_csv(data, result));
+    lines.push_back("residuals: " + r.residuals);
+  }
+  if (!lines.empty()) out.report += "\nOutputs\n";
+  for (const std::string& l : lines) out.report += "  " + l + "\n";
+  return out;
+}
+
+}  // namespace detail
+
+/// Runs the request: checks the outputs, reads the data, fits (or compares), reports. Throws
+/// input_error for bad input (file, data the fit cannot support), run_error for a fit that did
+/// not converge, output_error when gnuplot fails to draw; nothing is written (commit the
+/// outcome's outputs, then print its report).
+inline RunOutcome run(const RunRequest& r) {
+  check_outputs(r);
+  const Dataset data = read_csv(r.input, r.read);
+  return r.compare ? detail::run_comparison(r, data) : detail::run_fit(r, data);
+}
+
+}  // namespace gapstiff::calibration
