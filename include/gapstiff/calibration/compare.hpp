@@ -108,7 +108,7 @@ struct CompareResidual {
 
   /// The void ratio F takes for `extra`.
   template <class T>
-  T void_ratio(const T& extra) const {
+  [[nodiscard]] T void_ratio(const T& extra) const {
     return spec.void_ratio == VoidRatioMeasure::equivalent
                ? equivalent_void_ratio_unchecked(T(e), T(psi_a), extra)
                : T(e_m);
@@ -116,7 +116,7 @@ struct CompareResidual {
   /// ln R for `extra`: ln xi (Eq. 16, the core's kernel) for the structure variable, the law's
   /// fixed ratio otherwise.
   template <class T>
-  T log_mixture_ratio(const T& extra) const {
+  [[nodiscard]] T log_mixture_ratio(const T& extra) const {
     return spec.law == MixtureLaw::structure_variable
                ? log_structure_variable_unchecked(T(phi_a), extra, T(phi_tilde))
                : T(log_ratio);
@@ -271,7 +271,7 @@ inline ModelScore fit_model(const Dataset& data, const ModelSpec& spec, const Co
     s.predicted.push_back(g);
     s.max_rel = std::max(s.max_rel, std::abs(std::exp(row.log_G) / g - 1.0));
   }
-  const double N = static_cast<double>(rows.size());
+  const auto N = static_cast<double>(rows.size());
   s.rmse_ln = std::sqrt(rss / N);
   // Gaussian log-likelihood with the residual variance estimated: k + 1 parameters.
   const double fit_term = N * std::log(std::max(rss / N, std::numeric_limits<double>::min()));

@@ -45,10 +45,10 @@ inline std::string comparison_table(const std::vector<ModelScore>& scores) {
     } else if (s.spec.law == MixtureLaw::structure_variable) {
       constants += ", eta = " + rounded(s.extra, 1e3);
     }
-    t += "| " + std::to_string(++rank) + models + std::to_string(s.k) + " | " +
-         io::format_fixed(s.rmse_ln, 4) + " | " + io::format_fixed(100.0 * s.max_rel, 2) + " % | " +
-         io::format_fixed(s.aic, 1) + " | " + io::format_fixed(s.bic, 1) + " | " +
-         io::format_fixed(s.aic - best, 1) + " | " + constants + " |\n";
+    t += "| " + std::to_string(++rank) + models + std::to_string(s.k) + " | ";
+    t += io::format_fixed(s.rmse_ln, 4) + " | " + io::format_fixed(100.0 * s.max_rel, 2);
+    t += " % | " + io::format_fixed(s.aic, 1) + " | " + io::format_fixed(s.bic, 1);
+    t += " | " + io::format_fixed(s.aic - best, 1) + " | " + constants + " |\n";
   }
   return t;
 }
@@ -171,8 +171,8 @@ inline std::string comparison_gnuplot_script(const Dataset& d,
     const std::string label = std::to_string(k + 1) + ". " + to_string(best[k]->spec.f) + " + " +
                               mixture_label(best[k]->spec);
     s += ", $rows u " + std::to_string(3 + k) + ":2 w p pt " +
-         std::to_string(7 + 2 * static_cast<int>(k)) + " ps 0.8 lc rgb '" + colors[k] + "' title " +
-         io::gnuplot_string(label);
+         std::to_string(7 + 2 * static_cast<int>(k)) + " ps 0.8 lc rgb '" + colors[k % 5] +
+         "' title " + io::gnuplot_string(label);
   }
   s += "\nunset logscale\nset size noratio\n";
   s += "set key top left reverse Left box lc rgb '#bbbbbb' opaque font ',11'\n";
@@ -187,7 +187,7 @@ inline std::string comparison_gnuplot_script(const Dataset& d,
          io::gnuplot_string(g(levels[l] / 1e3, 3) + " kPa data");
     for (std::size_t k = 0; k < best.size(); ++k) {
       s += ", $rows" + idx + " u 1:" + std::to_string(3 + k) + " w l lw 2 dt " +
-           std::to_string(1 + k) + " lc rgb '" + colors[k] + "' " +
+           std::to_string(1 + k) + " lc rgb '" + colors[k % 5] + "' " +
            (l == 0 ? "title " + io::gnuplot_string(std::to_string(k + 1) + ".") : "notitle");
     }
   }

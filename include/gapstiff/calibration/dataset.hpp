@@ -173,7 +173,7 @@ inline std::vector<std::string> column_warnings(const io::BoundHeader& b,
                 " column(s) of a gapstiff-dem-series file not read (its model inputs: e, psi_a, "
                 "sigma3_kPa, G_MPa, mu_sigma)");
   } else if (phi_not_read) {
-    w.push_back(
+    w.emplace_back(
         "both psi_a and phi_a are given: psi_a is read and phi_a is not (Eq. 2 gives phi_a "
         "from e, psi_a and the densities)");
   }

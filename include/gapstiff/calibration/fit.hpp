@@ -159,7 +159,7 @@ inline ThetaMatrix propagate_matrix_uncertainty(const StageCovariance& s1, const
       }
     }
   }
-  const ThetaMatrix V = T * s1.covariance * T.transpose() + s2.covariance;
+  ThetaMatrix V = T * s1.covariance * T.transpose() + s2.covariance;
   const ThetaMatrix V1p = T * s1.covariance * T.transpose();
   for (const int k : i2) {
     const double c1 = V1p(k, k);
@@ -201,7 +201,7 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
   result.stage = prior ? Stage::two_stage : o.stage;
   if (result.stage == Stage::two_stage && matrix.empty() && !prior) {
     result.stage = Stage::joint;
-    w.warnings.push_back(
+    w.warnings.emplace_back(
         "no rows without coarse fraction (psi_a = 0): the matrix stage is "
         "impossible, so every constant is fitted jointly on the mixture rows");
   }

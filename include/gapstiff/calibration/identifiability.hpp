@@ -111,7 +111,7 @@ inline std::vector<Unidentifiable> unidentifiable_by_rank(const std::vector<Meas
                             where + " (rank-deficient Jacobian)"});
       continue;
     }
-    basis.push_back(c / c.norm());
+    basis.emplace_back(c / c.norm());
     kept.push_back(k);
   }
   return out;

@@ -23,7 +23,7 @@
 namespace gapstiff::calibration {
 
 /// Bounds on the entries of theta; an infinite bound is no bound.
-template <int N>
+template <std::size_t N>
 struct Box {
   std::array<double, N> lower;
   std::array<double, N> upper;
@@ -44,7 +44,7 @@ inline std::unique_ptr<ceres::LossFunction> make_loss(LossKind kind, double scal
 
 /// The problem sum_i rho(r_i(theta)^2) / 2 over `residuals` (each a functor r(theta) of one
 /// output, copied into the problem), with the entries not `free` held and the free ones in `box`.
-template <int N, class Residual>
+template <std::size_t N, class Residual>
 LeastSquaresProblem make_problem(const std::vector<Residual>& residuals, double* theta,
                                  const std::array<bool, N>& free, const Box<N>& box, LossKind loss,
                                  double loss_scale) {
@@ -53,20 +53,21 @@ LeastSquaresProblem make_problem(const std::vector<Residual>& residuals, double*
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   p.problem = std::make_unique<ceres::Problem>(po);
+  constexpr int n = static_cast<int>(N);
   for (const Residual& r : residuals) {
-    p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, N>(new Residual(r)),
+    p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, n>(new Residual(r)),
                                 p.loss.get(), theta);
   }
   std::vector<int> held;
-  for (int k = 0; k < N; ++k) {
+  for (int k = 0; k < n; ++k) {
     if (!free[static_cast<std::size_t>(k)]) held.push_back(k);
   }
-  if (held.size() == static_cast<std::size_t>(N)) {
+  if (held.size() == N) {
     p.problem->SetParameterBlockConstant(theta);
   } else if (!held.empty()) {
-    p.problem->SetManifold(theta, new ceres::SubsetManifold(N, held));
+    p.problem->SetManifold(theta, new ceres::SubsetManifold(n, held));
   }
-  for (int k = 0; k < N; ++k) {
+  for (int k = 0; k < n; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     if (!free[uk]) continue;
     if (std::isfinite(box.lower[uk])) p.problem->SetParameterLowerBound(theta, k, box.lower[uk]);
@@ -100,7 +101,7 @@ struct SolveReport {
 
 /// Solves the problem of make_problem from `theta`; on convergence theta holds the solution,
 /// otherwise it is left as it was.
-template <int N, class Residual>
+template <std::size_t N, class Residual>
 SolveReport solve_least_squares(const std::vector<Residual>& residuals,
                                 std::array<double, N>& theta, const std::array<bool, N>& free,
                                 const Box<N>& box, LossKind loss, double loss_scale,
@@ -124,10 +125,11 @@ SolveReport solve_least_squares(const std::vector<Residual>& residuals,
 /// The covariance of theta at `theta` (rows and columns of the held entries zero), unscaled:
 /// (J'J)^-1 of the free entries, by a dense SVD; false where it cannot be computed (a
 /// rank-deficient or ill-conditioned Jacobian).
-template <int N, class Residual>
-bool least_squares_covariance(const std::vector<Residual>& residuals, std::array<double, N> theta,
-                              const std::array<bool, N>& free, const Box<N>& box, LossKind loss,
-                              double loss_scale, Eigen::Matrix<double, N, N>& covariance) {
+template <std::size_t N, class Residual>
+bool least_squares_covariance(
+    const std::vector<Residual>& residuals, std::array<double, N> theta,
+    const std::array<bool, N>& free, const Box<N>& box, LossKind loss, double loss_scale,
+    Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N)>& covariance) {
   LeastSquaresProblem p = make_problem<N>(residuals, theta.data(), free, box, loss, loss_scale);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
@@ -135,10 +137,12 @@ bool least_squares_covariance(const std::vector<Residual>& residuals, std::array
   ceres::Covariance c(co);
   const std::vector<std::pair<const double*, const double*>> blocks{{theta.data(), theta.data()}};
   if (!c.Compute(blocks, p.problem.get())) return false;
-  std::array<double, static_cast<std::size_t>(N) * static_cast<std::size_t>(N)> C{};
+  std::array<double, N * N> C{};
   c.GetCovarianceBlock(theta.data(), theta.data(), C.data());
-  for (int i = 0; i < N; ++i) {
-    for (int j = 0; j < N; ++j) covariance(i, j) = C[static_cast<std::size_t>(i * N + j)];
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = 0; j < N; ++j) {
+      covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = C[i * N + j];
+    }
   }
   return true;
 }

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,15 +64,15 @@ inline std::vector<double> stress_levels(const Dataset& d, std::vector<int>& lev
   std::sort(sorted.begin(), sorted.end());
   std::vector<std::vector<double>> clusters;
   for (double x : sorted) {
-    if (clusters.empty() || std::log(x / clusters.back().front()) > 0.03) clusters.push_back({});
+    if (clusters.empty() || std::log(x / clusters.back().front()) > 0.03) clusters.emplace_back();
     clusters.back().push_back(x);
   }
   std::vector<double> levels;
+  levels.reserve(clusters.size());
   for (const auto& c : clusters) levels.push_back(c[c.size() / 2]);
   if (levels.size() > 8) {
     std::vector<double> q;
-    for (int i = 0; i < 6; ++i)
-      q.push_back(sorted[static_cast<std::size_t>(i * (sorted.size() - 1) / 5)]);
+    for (std::size_t i = 0; i < 6; ++i) q.push_back(sorted[i * (sorted.size() - 1) / 5]);
     levels = q;
     levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
   }
@@ -109,6 +110,11 @@ struct PlotLayout {
 };
 
 inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
+  if (r.rows.size() != d.rows.size() || d.rows.empty()) {
+    throw std::invalid_argument("gnuplot_script: the fit has " + std::to_string(r.rows.size()) +
+                                " rows, the data " + std::to_string(d.rows.size()) +
+                                ": draw a fit with the data it was made on");
+  }
   PlotLayout L;
   L.p = r.model();
   L.levels = stress_levels(d, L.level_of);
@@ -192,6 +198,7 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
 /// 1-2-5 tick labels of a log axis from lo to hi (denser for a short range).
 inline std::string log_ticks(double lo, double hi) {
   std::string ticks;
+  if (!(lo > 0.0) || !std::isfinite(hi)) return ticks;
   for (double dec = std::pow(10.0, std::floor(std::log10(lo))); dec <= hi; dec *= 10.0) {
     const std::vector<double> steps = hi / lo < 4.0 ? std::vector<double>{1, 1.5, 2, 3, 4, 5, 6, 8}
                                       : hi / lo < 20.0 ? std::vector<double>{1, 2, 3, 5}
@@ -253,9 +260,11 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     const std::string c = level_color(l);
     const std::string li = std::to_string(l);
-    s += ", \\\n     $C" + li + " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
-    s += ", \\\n     $L" + li + " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '" +
-         g(L.levels[l] / 1e3, 4) + " kPa'";
+    s += ", \\\n     $C" + li;
+    s += " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
+    s += ", \\\n     $L" + li;
+    s += " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '";
+    s += g(L.levels[l] / 1e3, 4) + " kPa'";
   }
   return s + "\n";
 }

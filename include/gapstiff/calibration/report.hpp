@@ -95,8 +95,9 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
     }
     std::string status = to_string(e.status);
     if (!e.note.empty()) status += ": " + e.note;
-    out += "  " + pad(row.label, 22) + lpad(num(e.value * row.scale), 10) + "   " +
-           pad(interval, 24) + lpad(num(e.se * row.scale, 3), 11) + "   " + ref + status + "\n";
+    out += "  " + pad(row.label, 22) + lpad(num(e.value * row.scale), 10) + "   ";
+    out += pad(interval, 24) + lpad(num(e.se * row.scale, 3), 11) + "   ";
+    out += ref + status + "\n";
   }
 
   // Table 2 row itself.

@@ -132,12 +132,20 @@ inline std::string unknown_column_reason(const Schema& s, std::string_view name,
   for (std::size_t k = 0; k < s.field_count; ++k) {
     const Field& f = s.field(k);
     if (f.units == UnitFamily::none) continue;
-    const std::string use = "(use " + detail::column_names(f, ", ", " or ") + ")";
-    if (name == f.name) return "column '" + n + "' has no unit suffix " + use;
+    std::string use = "(use ";
+    use += detail::column_names(f, ", ", " or ");
+    use += ")";
+    if (name == f.name) {
+      std::string reason = "column '" + n;
+      reason += "' has no unit suffix " + use;
+      return reason;
+    }
     if (name.size() > f.name.size() && name.substr(0, f.name.size()) == f.name &&
         name[f.name.size()] == '_') {
-      return "column '" + n + "': unknown unit suffix '" +
-             std::string(name.substr(f.name.size() + 1)) + "' " + use;
+      std::string reason = "column '" + n + "': unknown unit suffix '";
+      reason += name.substr(f.name.size() + 1);
+      reason += "' " + use;
+      return reason;
     }
   }
   if (header_width == 1 && name.find(';') != std::string_view::npos) {
