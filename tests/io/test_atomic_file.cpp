@@ -1,10 +1,10 @@
 // Atomic output: a process killed (SIGKILL) while writing leaves the previous file intact and no
 // half-written or temporary file behind.
-#include <dirent.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 namespace {
 std::string make_temp_dir() {
   char tmpl[] = "/tmp/gapstiff-atomic-XXXXXX";
@@ -23,24 +25,17 @@ std::string make_temp_dir() {
   return d;
 }
 
+/// The names in `dir`, sorted.
 std::vector<std::string> list_dir(const std::string& dir) {
   std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (const dirent* entry = ::readdir(d)) {
-      const std::string n = entry->d_name;
-      if (n != "." && n != "..") names.push_back(n);
-    }
-    ::closedir(d);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
   }
+  std::sort(names.begin(), names.end());
   return names;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return gapstiff_test::read_bytes(path); }
 }  // namespace
 
 TEST_CASE("Atomic write replaces the file whole", "[io][atomic]") {
