@@ -104,6 +104,34 @@ std::string paths_script(const std::string& data, const std::string& output,
   return gp.str();
 }
 
+/// Writes <out>.dat, <out>.gp and, unless `no_plot`, <out>.png, all or none: the picture is
+/// drawn from the same script with the data inline, sent to gnuplot's standard output (no shell,
+/// io/gnuplot.hpp). Without gnuplot the data and the script are written and the user is told.
+/// Returns whether the picture was drawn; throws output_error.
+bool write_outputs(const std::string& out, const std::string& dat, const std::string& preset,
+                   double psi_a, bool no_plot) {
+  const std::string png = out + ".png";
+  gapstiff::io::OutputSet outputs;
+  outputs.add(out + ".dat", dat);
+  outputs.add(out + ".gp",
+              paths_script(gapstiff::io::gnuplot_string(out + ".dat"), png, preset, psi_a));
+  const bool draw = !no_plot && gapstiff::io::gnuplot_available();
+  if (draw) {
+    const std::string script =
+        "$paths << EOD\n" + dat + "EOD\n" + paths_script("$paths", "", preset, psi_a);
+    outputs.add(png, gapstiff::io::render_gnuplot(script, png));
+  }
+  outputs.commit();
+  std::cout << "\nwrote " << out << ".dat and " << out << ".gp\n";
+  if (draw) std::cout << "wrote " << png << '\n';
+  if (!no_plot && !draw) {
+    std::cerr << "gapstiff-umat-driver: gnuplot (" << gapstiff::io::gnuplot_program()
+              << ") not found: the picture was NOT drawn; run 'gnuplot " << out
+              << ".gp' once gnuplot is installed\n";
+  }
+  return draw;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -313,35 +341,13 @@ int main(int argc, char** argv) {
     dat << r.strain << ' ' << r.p / 1e3 << ' ' << r.sigma3 / 1e3 << ' ' << r.e << ' ' << r.phi_a
         << ' ' << r.G_secant / 1e6 << ' ' << r.G_closed / 1e6 << '\n';
   dat << "\n\n" << cycle_data.str();  // index 3: eps_v eps_s p'[kPa] q[kPa]
-  const std::string png = out + ".png";
-  gapstiff::io::OutputSet outputs;
-  outputs.add(out + ".dat", dat.str());
-  outputs.add(out + ".gp", paths_script(gapstiff::io::gnuplot_string(out + ".dat"), png,
-                                        std::string(preset->key), psi_a));
   bool plotted = false;
-  std::string no_picture;
   try {
-    if (!no_plot && gapstiff::io::gnuplot_available()) {
-      // The picture is drawn from the same script with the data inline and sent to gnuplot's
-      // standard output, then written with the data and the script, all or none.
-      const std::string inline_data = "$paths << EOD\n" + dat.str() + "EOD\n";
-      outputs.add(
-          png, gapstiff::io::render_gnuplot(
-                   inline_data + paths_script("$paths", "", std::string(preset->key), psi_a), png));
-      plotted = true;
-    } else if (!no_plot) {
-      no_picture = "gnuplot (" + gapstiff::io::gnuplot_program() +
-                   ") not found: the picture was NOT drawn; run 'gnuplot " + out +
-                   ".gp' once gnuplot is installed";
-    }
-    outputs.commit();
+    plotted = write_outputs(out, dat.str(), std::string(preset->key), psi_a, no_plot);
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
     return 1;
   }
-  std::cout << "\nwrote " << out << ".dat and " << out << ".gp\n";
-  if (plotted) std::cout << "wrote " << png << '\n';
-  if (!no_picture.empty()) std::cerr << "gapstiff-umat-driver: " << no_picture << '\n';
   if (!ok) {
     std::cerr << "gapstiff-umat-driver: the UMAT refused an increment (see the log above)\n";
     return 1;

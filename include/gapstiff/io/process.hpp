@@ -22,6 +22,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "gapstiff/errors.hpp"
@@ -170,6 +171,124 @@ inline bool drain(int fd, std::string& out, std::size_t room, std::size_t& dropp
 
 }  // namespace detail
 
+namespace detail {
+
+/// The three pipes to a child: its standard input, output and error (close-on-exec).
+struct ChildPipes {
+  Fd in_parent, in_child, out_parent, out_child, err_parent, err_child;
+};
+
+inline ChildPipes make_pipes(const std::string& program) {
+  ChildPipes p;
+  for (auto [parent_reads, parent, child] :
+       {std::tuple{false, &p.in_parent, &p.in_child}, std::tuple{true, &p.out_parent, &p.out_child},
+        std::tuple{true, &p.err_parent, &p.err_child}}) {
+    std::array<int, 2> fds{-1, -1};
+    if (::pipe2(fds.data(), O_CLOEXEC) != 0) {
+      throw run_error("cannot create a pipe for " + program + ": " + std::strerror(errno));
+    }
+    parent->reset(parent_reads ? fds[0] : fds[1]);
+    child->reset(parent_reads ? fds[1] : fds[0]);
+  }
+  return p;
+}
+
+/// Starts the child with the pipes as its standard streams, default signal handling and an empty
+/// signal mask; returns its pid, or -1 with the reason in run.start_error.
+inline pid_t spawn(const std::vector<std::string>& argv, const ProgramOptions& options,
+                   const ChildPipes& pipes, ProgramRun& run) {
+  SpawnSetup setup;
+  ::posix_spawn_file_actions_adddup2(&setup.actions, pipes.in_child.get(), STDIN_FILENO);
+  ::posix_spawn_file_actions_adddup2(&setup.actions, pipes.out_child.get(), STDOUT_FILENO);
+  ::posix_spawn_file_actions_adddup2(&setup.actions, pipes.err_child.get(), STDERR_FILENO);
+  if (!options.working_directory.empty()) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 29))
+    ::posix_spawn_file_actions_addchdir_np(&setup.actions, options.working_directory.c_str());
+#else
+    run.start_error = "a working folder for the child is not supported on this system";
+    return -1;
+#endif
+  }
+  sigset_t all;
+  sigset_t none;
+  ::sigfillset(&all);
+  ::sigemptyset(&none);
+  ::posix_spawnattr_setsigdefault(&setup.attributes, &all);
+  ::posix_spawnattr_setsigmask(&setup.attributes, &none);
+  ::posix_spawnattr_setflags(&setup.attributes,
+                             static_cast<short>(POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK));
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc =
+      ::posix_spawnp(&pid, args.front(), &setup.actions, &setup.attributes, args.data(), environ);
+  if (rc != 0) {
+    run.start_error = std::strerror(rc);
+    return -1;
+  }
+  return pid;
+}
+
+/// Feeds the input and reads standard output and error until the child closes both; kills it
+/// when its output passes the bound.
+inline void exchange(pid_t pid, ChildPipes& pipes, const ProgramOptions& options, ProgramRun& run) {
+  const SigpipeBlock no_sigpipe;
+  ::fcntl(pipes.in_parent.get(), F_SETFL, O_NONBLOCK);
+  if (options.input.empty()) pipes.in_parent.reset();
+  std::size_t written = 0;
+  std::size_t out_dropped = 0;
+  std::size_t err_dropped = 0;
+  bool out_open = true;
+  bool err_open = true;
+  while (out_open || err_open) {
+    std::array<pollfd, 3> fds{};
+    nfds_t count = 0;
+    if (out_open) fds[count++] = pollfd{pipes.out_parent.get(), POLLIN, 0};
+    if (err_open) fds[count++] = pollfd{pipes.err_parent.get(), POLLIN, 0};
+    if (pipes.in_parent.get() >= 0) fds[count++] = pollfd{pipes.in_parent.get(), POLLOUT, 0};
+    if (::poll(fds.data(), count, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (nfds_t k = 0; k < count; ++k) {
+      const pollfd& p = fds[k];
+      if (p.revents == 0) continue;
+      if (p.fd == pipes.out_parent.get()) {
+        out_open = drain(p.fd, run.output, options.max_output, out_dropped);
+        if (out_dropped > 0) {
+          run.output_limit_hit = true;
+          ::kill(pid, SIGKILL);
+          out_open = false;
+        }
+      } else if (p.fd == pipes.err_parent.get()) {
+        err_open = drain(p.fd, run.error, options.max_error, err_dropped);
+      } else {
+        const std::size_t left = options.input.size() - written;
+        const ssize_t n = ::write(p.fd, options.input.data() + written, left);
+        if (n > 0) written += static_cast<std::size_t>(n);
+        if ((n < 0 && errno != EINTR && errno != EAGAIN) || written == options.input.size()) {
+          pipes.in_parent.reset();  // done, or the child stopped reading: it sees end of file
+        }
+      }
+    }
+  }
+  pipes.in_parent.reset();
+}
+
+/// Waits for the child and records how it ended.
+inline void wait_for(pid_t pid, ProgramRun& run) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return;
+  }
+  if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
+}
+
+}  // namespace detail
+
 /// Runs `argv[0]` (looked up on PATH when it has no '/') with the arguments `argv[1..]`, feeding
 /// `options.input` to its standard input and capturing its standard output and error; waits for
 /// it. Signals are reset to their defaults in the child. Never throws for the child's failure
@@ -181,113 +300,15 @@ inline ProgramRun run_program(const std::vector<std::string>& argv,
     run.start_error = "no program named";
     return run;
   }
-  std::array<int, 2> in_pipe{-1, -1};
-  std::array<int, 2> out_pipe{-1, -1};
-  std::array<int, 2> err_pipe{-1, -1};
-  if (::pipe2(in_pipe.data(), O_CLOEXEC) != 0) {
-    throw run_error("cannot create a pipe for " + argv.front() + ": " + std::strerror(errno));
-  }
-  detail::Fd in_child(in_pipe[0]);
-  detail::Fd in_parent(in_pipe[1]);
-  if (::pipe2(out_pipe.data(), O_CLOEXEC) != 0) {
-    throw run_error("cannot create a pipe for " + argv.front() + ": " + std::strerror(errno));
-  }
-  detail::Fd out_parent(out_pipe[0]);
-  detail::Fd out_child(out_pipe[1]);
-  if (::pipe2(err_pipe.data(), O_CLOEXEC) != 0) {
-    throw run_error("cannot create a pipe for " + argv.front() + ": " + std::strerror(errno));
-  }
-  detail::Fd err_parent(err_pipe[0]);
-  detail::Fd err_child(err_pipe[1]);
-
-  pid_t pid = -1;
-  {
-    detail::SpawnSetup setup;
-    ::posix_spawn_file_actions_adddup2(&setup.actions, in_child.get(), STDIN_FILENO);
-    ::posix_spawn_file_actions_adddup2(&setup.actions, out_child.get(), STDOUT_FILENO);
-    ::posix_spawn_file_actions_adddup2(&setup.actions, err_child.get(), STDERR_FILENO);
-    if (!options.working_directory.empty()) {
-#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 29))
-      ::posix_spawn_file_actions_addchdir_np(&setup.actions, options.working_directory.c_str());
-#else
-      run.start_error = "a working folder for the child is not supported on this system";
-      return run;
-#endif
-    }
-    sigset_t all;
-    sigset_t none;
-    ::sigfillset(&all);
-    ::sigemptyset(&none);
-    ::posix_spawnattr_setsigdefault(&setup.attributes, &all);
-    ::posix_spawnattr_setsigmask(&setup.attributes, &none);
-    ::posix_spawnattr_setflags(&setup.attributes,
-                               static_cast<short>(POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK));
-    std::vector<char*> args;
-    args.reserve(argv.size() + 1);
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    const int rc =
-        ::posix_spawnp(&pid, args.front(), &setup.actions, &setup.attributes, args.data(), environ);
-    if (rc != 0) {
-      run.start_error = std::strerror(rc);
-      return run;
-    }
-  }
+  detail::ChildPipes pipes = detail::make_pipes(argv.front());
+  const pid_t pid = detail::spawn(argv, options, pipes, run);
+  if (pid < 0) return run;
   run.started = true;
-  in_child.reset();
-  out_child.reset();
-  err_child.reset();
-  ::fcntl(in_parent.get(), F_SETFL, O_NONBLOCK);
-
-  const detail::SigpipeBlock no_sigpipe;
-  std::size_t written = 0;
-  std::size_t out_dropped = 0;
-  std::size_t err_dropped = 0;
-  if (options.input.empty()) in_parent.reset();
-  bool out_open = true;
-  bool err_open = true;
-  while (out_open || err_open) {
-    std::array<pollfd, 3> fds{};
-    nfds_t count = 0;
-    if (out_open) fds[count++] = pollfd{out_parent.get(), POLLIN, 0};
-    if (err_open) fds[count++] = pollfd{err_parent.get(), POLLIN, 0};
-    if (in_parent.get() >= 0) fds[count++] = pollfd{in_parent.get(), POLLOUT, 0};
-    if (::poll(fds.data(), count, -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (nfds_t k = 0; k < count; ++k) {
-      const pollfd& p = fds[k];
-      if (p.revents == 0) continue;
-      if (p.fd == out_parent.get()) {
-        out_open = detail::drain(p.fd, run.output, options.max_output, out_dropped);
-        if (out_dropped > 0) {
-          run.output_limit_hit = true;
-          ::kill(pid, SIGKILL);
-          out_open = false;
-        }
-      } else if (p.fd == err_parent.get()) {
-        err_open = detail::drain(p.fd, run.error, options.max_error, err_dropped);
-      } else {
-        const std::size_t left = options.input.size() - written;
-        const ssize_t n = ::write(p.fd, options.input.data() + written, left);
-        if (n > 0) written += static_cast<std::size_t>(n);
-        if ((n < 0 && errno != EINTR && errno != EAGAIN) || written == options.input.size()) {
-          in_parent.reset();  // done, or the child stopped reading: it sees end of file
-        }
-      }
-    }
-  }
-  in_parent.reset();
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      run.exit_code = -1;
-      return run;
-    }
-  }
-  if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
+  pipes.in_child.reset();
+  pipes.out_child.reset();
+  pipes.err_child.reset();
+  detail::exchange(pid, pipes, options, run);
+  detail::wait_for(pid, run);
   return run;
 }
 
