@@ -5,6 +5,7 @@
 #include <string>
 
 #include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/calibration/run.hpp"
 
 // After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
 #include <catch2/catch.hpp>
@@ -445,5 +446,21 @@ TEST_CASE("a gapstiff-dem-series file is read with no column selection as with o
   for (int k = 0; k < cal::parameter_count; ++k) {
     CHECK(ra.parameters[static_cast<std::size_t>(k)].value ==
           rb.parameters[static_cast<std::size_t>(k)].value);
+  }
+}
+
+TEST_CASE("fix values: the constant, its unit, and every defect by name", "[fit][options]") {
+  CHECK(cal::parse_fix("A_paper=0.14") == std::pair<int, double>{cal::ln_A, 140.0});
+  CHECK(cal::parse_fix("A=140") == std::pair<int, double>{cal::ln_A, 140.0});
+  CHECK(cal::parse_fix("phi_tilde=+0.74") == std::pair<int, double>{cal::phi_tilde_index, 0.74});
+  CHECK_THROWS_WITH(cal::parse_fix("n"), "--fix: error: 'n': expected name=value");
+  CHECK_THROWS_WITH(cal::parse_fix("beta=1"),
+                    "--fix: error: 'beta=1': unknown parameter 'beta' (A, A_paper, alpha, n, eta, "
+                    "phi_tilde)");
+  CHECK_THROWS_WITH(cal::parse_fix("n=0.5x"), "--fix: error: 'n=0.5x': not a number: \"0.5x\"");
+  CHECK_THROWS_WITH(cal::parse_fix("n= 0.5"), Contains("not a number"));
+  for (const char* bad : {"n=1.5", "A=0", "eta=-1", "phi_tilde=1", "alpha=nan", "n=1e999"}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH(cal::parse_fix(bad), Contains("value out of the physical range"));
   }
 }

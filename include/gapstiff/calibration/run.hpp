@@ -10,8 +10,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <exception>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +25,7 @@
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/homogenized.hpp"
+#include "gapstiff/io/csv.hpp"
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gnuplot.hpp"
 #include "gapstiff/io/output_set.hpp"
@@ -75,17 +74,14 @@ inline std::pair<int, double> parse_fix(const std::string& spec) {
                                    "' (A, A_paper, alpha, n, eta, phi_tilde)");
   }
   double v = 0.0;
-  try {
-    std::size_t used = 0;
-    v = std::stod(value, &used);
-    if (used != value.size()) throw std::invalid_argument(value);
-  } catch (const std::exception&) {
+  const io::NumberText read = io::read_number(value, v);
+  if (read == io::NumberText::empty || read == io::NumberText::not_a_number) {
     throw input_error("--fix", "'" + spec + "': not a number: \"" + value + "\"");
   }
   // Checked as one constant among neutral others, by the core's parameter checks.
   std::array<double, parameter_count> probe{100.0, 1.0, 0.5, 1.0, 0.5};
   probe[static_cast<std::size_t>(k)] = v * scale;
-  if (!std::isfinite(v) || !check_parameters(parameters_of_values(probe, 1e5)).ok()) {
+  if (read != io::NumberText::ok || !check_parameters(parameters_of_values(probe, 1e5)).ok()) {
     throw input_error("--fix", "'" + spec +
                                    "': value out of the physical range (A > 0, alpha >= 0, "
                                    "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)");

@@ -231,26 +231,45 @@ inline CsvTable parse_csv(std::string_view text, const std::string& source) {
 /// Reads and parses a CSV file (read_file.hpp, then parse_csv).
 inline CsvTable read_csv(const std::string& path) { return parse_csv(read_file(path), path); }
 
+/// How a text reads as a number.
+enum class NumberText { ok, empty, not_a_number, out_of_range, not_finite };
+
+/// The whole of `text` as a double (std::from_chars; a leading '+' allowed; no blanks, no
+/// trailing characters); `value` is set only when the result is NumberText::ok.
+inline NumberText read_number(std::string_view text, double& value) noexcept {
+  if (text.empty()) return NumberText::empty;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (*first == '+') ++first;  // from_chars refuses a leading '+'
+  double v = 0.0;
+  const auto res = std::from_chars(first, last, v);
+  if (res.ec == std::errc::result_out_of_range) return NumberText::out_of_range;
+  if (res.ec != std::errc() || res.ptr != last) return NumberText::not_a_number;
+  if (!std::isfinite(v)) return NumberText::not_finite;
+  value = v;
+  return NumberText::ok;
+}
+
 /// A whole cell as a finite number; throws input_error naming the cell and `column_name`.
 inline double parse_number(const CsvCell& c, const std::string& source,
                            std::string_view column_name) {
   const std::string where = "column '" + std::string(column_name) + "': ";
-  if (c.text.empty()) throw input_error(source, c.line, c.column, where + "empty cell");
-  const char* first = c.text.data();
-  const char* last = first + c.text.size();
-  if (*first == '+') ++first;  // from_chars refuses a leading '+'
   double v = 0.0;
-  const auto res = std::from_chars(first, last, v);
-  if (res.ec == std::errc::result_out_of_range) {
-    throw input_error(source, c.line, c.column, where + "number out of range: \"" + c.text + "\"");
+  switch (read_number(c.text, v)) {
+    case NumberText::ok:
+      return v;
+    case NumberText::empty:
+      throw input_error(source, c.line, c.column, where + "empty cell");
+    case NumberText::out_of_range:
+      throw input_error(source, c.line, c.column,
+                        where + "number out of range: \"" + c.text + "\"");
+    case NumberText::not_finite:
+      throw input_error(source, c.line, c.column,
+                        where + "not a finite number: \"" + c.text + "\"");
+    case NumberText::not_a_number:
+      break;
   }
-  if (res.ec != std::errc() || res.ptr != last) {
-    throw input_error(source, c.line, c.column, where + "not a number: \"" + c.text + "\"");
-  }
-  if (!std::isfinite(v)) {
-    throw input_error(source, c.line, c.column, where + "not a finite number: \"" + c.text + "\"");
-  }
-  return v;
+  throw input_error(source, c.line, c.column, where + "not a number: \"" + c.text + "\"");
 }
 
 /// `text` as a quoted CSV field ("" for a quote), whatever it holds.
