@@ -20,10 +20,7 @@ using Catch::Matchers::WithinRel;
 
 namespace {
 
-std::array<double, 5> truth_of(const gapstiff::Preset& p) {
-  const auto& q = p.parameters;
-  return {q.A, q.alpha, q.n, q.eta, q.phi_tilde};
-}
+std::array<double, 5> truth_of(const gapstiff::Preset& p) { return cal::values_of(p.parameters); }
 
 cal::Dataset preset_data(const gapstiff::Preset& p, double noise, std::uint64_t seed) {
   return cal::synthesize(p, cal::paper_design(p.key), noise, seed);

@@ -4,12 +4,14 @@
 // truth (dem-spherical constants, 3 % log-normal noise).
 //   gapstiff-bench-calibration            (median of repeated runs; a few seconds in Release)
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <random>
 #include <vector>
 
 #include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/calibration/synthetic.hpp"
 
 namespace cal = gapstiff::calibration;
@@ -35,8 +37,7 @@ std::vector<cal::DesignPoint> random_design(std::size_t N, std::uint64_t seed) {
 
 int main() {
   const auto& P = gapstiff::presets::dem_spherical;
-  const double truth[5] = {P.parameters.A, P.parameters.alpha, P.parameters.n, P.parameters.eta,
-                           P.parameters.phi_tilde};
+  const std::array<double, cal::parameter_count> truth = cal::values_of(P.parameters);
   std::printf("gapstiff calibration benchmark (dem-spherical truth, 3 %% noise, one thread)\n");
   std::printf("%8s  %-10s %-12s %6s %12s %12s %11s   %s\n", "rows", "stage", "phi_tilde", "reps",
               "median ms", "Ceres ms", "iterations",
@@ -66,9 +67,8 @@ int main() {
         int iters = 0;
         for (const auto& s : r.stages) iters += s.iterations;
         double worst = 0.0;
-        for (int k = 0; k < (fit_pt ? 5 : 4); ++k) {
-          worst = std::max(
-              worst, std::abs(r.parameters[static_cast<std::size_t>(k)].value / truth[k] - 1.0));
+        for (std::size_t k = 0; k < (fit_pt ? 5U : 4U); ++k) {
+          worst = std::max(worst, std::abs(r.parameters[k].value / truth[k] - 1.0));
         }
         std::printf("%8zu  %-10s %-12s %6d %12.4f %12.4f %11d   %.2e%s\n", N, cal::to_string(stage),
                     fit_pt ? "fitted" : "given", reps, wall[wall.size() / 2],
