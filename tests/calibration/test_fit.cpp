@@ -5,6 +5,7 @@
 #include <string>
 
 #include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/calibration/run.hpp"
 
 // After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
 #include <catch2/catch.hpp>
@@ -19,10 +20,7 @@ using Catch::Matchers::WithinRel;
 
 namespace {
 
-std::array<double, 5> truth_of(const gapstiff::Preset& p) {
-  const auto& q = p.parameters;
-  return {q.A, q.alpha, q.n, q.eta, q.phi_tilde};
-}
+std::array<double, 5> truth_of(const gapstiff::Preset& p) { return cal::values_of(p.parameters); }
 
 cal::Dataset preset_data(const gapstiff::Preset& p, double noise, std::uint64_t seed) {
   return cal::synthesize(p, cal::paper_design(p.key), noise, seed);
@@ -116,7 +114,7 @@ TEST_CASE("fit_matrix then fit_structure is the two-stage fit, fit_joint is the 
   const cal::FitResult j1 = cal::calibrate(d, o);
   const cal::FitResult j2 = cal::fit_joint(d);
   CHECK(j1.parameters[3].value == j2.parameters[3].value);
-  CHECK_THROWS_AS(cal::fit_structure(d, cal::FitResult{}), cal::CalibrationError);
+  CHECK_THROWS_AS(cal::fit_structure(d, cal::FitResult{}), gapstiff::input_error);
 }
 
 TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", "[fit][linear]") {
@@ -127,24 +125,17 @@ TEST_CASE("the closed-form start is the Ceres optimum when phi_tilde is fixed", 
   CHECK(lin.rank == 4);
   // Ceres from a poor start, plain loss, no bounds active.
   cal::Theta theta = start;
-  const FitOptions o;
-  const auto bounds = cal::detail::physical_bounds(d.rows);
-  auto prob = cal::detail::build_problem(d.rows, theta.data(), free, bounds, o);
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  so.max_num_iterations = 200;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, prob.problem.get(), &summary);
-  REQUIRE(summary.termination_type == ceres::CONVERGENCE);
-  CHECK(summary.iterations.size() > 2);  // it had to work
+  std::vector<cal::LogResidual> residuals;
+  for (const auto& m : d.rows) residuals.emplace_back(m);
+  const cal::SolveReport solved = cal::solve_least_squares<cal::parameter_count>(
+      residuals, theta, free, cal::physical_bounds(d.rows), cal::LossKind::none, 0.1, 200);
+  REQUIRE(solved.converged);
+  CHECK(solved.iterations > 1);  // it had to work
   for (int k = 0; k < 4; ++k) {
     CHECK_THAT(theta[static_cast<std::size_t>(k)],
                WithinAbs(lin.theta[static_cast<std::size_t>(k)], 1e-9));
   }
-  CHECK_THAT(2.0 * summary.final_cost, WithinRel(lin.rss, 1e-10));
+  CHECK_THAT(2.0 * solved.cost, WithinRel(lin.rss, 1e-10));
   // And the stage-1 (matrix) problem too: three columns on the pure-fines rows.
   std::vector<cal::Measurement> matrix;
   for (const auto& m : d.rows) {
@@ -414,5 +405,59 @@ TEST_CASE("reports: text, JSON and residual CSV carry the results", "[report]") 
   const std::string script = cal::gnuplot_script(d, r, "fit.svg", "t");
   CHECK_THAT(script, Contains("set terminal svg"));
   CHECK_THAT(script, Contains("$C2 << EOD"));  // three stress levels, three curves
-  CHECK_THROWS_AS(cal::plot_format("fit.pdf"), cal::CalibrationError);
+  CHECK_THROWS_AS(cal::plot_format("fit.pdf"), gapstiff::input_error);
+}
+
+TEST_CASE("a gapstiff-dem-series file is read with no column selection as with one",
+          "[fit][dem-series]") {
+  const std::string file = std::string(GAPSTIFF_EXAMPLES_DATA) + "/dem-quick.csv";
+  const auto& P = gapstiff::presets::dem_spherical;
+  cal::ReadOptions whole;
+  whole.rho_f = P.rho_f;
+  whole.rho_a = P.rho_a;
+  cal::ReadOptions selected = whole;
+  selected.only_columns = {"e", "psi_a", "sigma3_kPa", "G_MPa", "mu_sigma"};
+  const cal::Dataset a = cal::read_csv(file, whole);
+  const cal::Dataset b = cal::read_csv(file, selected);
+  REQUIRE(a.rows.size() == 38);
+  REQUIRE(a.rows.size() == b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    CHECK(a.rows[i].e == b.rows[i].e);
+    CHECK(a.rows[i].psi_a == b.rows[i].psi_a);
+    CHECK(a.rows[i].sigma3 == b.rows[i].sigma3);
+    CHECK(a.rows[i].G == b.rows[i].G);
+    CHECK(a.rows[i].mu_sigma == b.rows[i].mu_sigma);
+    CHECK(a.rows[i].line == b.rows[i].line);
+  }
+  // psi_a is the one read (phi_a is the file's too): the first mixture row's mass fraction.
+  CHECK(a.rows[3].psi_a == 0.092664093);
+  CHECK(a.warnings == std::vector<std::string>{
+                          "41 column(s) of a gapstiff-dem-series file not read (its model inputs: "
+                          "e, psi_a, sigma3_kPa, G_MPa, mu_sigma)"});
+  FitOptions o;
+  o.reference = cal::given_values(P.parameters);
+  o.reference_name = "preset dem-spherical";
+  const cal::FitResult ra = cal::calibrate(a, o);
+  const cal::FitResult rb = cal::calibrate(b, o);
+  REQUIRE(ra.converged);
+  for (int k = 0; k < cal::parameter_count; ++k) {
+    CHECK(ra.parameters[static_cast<std::size_t>(k)].value ==
+          rb.parameters[static_cast<std::size_t>(k)].value);
+  }
+}
+
+TEST_CASE("fix values: the constant, its unit, and every defect by name", "[fit][options]") {
+  CHECK(cal::parse_fix("A_paper=0.14") == std::pair<int, double>{cal::ln_A, 140.0});
+  CHECK(cal::parse_fix("A=140") == std::pair<int, double>{cal::ln_A, 140.0});
+  CHECK(cal::parse_fix("phi_tilde=+0.74") == std::pair<int, double>{cal::phi_tilde_index, 0.74});
+  CHECK_THROWS_WITH(cal::parse_fix("n"), "--fix: error: 'n': expected name=value");
+  CHECK_THROWS_WITH(cal::parse_fix("beta=1"),
+                    "--fix: error: 'beta=1': unknown parameter 'beta' (A, A_paper, alpha, n, eta, "
+                    "phi_tilde)");
+  CHECK_THROWS_WITH(cal::parse_fix("n=0.5x"), "--fix: error: 'n=0.5x': not a number: \"0.5x\"");
+  CHECK_THROWS_WITH(cal::parse_fix("n= 0.5"), Contains("not a number"));
+  for (const char* bad : {"n=1.5", "A=0", "eta=-1", "phi_tilde=1", "alpha=nan", "n=1e999"}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH(cal::parse_fix(bad), Contains("value out of the physical range"));
+  }
 }

@@ -1,5 +1,5 @@
 // CSV reader: accepted syntax, every refused input (file, line, column, reason), and a seeded
-// mutation fuzz (the reader either returns valid data or throws InputError, nothing else).
+// mutation fuzz (the reader either returns valid data or throws input_error, nothing else).
 #include <cmath>
 #include <random>
 #include <string>
@@ -13,8 +13,8 @@
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using Catch::Matchers::WithinRel;
+using gapstiff::input_error;
 using gapstiff::calibration::Dataset;
-using gapstiff::calibration::InputError;
 using gapstiff::calibration::parse_csv;
 using gapstiff::calibration::read_csv;
 
@@ -28,10 +28,10 @@ struct Failure {
 Failure failure_of(const std::string& text) {
   try {
     (void)parse_csv(text, "t.csv");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     return {e.line(), e.column(), e.reason(), e.what()};
   }
-  FAIL("no InputError for:\n" << text);
+  FAIL("no input_error for:\n" << text);
   return {};
 }
 
@@ -95,18 +95,29 @@ TEST_CASE("phi_a is converted to psi_a with the densities, and back exactly", "[
   CHECK(d3.warnings.size() == 1);
 }
 
+TEST_CASE("psi_a is read when phi_a is given too, and the file is told", "[reader]") {
+  const Dataset d = parse_csv(
+      "e,psi_a,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a\n0.6,0.2,0.9,100,50,2650,"
+      "2650\n",
+      "t.csv");
+  REQUIRE(d.rows.size() == 1);
+  CHECK(d.rows[0].psi_a == 0.2);  // phi_a = 0.9 (impossible with e = 0.6) is not read at all
+  REQUIRE(d.warnings.size() == 1);
+  CHECK_THAT(d.warnings[0], Contains("both psi_a and phi_a are given: psi_a is read"));
+}
+
 TEST_CASE("missing and empty files are refused with file, line, column", "[reader][bad]") {
   try {
     (void)read_csv("/nonexistent/dir/data.csv");
     FAIL("no error");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     CHECK_THAT(std::string(e.what()),
-               Contains("/nonexistent/dir/data.csv:1:1: error: cannot open file"));
+               Contains("/nonexistent/dir/data.csv: error: cannot open file for reading"));
   }
   try {
     (void)read_csv("/tmp");
     FAIL("no error");
-  } catch (const InputError& e) {
+  } catch (const input_error& e) {
     CHECK_THAT(e.reason(), Contains("is a directory"));
   }
   CHECK_THAT(failure_of("").reason, Contains("empty file"));
@@ -142,8 +153,6 @@ TEST_CASE("header defects: missing, unknown, duplicate columns and unit suffixes
   CHECK_THAT(dup.reason, Contains("duplicate column 'G_MPa'"));
   CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,sigma3_MPa,G_MPa\n0.6,0,100,0.1,50\n").reason,
              Contains("duplicate column 'sigma3_MPa' (already given as 'sigma3_kPa'"));
-  CHECK_THAT(failure_of("e,psi_a,phi_a,sigma3_kPa,G_MPa\n0.6,0,0,100,50\n").reason,
-             Contains("both psi_a and phi_a"));
   CHECK_THAT(failure_of("e,psi_a,sigma3_kPa,G_MPa,notes\n0.6,0,100,50,x\n").reason,
              Contains("unknown column 'notes'"));
   CHECK_THAT(failure_of("e;psi_a;sigma3_kPa;G_MPa\n0.6;0;100;50\n").reason, Contains("found ';'"));
@@ -208,7 +217,7 @@ TEST_CASE("quoting defects", "[reader][bad]") {
   CHECK(d.rows[0].sigma3 == 100e3);
 }
 
-TEST_CASE("fuzz: mutated files give valid data or one InputError", "[reader][fuzz]") {
+TEST_CASE("fuzz: mutated files give valid data or one input_error", "[reader][fuzz]") {
   const std::string base =
       "\xEF\xBB\xBF# c\r\ngroup,e,phi_a,sigma3_kPa,G_MPa,rho_f,rho_a,mu_sigma,e_min_a\r\n"
       "\"a,b\",0.6,0.1,100,50,2650,2600,1,0.35\r\n"
@@ -251,7 +260,7 @@ TEST_CASE("fuzz: mutated files give valid data or one InputError", "[reader][fuz
         REQUIRE(m.mu_sigma > 0.0);
         REQUIRE(m.line >= 1);
       }
-    } catch (const InputError& e) {
+    } catch (const input_error& e) {
       ++refused;
       const std::string w = e.what();
       REQUIRE(w.rfind("f.csv:", 0) == 0);

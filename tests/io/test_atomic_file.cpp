@@ -1,19 +1,21 @@
 // Atomic output: a process killed (SIGKILL) while writing leaves the previous file intact and no
 // half-written or temporary file behind.
-#include <dirent.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <gapstiff/io/atomic_file.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "temp_dir.hpp"
 
 namespace {
 std::string make_temp_dir() {
@@ -23,24 +25,17 @@ std::string make_temp_dir() {
   return d;
 }
 
+/// The names in `dir`, sorted.
 std::vector<std::string> list_dir(const std::string& dir) {
   std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (const dirent* entry = ::readdir(d)) {
-      const std::string n = entry->d_name;
-      if (n != "." && n != "..") names.push_back(n);
-    }
-    ::closedir(d);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
   }
+  std::sort(names.begin(), names.end());
   return names;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return gapstiff_test::read_bytes(path); }
 }  // namespace
 
 TEST_CASE("Atomic write replaces the file whole", "[io][atomic]") {
@@ -58,7 +53,7 @@ TEST_CASE("Atomic write replaces the file whole", "[io][atomic]") {
   CHECK(slurp(path) == "new contents\n");
   CHECK_THROWS_WITH(gapstiff::io::write_file_atomically(dir + "/no-such-dir/x.csv", "x"),
                     Catch::Contains("no-such-dir/x.csv"));
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("SIGKILL during a write leaves the previous file and nothing else", "[io][atomic]") {
@@ -93,5 +88,5 @@ TEST_CASE("SIGKILL during a write leaves the previous file and nothing else", "[
   }
   // The test is only meaningful if some kills landed during the write.
   CHECK(killed_mid_write > 0);
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }

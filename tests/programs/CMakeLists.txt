@@ -20,12 +20,21 @@ gapstiff_expect_refusal(evaluate:refuses-tension "sigma3 = -100000 is out of ran
   ${evaluate} --e 0.5 --psi-a 0.2 --sigma3-kPa -100)
 gapstiff_expect_refusal(evaluate:refuses-unknown-preset "unknown preset 'nope'"
   ${evaluate} --preset nope --e 0.5 --psi-a 0.2 --sigma3-kPa 100)
-gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: cannot open"
+gapstiff_expect_refusal(evaluate:refuses-missing-file "no-such-file.csv: error: cannot open"
   ${evaluate} --states no-such-file.csv)
-gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:2: not a number in column 'psi_a': 'x'"
+gapstiff_expect_refusal(evaluate:refuses-bad-cell "bad-cell.csv:3:5: error: column 'psi_a': not a number: \"x\""
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/bad-cell.csv")
 gapstiff_expect_refusal(evaluate:refuses-missing-column "missing required column 'psi_a'"
   ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/missing-column.csv")
+# A column the states table does not know (a typo of mu_sigma) is refused by name, not ignored.
+gapstiff_expect_refusal(evaluate:refuses-unknown-column
+  "typo-column.csv:1:20: error: unknown column 'mu_sigm' \\(known: e, psi_a, sigma3_Pa"
+  ${evaluate} --states "${CMAKE_CURRENT_SOURCE_DIR}/data/typo-column.csv")
+# A gapstiff-dem-series file is a table of states as it is: its inputs read, its other columns
+# known and not read (row 4: the first state of S1-psi8.1, psi_a 0.0927, e 0.5715 at 50 kPa).
+add_test(NAME evaluate:dem-series-states COMMAND ${evaluate} --states "${data}/dem-quick.csv")
+set_tests_properties(evaluate:dem-series-states PROPERTIES
+  PASS_REGULAR_EXPRESSION "row 4 +dem-spherical +0.0927 +50.0 +0.5715")
 gapstiff_expect_refusal(evaluate:refuses-incomplete-state "one state needs --e, --psi-a and --sigma3-kPa"
   ${evaluate} --e 0.5)
 
@@ -50,16 +59,31 @@ if(TARGET gapstiff_speed_vs_error)
     set_tests_properties(speed_vs_error:plot PROPERTIES LABELS "cli" TIMEOUT 60)
   endif()
   gapstiff_expect_refusal(speed_vs_error:refuses-missing-gnuplot
-    "--plot out.svg: gnuplot \\(/nonexistent/gnuplot\\) not found"
+    "--plot: error: 'out.svg': gnuplot \\(/nonexistent/gnuplot\\) not found"
     ${CMAKE_COMMAND} -E env GAPSTIFF_GNUPLOT=/nonexistent/gnuplot
     ${speed} --sections calibration --cal-rows 30 --plot out.svg)
   gapstiff_expect_refusal(speed_vs_error:refuses-plot-format
-    "--plot out.png: the picture must be an .svg file"
+    "--plot: error: 'out.png': the picture must be an .svg file"
     ${speed} --sections calibration --cal-rows 30 --plot out.png)
   gapstiff_expect_refusal(speed_vs_error:refuses-unknown-section
-    "--sections model,fe: unknown section 'fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
+    "--sections: error: unknown section 'fe' in 'model,fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
     ${speed} --sections model,fe)
   foreach(t refuses-missing-gnuplot refuses-plot-format refuses-unknown-section)
     set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")
   endforeach()
+endif()
+
+# The programs' outputs (injection, awkward paths, an output that is an input, --compare's
+# outputs): a Catch2 test that runs them through the library's argument-vector spawn.
+if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver AND TARGET gapstiff_speed_vs_error)
+  find_package(nlohmann_json 3 REQUIRED)
+  gapstiff_add_catch_test(program_output_tests SOURCES test_outputs.cpp
+    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs;cli" TIMEOUT 300)
+  target_compile_definitions(program_output_tests PRIVATE
+    GAPSTIFF_CALIBRATE="$<TARGET_FILE:gapstiff_calibrate>"
+    GAPSTIFF_UMAT_DRIVER="$<TARGET_FILE:gapstiff_umat_driver>"
+    GAPSTIFF_SPEED_VS_ERROR="$<TARGET_FILE:gapstiff_speed_vs_error>"
+    GAPSTIFF_EXAMPLES_DATA="${PROJECT_SOURCE_DIR}/examples/data")
+  add_dependencies(program_output_tests gapstiff_calibrate gapstiff_umat_driver
+                   gapstiff_speed_vs_error)
 endif()
