@@ -16,7 +16,9 @@ set(GAPSTIFF_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(adapters)
 add_subdirectory(programs)
-add_subdirectory(bench)
+if(GAPSTIFF_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 # The README's main job: `cmake --workflow --preset main` builds and runs this target: the
 # calibration of the model on the bundled data set generated from Table 2's DEM preset, with its

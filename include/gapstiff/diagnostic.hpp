@@ -174,11 +174,6 @@ Diagnostic first_failure(const D&... ds) noexcept {
 }
 
 namespace detail {
-using gapstiff::check_finite;
-using gapstiff::check_non_negative;
-using gapstiff::check_positive;
-using gapstiff::check_range;
-using gapstiff::first_failure;
 
 /// Checks that every element of a result is finite (overflow of valid inputs) and, for a
 /// modulus, positive (underflow to zero).

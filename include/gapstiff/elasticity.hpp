@@ -107,7 +107,7 @@ struct BulkShearRatio {
 
 /// Checks K/G: finite and > 0 (equivalently -1 < nu < 1/2).
 inline Diagnostic check_bulk(const BulkShearRatio& r) noexcept {
-  return detail::check_positive("K/G", r.k_over_g);
+  return check_positive("K/G", r.k_over_g);
 }
 
 /// The soil's mean effective stress p' = -(s11 + s22 + s33) / 3 of a tension-positive stress.
@@ -357,8 +357,8 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   if (!std::isfinite(
           static_cast<double>(detail::scalar_part(T(s0.stress.sum() + dstrain.sum()))))) {
     for (int i = 0; i < 6; ++i) {
-      Diagnostic f = detail::first_failure(detail::check_finite("stress", s0.stress(i)),
-                                           detail::check_finite("strain increment", dstrain(i)));
+      Diagnostic f = first_failure(check_finite("stress", s0.stress(i)),
+                                   check_finite("strain increment", dstrain(i)));
       if (!f.ok()) {
         f.index = i;
         out.diagnostic = f;
@@ -368,9 +368,9 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   }
   const T e0 = s0.void_ratio();
   const T p0 = mean_effective_stress(s0.stress);
-  Diagnostic d = detail::first_failure(check_bulk(r),
-                                       detail::with_quantity(check_inputs(p, m, State<T>(e0, p0)),
-                                                             "p' at the start of the increment"));
+  Diagnostic d =
+      first_failure(check_bulk(r), detail::with_quantity(check_inputs(p, m, State<T>(e0, p0)),
+                                                         "p' at the start of the increment"));
   if (!d.ok()) {
     out.diagnostic = d;
     return out;
@@ -399,16 +399,16 @@ UpdateResult<T> hypoelastic_update(const Parameters<S>& p, const Mixture& m,
   out.G_theta = tp.G_theta;
   out.iterations = tp.iterations;
   // the parameters and the mixture were checked above; only the state can have left the domain
-  d = detail::first_failure(detail::with_quantity(check_state(State<T>(out.e, out.p_mean)),
-                                                  "p' at the end of the increment"),
-                            check_coarse_fraction(out.phi_a, p.phi_tilde));
+  d = first_failure(detail::with_quantity(check_state(State<T>(out.e, out.p_mean)),
+                                          "p' at the end of the increment"),
+                    check_coarse_fraction(out.phi_a, p.phi_tilde));
   if (!d.ok()) {
     out.diagnostic = d;
     return out;
   }
   out.G = shear_modulus_unchecked(p, m, State<T>(out.e, out.p_mean));
   // A finite state can still overflow in the update (a huge strain increment): refuse it.
-  out.diagnostic = detail::first_failure(
+  out.diagnostic = first_failure(
       detail::check_result("G", out.G), detail::check_result("G_theta", out.G_theta),
       detail::check_result("c", tp.c), detail::check_result("stress", out.stress.array()),
       detail::check_result("tangent", out.tangent.array()));
@@ -463,9 +463,9 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   BatchUpdate<A> out;
   const A p0 = -(stress0[0] + stress0[1] + stress0[2]) / E(3);
   const A e0 = void_ratio_after_volumetric_strain_unchecked(e_ref, eps_v0);
-  out.diagnostic = detail::first_failure(check_bulk(r),
-                                         detail::with_quantity(check_inputs(p, m, State<A>(e0, p0)),
-                                                               "p' at the start of the increment"));
+  out.diagnostic =
+      first_failure(check_bulk(r), detail::with_quantity(check_inputs(p, m, State<A>(e0, p0)),
+                                                         "p' at the start of the increment"));
   if (!out.diagnostic.ok()) return out;
   const A tr = dstrain[0] + dstrain[1] + dstrain[2];
   const auto tp =
@@ -486,7 +486,7 @@ BatchUpdate<A> hypoelastic_update_batch(const Parameters<S>& p, const Mixture& m
   out.G_theta = tp.G_theta;
   out.c = tp.c;
   const A p1 = -(out.stress[0] + out.stress[1] + out.stress[2]) / E(3);
-  out.diagnostic = detail::first_failure(
+  out.diagnostic = first_failure(
       detail::with_quantity(check_state(State<A>(out.e, p1)), "p' at the end of the increment"),
       check_coarse_fraction(A(coarse_volume_fraction_unchecked(out.e, m.psi_a, m.rho_f, m.rho_a)),
                             p.phi_tilde),

@@ -87,8 +87,7 @@ Diagnostic check_matrix_parameters(const Parameters<S>& p) noexcept {
 
 template <class T, class S>
 T void_ratio_function(const T& e_m, const S& alpha) {
-  throw_if_invalid(
-      detail::first_failure(detail::check_positive("e_m", e_m), detail::check_alpha(alpha)));
+  throw_if_invalid(first_failure(check_positive("e_m", e_m), detail::check_alpha(alpha)));
   T f = void_ratio_function_unchecked(e_m, alpha);
   throw_if_invalid(detail::check_result("f(e_m)", f));
   return f;
@@ -98,9 +97,8 @@ T void_ratio_function(const T& e_m, const S& alpha) {
 template <class T, class S>
 Diagnostic check_matrix_inputs(const Parameters<S>& p, const T& e_m, const T& sigma3,
                                const T& mu_sigma) noexcept {
-  return detail::first_failure(
-      detail::check_matrix_parameters(p), detail::check_positive("e_m", e_m),
-      detail::check_positive("sigma3", sigma3), detail::check_positive("mu_sigma", mu_sigma));
+  return first_failure(detail::check_matrix_parameters(p), check_positive("e_m", e_m),
+                       check_positive("sigma3", sigma3), check_positive("mu_sigma", mu_sigma));
 }
 
 template <class T, class S>

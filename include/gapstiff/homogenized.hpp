@@ -41,28 +41,24 @@ namespace gapstiff {
 /// sigma_r > 0, all finite.
 template <class S>
 Diagnostic check_parameters(const Parameters<S>& p) noexcept {
-  using detail::check_range;
   using detail::inf;
-  return detail::first_failure(
-      detail::check_matrix_parameters(p),
-      check_range("eta", p.eta, 0.0L, true, inf, false, "finite and >= 0"),
-      check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
+  return first_failure(detail::check_matrix_parameters(p),
+                       check_range("eta", p.eta, 0.0L, true, inf, false, "finite and >= 0"),
+                       check_range("phi_tilde", p.phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
 }
 
 /// Checks a mixture: 0 <= psi_a < 1, rho_f > 0, rho_a > 0, e_max_a > 0 if given.
 inline Diagnostic check_mixture(const Mixture& m) noexcept {
-  return detail::first_failure(
-      detail::check_range("psi_a", m.psi_a, 0.0L, true, 1.0L, false, "[0, 1)"),
-      detail::check_positive("rho_f", m.rho_f), detail::check_positive("rho_a", m.rho_a),
-      m.e_max_a ? detail::check_positive("e_max_a", *m.e_max_a) : Diagnostic{});
+  return first_failure(check_range("psi_a", m.psi_a, 0.0L, true, 1.0L, false, "[0, 1)"),
+                       check_positive("rho_f", m.rho_f), check_positive("rho_a", m.rho_a),
+                       m.e_max_a ? check_positive("e_max_a", *m.e_max_a) : Diagnostic{});
 }
 
 /// Checks a state: e > 0, sigma3 > 0, mu_sigma > 0 (all finite).
 template <class T>
 Diagnostic check_state(const State<T>& s) noexcept {
-  return detail::first_failure(detail::check_positive("e", s.e),
-                               detail::check_positive("sigma3", s.sigma3),
-                               detail::check_positive("mu_sigma", s.mu_sigma));
+  return first_failure(check_positive("e", s.e), check_positive("sigma3", s.sigma3),
+                       check_positive("mu_sigma", s.mu_sigma));
 }
 
 /// Everything at once, as the checked entry points do it.
@@ -113,7 +109,7 @@ Diagnostic check_inputs(const Parameters<S>& p, const Mixture& m, const State<T>
       }
     }
   }
-  Diagnostic d = detail::first_failure(check_parameters(p), check_mixture(m), check_state(s));
+  Diagnostic d = first_failure(check_parameters(p), check_mixture(m), check_state(s));
   if (!d.ok()) return d;
   using W = detail::mixture_real_t<T>;
   // states viewed in place (StateView) are read through their plain array type here
@@ -486,9 +482,9 @@ ShearModulusGradient<T> shear_modulus_gradient(const Parameters<S>& p, const Mix
                                                const State<T>& s) {
   throw_if_invalid(check_inputs(p, m, s));
   auto g = shear_modulus_gradient_unchecked(p, m, s);
-  throw_if_invalid(detail::first_failure(detail::check_modulus("G", g.G),
-                                         detail::check_result("dG/de", g.dG_de),
-                                         detail::check_result("dG/dsigma3", g.dG_dsigma3)));
+  throw_if_invalid(first_failure(detail::check_modulus("G", g.G),
+                                 detail::check_result("dG/de", g.dG_de),
+                                 detail::check_result("dG/dsigma3", g.dG_dsigma3)));
   return g;
 }
 
@@ -559,9 +555,9 @@ Evaluation evaluate(const Parameters<S>& p, const Mixture& m, const State<double
   r.G = shear_modulus_unchecked(pd, m, s);
   r.phi_hat = m.e_max_a ? matrix_sustained_limit_unchecked(*m.e_max_a) : -1.0;
   r.regime = classify_structure(r.phi_a, r.phi_hat, pd.phi_tilde);
-  throw_if_invalid(detail::first_failure(detail::check_modulus("G_m", r.G_m),
-                                         detail::check_modulus("xi", r.xi),
-                                         detail::check_modulus("G", r.G)));
+  throw_if_invalid(first_failure(detail::check_modulus("G_m", r.G_m),
+                                 detail::check_modulus("xi", r.xi),
+                                 detail::check_modulus("G", r.G)));
   return r;
 }
 

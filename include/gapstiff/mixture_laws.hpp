@@ -157,12 +157,12 @@ inline Diagnostic check_mixture_law(MixtureLaw law, double phi, double nu,
                               ? "[0, 0.5) (the self-consistent estimate for rigid spheres diverges "
                                 "at 0.5)"
                               : "[0, 1)";
-  return detail::first_failure(
-      detail::check_range("phi_a", phi, 0.0L, true, phi_max, false, phi_range),
-      detail::check_range("nu_m", nu, 0.0L, true, 0.5L, false, "[0, 0.5)"),
+  return first_failure(
+      check_range("phi_a", phi, 0.0L, true, phi_max, false, phi_range),
+      check_range("nu_m", nu, 0.0L, true, 0.5L, false, "[0, 0.5)"),
       law == MixtureLaw::voigt
-          ? detail::check_range("contrast G_a/G_m", contrast, 1.0L, false, detail::inf, false,
-                                "finite and > 1 (the Voigt bound is infinite for rigid inclusions)")
+          ? check_range("contrast G_a/G_m", contrast, 1.0L, false, detail::inf, false,
+                        "finite and > 1 (the Voigt bound is infinite for rigid inclusions)")
           : (contrast > 1.0
                  ? Diagnostic{}
                  : Diagnostic{std::isnan(contrast) ? Status::not_finite : Status::out_of_range,

@@ -143,49 +143,43 @@ Diagnostic check_volume_fraction(const T& phi_a) noexcept {
 
 template <class T>
 T coarse_volume_fraction_from_volumes(const T& V_a, const T& V_f, const T& V_v) {
-  throw_if_invalid(detail::first_failure(detail::check_non_negative("V_a", V_a),
-                                         detail::check_positive("V_f", V_f),
-                                         detail::check_non_negative("V_v", V_v)));
+  throw_if_invalid(first_failure(check_non_negative("V_a", V_a), check_positive("V_f", V_f),
+                                 check_non_negative("V_v", V_v)));
   return detail::checked_result("phi_a",
                                 coarse_volume_fraction_from_volumes_unchecked(V_a, V_f, V_v));
 }
 
 template <class T, class S>
 T aggregate_solid_share(const T& psi_a, const S& rho_f, const S& rho_a) {
-  throw_if_invalid(detail::first_failure(detail::check_mass_fraction(psi_a),
-                                         detail::check_positive("rho_f", rho_f),
-                                         detail::check_positive("rho_a", rho_a)));
+  throw_if_invalid(first_failure(detail::check_mass_fraction(psi_a), check_positive("rho_f", rho_f),
+                                 check_positive("rho_a", rho_a)));
   return aggregate_solid_share_unchecked(psi_a, rho_f, rho_a);
 }
 
 template <class T, class S>
 T solid_volume_ratio(const T& psi_a, const S& rho_f, const S& rho_a) {
-  throw_if_invalid(detail::first_failure(detail::check_mass_fraction(psi_a),
-                                         detail::check_positive("rho_f", rho_f),
-                                         detail::check_positive("rho_a", rho_a)));
+  throw_if_invalid(first_failure(detail::check_mass_fraction(psi_a), check_positive("rho_f", rho_f),
+                                 check_positive("rho_a", rho_a)));
   return detail::checked_result("r", solid_volume_ratio_unchecked(psi_a, rho_f, rho_a));
 }
 
 template <class T, class P, class S>
 T matrix_void_ratio(const T& e, const P& psi_a, const S& rho_f, const S& rho_a) {
-  throw_if_invalid(detail::first_failure(
-      detail::check_positive("e", e), detail::check_mass_fraction(psi_a),
-      detail::check_positive("rho_f", rho_f), detail::check_positive("rho_a", rho_a)));
+  throw_if_invalid(first_failure(check_positive("e", e), detail::check_mass_fraction(psi_a),
+                                 check_positive("rho_f", rho_f), check_positive("rho_a", rho_a)));
   return detail::checked_result("e_m", matrix_void_ratio_unchecked(e, psi_a, rho_f, rho_a));
 }
 
 template <class T, class P, class S>
 T coarse_volume_fraction(const T& e, const P& psi_a, const S& rho_f, const S& rho_a) {
-  throw_if_invalid(detail::first_failure(
-      detail::check_positive("e", e), detail::check_mass_fraction(psi_a),
-      detail::check_positive("rho_f", rho_f), detail::check_positive("rho_a", rho_a)));
+  throw_if_invalid(first_failure(check_positive("e", e), detail::check_mass_fraction(psi_a),
+                                 check_positive("rho_f", rho_f), check_positive("rho_a", rho_a)));
   return coarse_volume_fraction_unchecked(e, psi_a, rho_f, rho_a);
 }
 
 template <class T>
 T coarse_volume_fraction_from_void_ratios(const T& e, const T& e_m) {
-  throw_if_invalid(
-      detail::first_failure(detail::check_positive("e", e), detail::check_positive("e_m", e_m)));
+  throw_if_invalid(first_failure(check_positive("e", e), check_positive("e_m", e_m)));
   bool ordered = true;
   Diagnostic d;
   const T diff = T(e_m - e);
@@ -207,47 +201,43 @@ T coarse_volume_fraction_from_void_ratios(const T& e, const T& e_m) {
 
 template <class T>
 T void_ratio_from_matrix(const T& e_m, const T& phi_a) {
-  throw_if_invalid(detail::first_failure(detail::check_positive("e_m", e_m),
-                                         detail::check_volume_fraction(phi_a)));
+  throw_if_invalid(first_failure(check_positive("e_m", e_m), detail::check_volume_fraction(phi_a)));
   return detail::checked_result("e", void_ratio_from_matrix_unchecked(e_m, phi_a));
 }
 
 template <class T>
 T matrix_void_ratio_from_fraction(const T& e, const T& phi_a) {
-  throw_if_invalid(
-      detail::first_failure(detail::check_positive("e", e), detail::check_volume_fraction(phi_a)));
+  throw_if_invalid(first_failure(check_positive("e", e), detail::check_volume_fraction(phi_a)));
   using S = detail::element_t<T>;
   const T solids_share = T(phi_a * (S(1) + e));
-  throw_if_invalid(detail::check_range("phi_a (1 + e)", solids_share, 0.0L, true, 1.0L, false,
-                                       "[0, 1) (the aggregates' share of the solid volume)"));
+  throw_if_invalid(check_range("phi_a (1 + e)", solids_share, 0.0L, true, 1.0L, false,
+                               "[0, 1) (the aggregates' share of the solid volume)"));
   return detail::checked_result("e_m", matrix_void_ratio_from_fraction_unchecked(e, phi_a));
 }
 
 template <class T, class S>
 T coarse_mass_fraction(const T& phi_a, const T& e, const S& rho_f, const S& rho_a) {
-  throw_if_invalid(detail::first_failure(
-      detail::check_volume_fraction(phi_a), detail::check_positive("e", e),
-      detail::check_positive("rho_f", rho_f), detail::check_positive("rho_a", rho_a)));
+  throw_if_invalid(first_failure(detail::check_volume_fraction(phi_a), check_positive("e", e),
+                                 check_positive("rho_f", rho_f), check_positive("rho_a", rho_a)));
   const T solids_share = T(phi_a * (S(1) + e));
-  throw_if_invalid(detail::check_range("phi_a (1 + e)", solids_share, 0.0L, true, 1.0L, false,
-                                       "[0, 1) (the aggregates' share of the solid volume)"));
+  throw_if_invalid(check_range("phi_a (1 + e)", solids_share, 0.0L, true, 1.0L, false,
+                               "[0, 1) (the aggregates' share of the solid volume)"));
   return coarse_mass_fraction_unchecked(phi_a, e, rho_f, rho_a);
 }
 
 template <class T>
 T void_ratio_after_volumetric_strain(const T& e0, const T& eps_v) {
-  throw_if_invalid(detail::first_failure(detail::check_positive("e0", e0),
-                                         detail::check_finite("eps_v", eps_v)));
+  throw_if_invalid(first_failure(check_positive("e0", e0), check_finite("eps_v", eps_v)));
   T e = void_ratio_after_volumetric_strain_unchecked(e0, eps_v);
-  throw_if_invalid(detail::check_range(
-      "e", e, 0.0L, false, detail::inf, false,
-      "> 0 (the volumetric strain would close every void: eps_v < ln(1 + e0))"));
+  throw_if_invalid(
+      check_range("e", e, 0.0L, false, detail::inf, false,
+                  "> 0 (the volumetric strain would close every void: eps_v < ln(1 + e0))"));
   return e;
 }
 
 template <class T>
 T packing_fraction(const T& e_a) {
-  throw_if_invalid(detail::check_positive("e_a", e_a));
+  throw_if_invalid(check_positive("e_a", e_a));
   return packing_fraction_unchecked(e_a);
 }
 

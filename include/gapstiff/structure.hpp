@@ -81,17 +81,17 @@ inline Regime classify_structure(double phi_a, double phi_hat, double phi_tilde)
 template <class T, class S>
 Diagnostic check_coarse_fraction(const T& phi_a, const S& phi_tilde) noexcept {
   const long double limit = detail::scalar_part(phi_tilde);
-  return detail::check_range("phi_a", phi_a, 0.0L, true, limit, false,
-                             "[0, phi_tilde) (aggregate-sustained at and beyond phi_tilde)",
-                             Status::aggregate_sustained, "phi_tilde", static_cast<double>(limit));
+  return check_range("phi_a", phi_a, 0.0L, true, limit, false,
+                     "[0, phi_tilde) (aggregate-sustained at and beyond phi_tilde)",
+                     Status::aggregate_sustained, "phi_tilde", static_cast<double>(limit));
 }
 
 /// Checks phi_a in [0, phi_tilde), eta >= 0, phi_tilde in (0, 1).
 template <class T, class S>
 Diagnostic check_structure_inputs(const T& phi_a, const S& eta, const S& phi_tilde) noexcept {
-  const Diagnostic d = detail::first_failure(
-      detail::check_range("eta", eta, 0.0L, true, detail::inf, false, "finite and >= 0"),
-      detail::check_range("phi_tilde", phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
+  const Diagnostic d =
+      first_failure(check_range("eta", eta, 0.0L, true, detail::inf, false, "finite and >= 0"),
+                    check_range("phi_tilde", phi_tilde, 0.0L, false, 1.0L, false, "(0, 1)"));
   if (!d.ok()) return d;
   return check_coarse_fraction(phi_a, phi_tilde);
 }
@@ -121,13 +121,13 @@ Outcome<T> try_structure_variable(const T& phi_a, const S& eta, const S& phi_til
 
 template <class T>
 T matrix_sustained_limit(const T& e_max_a) {
-  throw_if_invalid(detail::check_positive("e_max_a", e_max_a));
+  throw_if_invalid(check_positive("e_max_a", e_max_a));
   return matrix_sustained_limit_unchecked(e_max_a);
 }
 
 template <class T>
 T densest_packing_fraction(const T& e_min_a) {
-  throw_if_invalid(detail::check_positive("e_min_a", e_min_a));
+  throw_if_invalid(check_positive("e_min_a", e_min_a));
   return densest_packing_fraction_unchecked(e_min_a);
 }
 

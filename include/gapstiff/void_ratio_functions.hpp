@@ -93,13 +93,13 @@ Diagnostic check_void_ratio_function(VoidRatioFunction f, const T& e, const S& a
   if (!d.ok()) return d;
   switch (f) {
     case VoidRatioFunction::hardin_richart_round:
-      return detail::check_range("e", e, 0.0L, false, 2.17L, false,
-                                 "(0, 2.17) for Hardin & Richart's round-grained F(e)");
+      return check_range("e", e, 0.0L, false, 2.17L, false,
+                         "(0, 2.17) for Hardin & Richart's round-grained F(e)");
     case VoidRatioFunction::hardin_richart_angular:
-      return detail::check_range("e", e, 0.0L, false, 2.97L, false,
-                                 "(0, 2.97) for Hardin & Richart's angular-grained F(e)");
+      return check_range("e", e, 0.0L, false, 2.97L, false,
+                         "(0, 2.97) for Hardin & Richart's angular-grained F(e)");
     default:
-      return detail::check_positive("e", e);
+      return check_positive("e", e);
   }
 }
 
@@ -125,8 +125,8 @@ T matrix_shear_modulus_unchecked(VoidRatioFunction f, const Parameters<S>& p, co
 template <class T, class S>
 T matrix_shear_modulus(VoidRatioFunction f, const Parameters<S>& p, const T& e_m, const T& sigma3,
                        const T& mu_sigma) {
-  throw_if_invalid(detail::first_failure(check_matrix_inputs(p, e_m, sigma3, mu_sigma),
-                                         check_void_ratio_function(f, e_m, p.alpha)));
+  throw_if_invalid(first_failure(check_matrix_inputs(p, e_m, sigma3, mu_sigma),
+                                 check_void_ratio_function(f, e_m, p.alpha)));
   T g = matrix_shear_modulus_unchecked(f, p, e_m, sigma3, mu_sigma);
   throw_if_invalid(detail::check_modulus("G_m", g));
   return g;
@@ -146,10 +146,9 @@ T equivalent_void_ratio_unchecked(const T& e, const S& psi_a, const S& b) {
 
 template <class T, class S>
 T equivalent_void_ratio(const T& e, const S& psi_a, const S& b) {
-  throw_if_invalid(
-      detail::first_failure(detail::check_positive("e", e),
-                            detail::check_range("psi_a", psi_a, 0.0L, true, 1.0L, false, "[0, 1)"),
-                            detail::check_range("b", b, 0.0L, true, 1.0L, true, "[0, 1]")));
+  throw_if_invalid(first_failure(check_positive("e", e),
+                                 check_range("psi_a", psi_a, 0.0L, true, 1.0L, false, "[0, 1)"),
+                                 check_range("b", b, 0.0L, true, 1.0L, true, "[0, 1]")));
   return equivalent_void_ratio_unchecked(e, psi_a, b);
 }
 

@@ -228,7 +228,8 @@ TEST_CASE(
                     Catch::StartsWith("old.csv:2:1: error: the header is not the series table's"));
   const std::string row = series_row(t.rows[0]);
   CHECK_THROWS_WITH(read_series_csv(header + "\n" + row + "\nS1,1\n", "short.csv"),
-                    Catch::StartsWith("short.csv:3:1: error: 2 fields; the header has 46"));
+                    Catch::StartsWith("short.csv:3:5: error: expected 46 fields (as in the "
+                                      "header), found 2"));
   std::vector<std::string> bad = t.rows[0];
   bad[series_column_index("e")] = "0.5x";
   const std::string bad_row = series_row(bad);

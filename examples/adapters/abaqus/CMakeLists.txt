@@ -1,5 +1,5 @@
 # The Abaqus/Standard UMAT: libgapstiff_umat (C ABI, gapstiff_umat.h) and the caller helpers of
-# its driver and tests (umat_caller.hpp).
+# its driver and tests (umat_caller.hpp, stress_paths.hpp).
 add_library(gapstiff_umat SHARED umat.cpp)
 add_library(gapstiff::umat ALIAS gapstiff_umat)
 target_link_libraries(gapstiff_umat PRIVATE gapstiff::core)

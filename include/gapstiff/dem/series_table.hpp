@@ -1,8 +1,10 @@
 /// @file
-/// The series CSV (gapstiff-dem-series: one row per state) as one column table: each column's
-/// name (the unit is part of the name: _kPa, _MPa, _s), its kind and how its value is written.
-/// The header, every row and the reading of a written file back (for merging the parts of a
-/// sharded run) all come from this table, so writer and readers cannot drift apart.
+/// The series CSV (gapstiff-dem-series: one row per state) as one column table. The columns, their
+/// order, names (the unit is part of the name: _kPa, _MPa, _s) and meanings are the schema's
+/// (io::dem_series_columns, the declaration the lab-data readers use too); this table binds to
+/// each of them, by name, its kind and how its value is written. The header, every row and the
+/// reading of a written file back (for merging the parts of a sharded run) all come from it, so
+/// the writer and the readers cannot drift apart.
 ///
 /// Numbers are written with 8 significant digits (std::setprecision(8)), except G_dynamic_MPa
 /// (fixed, 6 decimals). Columns that a probe that did not run would fill hold 0 (or, for
@@ -13,6 +15,7 @@
 /// probes' own values are G_static_MPa and G_dynamic_MPa.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -21,12 +24,15 @@
 #include <iomanip>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "gapstiff/dem/series.hpp"
 #include "gapstiff/dem/state.hpp"
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/columns.hpp"
+#include "gapstiff/io/csv.hpp"
 
 namespace gapstiff::dem {
 
@@ -63,8 +69,8 @@ inline const ContactStatistics& probe_end_of(const StateResult& s) {
   return s.dynamic_result ? s.dynamic_result->end : none;
 }
 
-/// The columns, in the order of the files (the first 38 are the state, the last 8 the probes).
-inline const std::vector<SeriesColumn>& columns() {
+/// How each column of the schema is written, by name.
+inline const std::vector<SeriesColumn>& writers() {
   using K = ColumnKind;
   using R = SeriesRowData;
   using O = std::ostream;
@@ -135,6 +141,30 @@ inline const std::vector<SeriesColumn>& columns() {
   return table;
 }
 
+/// The schema's columns in its order, each with its writer; a column of the schema without a
+/// writer here, or a writer for no column of it, is a defect of this file (std::logic_error).
+inline std::vector<SeriesColumn> bind_to_schema() {
+  const std::vector<SeriesColumn>& w = writers();
+  std::vector<SeriesColumn> bound;
+  for (const io::Column& c : io::dem_series_columns) {
+    const auto it =
+        std::find_if(w.begin(), w.end(), [&](const SeriesColumn& x) { return c.name == x.name; });
+    if (it == w.end())
+      throw std::logic_error("series table: no writer for the schema's column '" +
+                             std::string(c.name) + "'");
+    bound.push_back(*it);
+  }
+  if (bound.size() != w.size())
+    throw std::logic_error("series table: a writer for a column the schema does not declare");
+  return bound;
+}
+
+/// The columns, in the order of the files (the first 38 are the state, the last 8 the probes).
+inline const std::vector<SeriesColumn>& columns() {
+  static const std::vector<SeriesColumn> table = bind_to_schema();
+  return table;
+}
+
 /// Whether `field` is a value of the kind (text: anything; integer: an optional sign and digits;
 /// real: a whole decimal number, nan or inf included; optional_real: empty or real).
 inline bool holds(ColumnKind kind, const std::string& field) {
@@ -152,10 +182,9 @@ inline bool holds(ColumnKind kind, const std::string& field) {
       if (field.empty()) return true;
       [[fallthrough]];
     case ColumnKind::real: {
-      if (field.empty()) return false;
-      char* end = nullptr;
-      (void)std::strtod(field.c_str(), &end);
-      return end == field.c_str() + field.size();
+      double v = 0.0;
+      const io::NumberText t = io::read_number(field, v);
+      return t == io::NumberText::ok || t == io::NumberText::not_finite;
     }
   }
   return false;
@@ -204,54 +233,41 @@ struct SeriesTable {
   std::vector<std::vector<std::string>> rows;
 };
 
-/// Reads a series CSV (a part file or a merged one): comment lines (starting with #) anywhere,
-/// then this table's header, then rows with one field per column, each of its column's kind.
-/// Anything else is refused with gapstiff::input_error naming source:line(:column).
+/// Reads a series CSV (a part file or a merged one) with the one CSV reader (io/csv.hpp): its
+/// comment lines (starting with #) are kept, then this table's header, then rows with one field
+/// per column, each of its column's kind. Anything else is refused with gapstiff::input_error
+/// naming source:line:column.
 inline SeriesTable read_series_csv(const std::string& text, const std::string& source) {
   const auto& cols = series_columns();
-  const std::string header = series_header();
   SeriesTable t;
-  bool have_header = false;
-  std::size_t lineno = 0;
   for (std::size_t at = 0; at < text.size();) {
     const std::size_t eol = std::min(text.find('\n', at), text.size());
-    const std::string line = text.substr(at, eol - at);
+    if (text.compare(at, 1, "#") == 0) t.comments.push_back(text.substr(at, eol - at));
     at = eol + 1;
-    ++lineno;
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      t.comments.push_back(line);
-      continue;
-    }
-    if (!have_header) {
-      if (line != header)
-        throw input_error(source, lineno, 1,
-                          "the header is not the series table's (" + std::to_string(cols.size()) +
-                              " columns from 'case' to '" + cols.back().name + "')");
-      have_header = true;
-      continue;
-    }
+  }
+  const io::CsvTable csv = io::parse_csv(text, source);
+  const auto& names = csv.header.cells;
+  bool same = names.size() == cols.size();
+  for (std::size_t k = 0; same && k < cols.size(); ++k) same = names[k].text == cols[k].name;
+  if (!same)
+    throw input_error(source, csv.header.line(), 1,
+                      "the header is not the series table's (" + std::to_string(cols.size()) +
+                          " columns from 'case' to '" + cols.back().name + "')");
+  t.rows.reserve(csv.rows.size());
+  for (const io::CsvRecord& row : csv.rows) {
     std::vector<std::string> fields;
-    std::vector<std::size_t> starts;
-    for (std::size_t f = 0; f <= line.size();) {
-      const std::size_t comma = std::min(line.find(',', f), line.size());
-      starts.push_back(f + 1);
-      fields.push_back(line.substr(f, comma - f));
-      f = comma + 1;
-    }
-    if (fields.size() != cols.size())
-      throw input_error(
-          source, lineno, 1,
-          std::to_string(fields.size()) + " fields; the header has " + std::to_string(cols.size()));
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      if (!series_table_detail::holds(cols[k].kind, fields[k]))
-        throw input_error(source, lineno, starts[k],
-                          std::string("column '") + cols[k].name + "': '" + fields[k] +
+    fields.reserve(cols.size());
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const io::CsvCell& cell = row.cells[k];
+      if (!series_table_detail::holds(cols[k].kind, cell.text))
+        throw input_error(source, cell.line, cell.column,
+                          std::string("column '") + cols[k].name + "': '" + cell.text +
                               "' is not " +
                               (cols[k].kind == ColumnKind::integer ? "an integer" : "a number"));
+      fields.push_back(cell.text);
+    }
     t.rows.push_back(std::move(fields));
   }
-  if (!have_header) throw input_error(source, "no header line (an empty series file)");
   return t;
 }
 
