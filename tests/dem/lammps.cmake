@@ -38,3 +38,7 @@ if(TARGET gapstiff-dem-probe)
   add_test(NAME dem_probe:good_state_json
            COMMAND sh -c "\"$0\" \"$1\" --no-probe --json | grep -q '\"N\": 3'" $<TARGET_FILE:gapstiff-dem-probe> "${_bad}/good.data")
 endif()
+
+# Checkpoints and data files refused by name before any memory or work is given to them.
+gapstiff_add_catch_test(scene_file_tests SOURCES test_scene_files.cpp LIBS gapstiff::dem
+  PROPERTIES LABELS "dem\\;reliability")

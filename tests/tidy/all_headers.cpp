@@ -7,14 +7,17 @@
 #include <gapstiff/io/atomic_file.hpp>
 #include <gapstiff/io/columns.hpp>
 #include <gapstiff/io/csv.hpp>
+#include <gapstiff/io/file_lock.hpp>
 #include <gapstiff/io/format.hpp>
 #include <gapstiff/io/gnuplot.hpp>
 #include <gapstiff/io/header.hpp>
 #include <gapstiff/io/named_preset.hpp>
+#include <gapstiff/io/option_number.hpp>
 #include <gapstiff/io/output_set.hpp>
 #include <gapstiff/io/process.hpp>
 #include <gapstiff/io/read_file.hpp>
 #include <gapstiff/io/same_file.hpp>
+#include <gapstiff/io/signal_cleanup.hpp>
 #include <gapstiff/io/state_table.hpp>
 
 namespace {

@@ -23,6 +23,7 @@
 #include <gapstiff/dem/protocol.hpp>
 #include <gapstiff/dem/rotation.hpp>
 #include <gapstiff/dem/scene.hpp>
+#include <gapstiff/dem/scene_bounds.hpp>
 #include <gapstiff/dem/series.hpp>
 #include <gapstiff/dem/series_files.hpp>
 #include <gapstiff/dem/series_table.hpp>

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> chosen = parse_sections(sections);
     if (!plot.empty()) speed_vs_error::check_plot_request(plot);
-    gapstiff::io::refuse_overlapping_files({}, {{"--csv", csv}, {"--plot", plot}});
+    gapstiff::io::check_output_paths({}, {{"--csv", csv}, {"--plot", plot}});
     cal.robust = cal_loss == "cauchy" ? gapstiff::calibration::LossKind::cauchy
                                       : gapstiff::calibration::LossKind::huber;
     std::vector<speed_vs_error::Row> rows;

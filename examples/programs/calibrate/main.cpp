@@ -2,15 +2,16 @@
 // shear moduli and prints a report in the layout of the paper's Table 2; or, with --compare,
 // ranks the paper's model among the alternatives. Option parsing over calibration/run.hpp.
 //
-// Exit status: 0 success; 2 bad input (file, options, data that cannot support the fit, or a fit
-// that did not converge); 1 an output could not be written. On any failure no output file is
-// written (every output is built first, then committed together).
+// Exit status (common/cli_options.hpp): 0 success; 2 bad input (file, options, data that cannot
+// support the fit, or a fit that did not converge); 4 an output could not be written. On any
+// failure no output file is written (every output is built first, then committed together).
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "../common/cli_options.hpp"
 #include "gapstiff/calibration/run.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/named_preset.hpp"
@@ -21,7 +22,7 @@ namespace cal = gapstiff::calibration;
 namespace {
 
 constexpr int exit_bad_input = 2;
-constexpr int exit_output_failed = 1;
+constexpr int exit_output_failed = gapstiff::cli::exit_write_failed;
 
 int fail(const std::string& msg, int code) {
   std::cerr << "gapstiff-calibrate: " << msg << "\n";
@@ -73,16 +74,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   app.add_option("--loss-scale", request.fit.loss_scale,
                  "residual in ln G where the robust loss starts (default 0.1)")
-      ->check(CLI::PositiveNumber);
+      ->check(gapstiff::cli::real(gapstiff::io::RealRange::positive()));
   app.add_option("--fix", fixes,
                  "hold a constant: A=VALUE (SI, dimensionless), A_paper=VALUE (Table 2's MPa/kPa), "
                  "alpha=, n=, eta=, phi_tilde= (repeatable)");
   app.add_option("--rho-f", rho_f,
                  "particle density of the fines, kg/m3 (when the CSV has no rho_f)")
-      ->check(CLI::PositiveNumber);
+      ->check(gapstiff::cli::real(gapstiff::io::RealRange::positive()));
   app.add_option("--rho-a", rho_a,
                  "particle density of the aggregates, kg/m3 (when the CSV has no rho_a)")
-      ->check(CLI::PositiveNumber);
+      ->check(gapstiff::cli::real(gapstiff::io::RealRange::positive()));
   app.add_option("--columns", request.read.only_columns,
                  "read only these columns and ignore the others (comma-separated); a "
                  "gapstiff-dem-series CSV needs none")
@@ -95,20 +96,15 @@ int main(int argc, char** argv) {
                "data and rank them by AIC (with --json: every model's score as JSON)");
   app.add_option("--nu-m", request.compare_options.nu_m,
                  "matrix Poisson's ratio for Mori-Tanaka / self-consistent (--compare)")
-      ->check(CLI::Range(0.0, 0.4999))
+      ->check(gapstiff::cli::real(gapstiff::io::RealRange{0.0, 0.5, false, true}))
       ->capture_default_str();
   app.add_flag("--fit-phi-tilde", request.fit.fit_phi_tilde,
                "estimate phi_tilde too (only if the data identify it)");
   app.add_option("--max-iterations", request.fit.max_iterations,
                  "Ceres iteration limit per stage or model (default 200)")
-      ->check(CLI::NonNegativeNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return exit_bad_input;
+      ->check(gapstiff::cli::count({0, 1000000}));
+  if (const int rc = gapstiff::cli::parse(app, argc, argv, "gapstiff-calibrate"); rc >= 0) {
+    return rc;
   }
 
   try {

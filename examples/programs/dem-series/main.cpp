@@ -2,24 +2,30 @@
 // bundled kernel: one CSV row per state (gapstiff/dem/series_table.hpp). Cases are written
 // atomically one by one to <parts>/<case>.csv (a rerun skips finished cases) and merged into
 // <out> at the end or by --merge (gapstiff/dem/series_files.hpp).
-// Exit codes: 0 done, 1 a run failed, 2 bad input or a failed case, 3 --merge with cases missing.
+// Exit codes (common/cli_options.hpp): 0 done, 1 the run failed, 2 bad input (nothing done),
+// 3 incomplete (a case failed, or --merge with cases missing: the rest is written), 4 an output
+// could not be written.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
+#include "../common/cli_options.hpp"
 #include "gapstiff/dem/series.hpp"
 #include "gapstiff/dem/series_files.hpp"
 #include "gapstiff/dem/state.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/same_file.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 using namespace gapstiff::dem;
+namespace cli = gapstiff::cli;
+using gapstiff::io::RealRange;
 
 namespace {
 
@@ -54,11 +60,12 @@ int main(int argc, char** argv) {
   app.add_option("--scale", scale, "quick (2,000 fines) or paper (20,000 fines)")
       ->check(CLI::IsMember({"quick", "paper"}));
   app.add_option("--fines", s.fines, "number of initial fines (overrides --scale)")
-      ->check(CLI::Range(std::size_t{50}, std::size_t{10000000}));
+      ->check(cli::count({50, 10000000}));
   app.add_option(
       "--cases", cases_opt,
       "comma-separated case names or prefixes (S1, S2, S3, A, S1-psi8.1, ...); default all");
-  app.add_option("--seed", s.seed, "random seed (gas, aggregate placement, clump shape)");
+  app.add_option("--seed", s.seed, "random seed (gas, aggregate placement, clump shape)")
+      ->check(cli::count({}));
   app.add_option("--out", out, "output CSV (default dem-<scale>.csv)");
   app.add_option("--parts", parts_opt,
                  "folder of per-case results and matrix checkpoints (default <out>.parts)");
@@ -71,16 +78,16 @@ int main(int argc, char** argv) {
                  "mu_prep per matrix, e.g. dense=0.035,medium=0.09,loose=0.20");
   app.add_flag("--force", force, "rerun cases whose results already exist");
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
-      ->check(CLI::Range(1, 1024));
+      ->check(cli::count({1, 1024}));
   app.add_option("--probe-steps", ps.probe_steps, "steps of the dynamic probe")
-      ->check(CLI::Range(std::uint64_t{100}, std::uint64_t{100000000}));
+      ->check(cli::count({100, 100000000}));
   app.add_option("--probe-strain", ps.probe_strain, "final axial strain of the probe")
-      ->check(CLI::Range(1e-8, 1e-3));
+      ->check(cli::real(RealRange::closed(1e-8, 1e-3)));
   app.add_option("--dt-safety", ps.time_step_safety,
                  "time step as a fraction of the critical step (> 1 is refused before the run)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::real(RealRange::positive()));
   app.add_option("--density-scale", ps.density_scale, "density scaling factor (reported)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::real(RealRange::closed(1e-6, 1e12)));
   app.add_option("--probe", probe,
                  "stiffness probe: static (contact network), dynamic (Eq. 7 strain probe), both, "
                  "or auto (default: static; with --static-solver ldlt/cholmod only up to 5,000 "
@@ -94,11 +101,7 @@ int main(int argc, char** argv) {
          "on the energy-norm error, a direct solve if it does not converge), pcg, ldlt, "
          "cholmod (direct), cg (incomplete-Cholesky CG, residual test)")
       ->check(CLI::IsMember({"auto", "pcg", "ldlt", "cholmod", "cg"}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv, "gapstiff-dem-series"); rc >= 0) return rc;
 
   try {
 #ifdef _OPENMP
@@ -126,11 +129,12 @@ int main(int argc, char** argv) {
     override_mu_prep(s.matrices, mu_opt, "--mu-prep");
     const Shard shard = shard_opt.empty() ? Shard{} : Shard::parse(shard_opt, "--shard");
     check_protocol_time_step(ps, 200e3);  // an unstable time step is refused before any work
+    gapstiff::io::check_output_paths({}, {{"--out", out}});
     for (int i = 0; i < argc; ++i) s.command += (i ? " " : "") + std::string(argv[i]);
     if (merge_only) {
       const MergeResult m = merge_series_parts(selected, parts, out, s);
       report_merge(m, out);
-      return m.missing ? 3 : 0;
+      return m.missing ? cli::exit_incomplete : cli::exit_done;
     }
 
     std::size_t states_total = 0, states_done = 0;
@@ -176,14 +180,11 @@ int main(int argc, char** argv) {
           << "shard finished; run with --merge (same --out/--cases) once all shards are done\n";
     if (failed) {
       std::cerr << "gapstiff-dem-series: " << failed << " case(s) failed (see above)\n";
-      return 2;
+      return cli::exit_incomplete;
     }
-    return 0;
-  } catch (const gapstiff::input_error& e) {
-    std::cerr << "gapstiff-dem-series: " << e.what() << "\n";
-    return 2;
+    return cli::exit_done;
   } catch (const std::exception& e) {
-    std::cerr << "gapstiff-dem-series: error: " << e.what() << "\n";
-    return 1;
+    std::cerr << "gapstiff-dem-series: " << gapstiff::one_line(e.what()) << "\n";
+    return cli::exit_code_of(e);
   }
 }

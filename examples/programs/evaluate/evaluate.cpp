@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_options.hpp"
+
 int main(int argc, char** argv) {
   using namespace gapstiff;
   CLI::App app{
@@ -26,6 +28,8 @@ int main(int argc, char** argv) {
   double mu_sigma = 1.0;
   bool csv = false;
   io::ParameterOverrides o;
+  // every number the whole text of a finite number (the model checks the ranges by name)
+  const CLI::Validator finite = cli::real(io::RealRange::any());
   app.add_option("--preset", preset_key,
                  "Table 2 row: dem-spherical, dem-natural, "
                  "gonzalez-hurtado-newson, ruan-et-al")
@@ -33,28 +37,30 @@ int main(int argc, char** argv) {
   app.add_option("--states", states_file,
                  "CSV of states (columns e, psi_a, sigma3_kPa|_Pa|_MPa; "
                  "optional label, preset, mu_sigma, rho_f, rho_a, e_max_a)");
-  app.add_option("--e", e, "overall void ratio [-]");
-  app.add_option("--psi-a", psi_a, "coarse mass fraction [-], 0 <= psi_a < 1");
-  app.add_option("--sigma3-kPa", sigma3_kPa, "effective confining stress [kPa]");
+  app.add_option("--e", e, "overall void ratio [-]")->check(finite);
+  app.add_option("--psi-a", psi_a, "coarse mass fraction [-], 0 <= psi_a < 1")->check(finite);
+  app.add_option("--sigma3-kPa", sigma3_kPa, "effective confining stress [kPa]")->check(finite);
   app.add_option("--mu-sigma", mu_sigma, "stress ratio sigma3_m / sigma3 (Eq. 12)")
-      ->capture_default_str();
-  app.add_option("--A", o.A, "Hardin coefficient A, SI (dimensionless; = 1000 x Table 2's value)");
-  app.add_option("--A-printed", o.A_printed, "A in Table 2's units (MPa/kPa)");
-  app.add_option("--alpha", o.alpha, "void-ratio exponent alpha");
-  app.add_option("--n", o.n, "stress exponent n");
-  app.add_option("--eta", o.eta, "structure parameter eta");
-  app.add_option("--phi-tilde", o.phi_tilde, "densest packing fraction of the aggregates");
-  app.add_option("--rho-f", o.rho_f, "particle density of the fines [kg/m^3] (default: preset's)");
+      ->capture_default_str()
+      ->check(finite);
+  app.add_option("--A", o.A, "Hardin coefficient A, SI (dimensionless; = 1000 x Table 2's value)")
+      ->check(finite);
+  app.add_option("--A-printed", o.A_printed, "A in Table 2's units (MPa/kPa)")->check(finite);
+  app.add_option("--alpha", o.alpha, "void-ratio exponent alpha")->check(finite);
+  app.add_option("--n", o.n, "stress exponent n")->check(finite);
+  app.add_option("--eta", o.eta, "structure parameter eta")->check(finite);
+  app.add_option("--phi-tilde", o.phi_tilde, "densest packing fraction of the aggregates")
+      ->check(finite);
+  app.add_option("--rho-f", o.rho_f, "particle density of the fines [kg/m^3] (default: preset's)")
+      ->check(finite);
   app.add_option("--rho-a", o.rho_a,
-                 "particle density of the aggregates [kg/m^3] (default: preset's)");
+                 "particle density of the aggregates [kg/m^3] (default: preset's)")
+      ->check(finite);
   app.add_option("--e-max-a", o.e_max_a,
-                 "loosest void ratio of the aggregates (flags phi_a > phi_hat)");
+                 "loosest void ratio of the aggregates (flags phi_a > phi_hat)")
+      ->check(finite);
   app.add_flag("--csv", csv, "machine-readable CSV output (SI units, full precision)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& ex) {
-    return app.exit(ex) == 0 ? 0 : 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv, "gapstiff-evaluate"); rc >= 0) return rc;
   try {
     const Preset& preset = io::find_preset(preset_key, "--preset");
     std::vector<io::StateRow> rows;

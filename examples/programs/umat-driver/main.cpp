@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/cli_options.hpp"
 #include "umat_caller.hpp"
 
 using gapstiff_umat::MaterialPoint;
@@ -146,9 +147,16 @@ int main(int argc, char** argv) {
                  "Table 2 preset: dem-spherical, dem-natural, "
                  "gonzalez-hurtado-newson, ruan-et-al")
       ->capture_default_str();
-  app.add_option("--psi-a", psi_a, "coarse mass fraction")->capture_default_str();
-  app.add_option("--e0", s.e0, "void ratio at 10 kPa (zero strain)")->capture_default_str();
-  app.add_option("--nu", s.nu, "Poisson's ratio")->capture_default_str();
+  using gapstiff::io::RealRange;
+  app.add_option("--psi-a", psi_a, "coarse mass fraction")
+      ->capture_default_str()
+      ->check(gapstiff::cli::real(RealRange{0.0, 1.0, false, true}));
+  app.add_option("--e0", s.e0, "void ratio at 10 kPa (zero strain)")
+      ->capture_default_str()
+      ->check(gapstiff::cli::real(RealRange::positive()));
+  app.add_option("--nu", s.nu, "Poisson's ratio")
+      ->capture_default_str()
+      ->check(gapstiff::cli::real(RealRange::open(-1.0, 0.5)));
   app.add_option("--rule", rule_name, "forward-euler, midpoint or backward-euler")
       ->capture_default_str();
   app.add_option("--out", out, "output prefix: <out>.dat, <out>.gp, <out>.png")
@@ -159,7 +167,9 @@ int main(int argc, char** argv) {
                "exit non-zero unless: isotropic/oedometric G == closed form to 1e-12, each "
                "triaxial secant between the closed form at the probe's start and at its current "
                "state, K0 == nu/(1 - nu) to 1e-9, and (without --no-plot) the picture is drawn");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = gapstiff::cli::parse(app, argc, argv, "gapstiff-umat-driver"); rc >= 0) {
+    return rc;
+  }
 
   const gapstiff::Preset* preset = gapstiff::presets::find(preset_key);
   if (preset == nullptr) {
@@ -346,7 +356,7 @@ int main(int argc, char** argv) {
     plotted = write_outputs(out, dat.str(), std::string(preset->key), psi_a, no_plot);
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
-    return 1;
+    return gapstiff::cli::exit_code_of(ex);  // 4: an output could not be written
   }
   if (!ok) {
     std::cerr << "gapstiff-umat-driver: the UMAT refused an increment (see the log above)\n";

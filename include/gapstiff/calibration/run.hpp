@@ -99,18 +99,18 @@ inline void use_preset(RunRequest& r, const Preset& preset) {
   if (!r.read.rho_a) r.read.rho_a = preset.rho_a;
 }
 
-/// The outputs' checks, before any work: the picture's format, and no output that is the input
-/// or another output (io/same_file.hpp). Throws input_error naming the option.
+/// The outputs' checks, before any work: the picture's format, no output that is the input or
+/// another output, none that cannot be a file (io/same_file.hpp). Throws input_error naming the option.
 inline void check_outputs(const RunRequest& r) {
   if (!r.plot.empty() && !plot_format_of(r.plot)) {
     throw input_error("--plot",
                       "'" + r.plot + "': unknown picture format (use a .svg or .png file name)");
   }
-  io::refuse_overlapping_files({{"the input", r.input}},
-                               {{"--json", r.json},
-                                {"--residuals", r.residuals},
-                                {"--plot", r.plot},
-                                {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"}});
+  io::check_output_paths({{"the input", r.input}},
+                         {{"--json", r.json},
+                          {"--residuals", r.residuals},
+                          {"--plot", r.plot},
+                          {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"}});
 }
 
 namespace detail {

@@ -3,8 +3,10 @@
 ///
 /// Import: a LAMMPS data file of `atom_style sphere` (Atoms columns `id type diameter density x y
 /// z` with optional image flags `ix iy iz`; optional Velocities section `id vx vy vz wx wy wz`), an
-/// orthogonal periodic box, `units si` (or `cgs`, converted), plain or gzip-compressed (gzip is
-/// read through a `gzip -dc` pipe: no link dependency). Positions are unwrapped with the image
+/// orthogonal periodic box, `units si` (or `cgs`, converted), plain or gzip-compressed (read by
+/// io::read_file_decompressed: `gzip -dc` started without a shell, the bytes bounded by
+/// ImportOptions::max_bytes). Counts are bounded before any memory is given to them: the atoms
+/// against the file's length, the neighbour grid's cells against the atoms (scene_bounds.hpp). Positions are unwrapped with the image
 /// flags and wrapped into [0, L). Types map to fines/coarse by a user map or, by default, by size
 /// (diameter above the geometric mean of the smallest and largest diameter = coarse). A data file
 /// carries no contact (tangential) history: the contacts are rebuilt from the overlaps with zero
@@ -43,9 +45,12 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/scene_bounds.hpp"
 #include "gapstiff/dem/simulation.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
+#include "gapstiff/io/output_set.hpp"
+#include "gapstiff/io/read_file.hpp"
 
 namespace gapstiff::dem::lammps {
 
@@ -55,6 +60,8 @@ struct ImportOptions {
   std::string units = "si";  ///< "si" or "cgs" (cm, g/cm^3, cm/s)
   double skin = -1.0;        ///< Verlet skin, m; < 0: 0.15 of the smallest diameter
   bool read_velocities = true;
+  /// The most bytes of a data file, plain or after decompression (about 2.5 million atoms).
+  std::size_t max_bytes = std::size_t{256} << 20;
 };
 
 struct ImportReport {
@@ -91,7 +98,10 @@ inline bool is_section_keyword(const std::string& line) {
 /// The lines of a data file, read one by one with their numbers; refusals name file:line.
 class DataLines {
  public:
-  DataLines(const std::string& text, std::string source) : in_(text), source_(std::move(source)) {}
+  DataLines(const std::string& text, std::string source)
+      : in_(text), source_(std::move(source)), bytes_(text.size()) {}
+  /// The size of the whole text, bytes.
+  [[nodiscard]] std::size_t bytes() const noexcept { return bytes_; }
   /// The next line into `line`; false at the end.
   bool next(std::string& line) {
     if (!std::getline(in_, line)) return false;
@@ -141,36 +151,14 @@ class DataLines {
  private:
   std::istringstream in_;
   std::string source_;
+  std::size_t bytes_ = 0;
   std::size_t line_ = 0;
 };
 
-/// Reads the whole file, through `gzip -dc` when it starts with the gzip magic bytes.
-inline std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw input_error(path, "cannot open");
-  std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (buf.size() >= 2 && static_cast<unsigned char>(buf[0]) == 0x1f &&
-      static_cast<unsigned char>(buf[1]) == 0x8b) {
-    std::string q = "'";
-    for (char c : path) {
-      if (c == '\'')
-        q += "'\\''";
-      else
-        q += c;
-    }
-    q += "'";
-    const std::string cmd = "gzip -dc -- " + q + " 2>/dev/null";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) throw input_error(path, "cannot run gzip to read it");
-    std::string out;
-    char tmp[65536];
-    std::size_t n = 0;
-    while ((n = std::fread(tmp, 1, sizeof tmp, p)) > 0) out.append(tmp, n);
-    const int rc = ::pclose(p);
-    if (rc != 0) throw input_error(path, "gzip could not decompress it (corrupt or truncated)");
-    return out;
-  }
-  return buf;
+/// Reads the whole file (io/read_file.hpp: its size bounded, gzip decompressed by its magic
+/// bytes, without a shell, and stopped at the bound).
+inline std::string slurp(const std::string& path, std::size_t max_bytes) {
+  return io::read_file_decompressed(path, max_bytes);
 }
 
 /// The header of a data file: title, counts, box, and the line of the first section keyword.
@@ -226,7 +214,18 @@ inline DataHeader read_header(DataLines& in) {
 inline void check_header(const DataHeader& h, const DataLines& in) {
   if (h.atoms < 0) in.refuse_file("no 'N atoms' header line");
   if (h.atoms == 0) in.refuse_file("0 atoms");
+  // An Atoms line has at least 7 numbers of 1 character and their blanks (14 bytes).
+  const auto most_atoms = static_cast<long long>(in.bytes() / 14);
+  if (h.atoms > most_atoms) {
+    in.refuse_file("the header announces " + std::to_string(h.atoms) + " atoms; a file of " +
+                   std::to_string(in.bytes()) + " bytes holds at most " +
+                   std::to_string(most_atoms) + " Atoms lines");
+  }
   if (h.types < 1) in.refuse_file("no 'N atom types' header line");
+  if (h.types > h.atoms) {
+    in.refuse_file(std::to_string(h.types) + " atom types for " + std::to_string(h.atoms) +
+                   " atoms (at most one type per atom)");
+  }
   for (int k = 0; k < 3; ++k) {
     const char axis = "xyz"[k];
     if (!h.have[k]) {
@@ -238,6 +237,9 @@ inline void check_header(const DataHeader& h, const DataLines& in) {
       in.refuse_file(reason);
     }
     if (!(h.hi[k] > h.lo[k])) in.refuse_file(std::string("empty box along ") + axis);
+    if (!std::isfinite(h.hi[k] - h.lo[k])) {
+      in.refuse_file(std::string("the box along ") + axis + " is wider than a double holds");
+    }
   }
   if (h.first_section.empty()) in.refuse_file("no Atoms section (file ends after the header)");
 }
@@ -305,6 +307,10 @@ inline void read_atoms(DataLines& in, const DataHeader& h, const std::string& st
       for (int k = 0; k < 3; ++k)
         a.x[k] += static_cast<double>(in.integer(w[7 + static_cast<std::size_t>(k)])) *
                   (h.hi[k] - h.lo[k]) * u.length;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(a.x[k]))
+        in.refuse("the position is not finite once unwrapped by its image flags");
     }
     if (a.type < 1 || a.type > h.types)
       in.refuse("atom type " + std::to_string(a.type) + " outside 1.." + std::to_string(h.types));
@@ -384,6 +390,8 @@ inline Simulation build_scene(const DataHeader& h, const AtomTable& table, UnitS
   Simulation sim;
   sim.material = material;
   for (std::size_t k = 0; k < 3; ++k) sim.cell.length[k] = (h.hi[k] - h.lo[k]) * u.length;
+  const double skin = opt.skin > 0 ? opt.skin : 0.15 * dmin;
+  refuse_oversized_grid(sim.cell.length, 0.5 * dmin, skin, table.atoms.size(), in.source());
   for (const auto& a : table.atoms) {
     Phase ph = Phase::fine;
     if (by_size) {
@@ -420,7 +428,7 @@ inline Simulation build_scene(const DataHeader& h, const AtomTable& table, UnitS
   rep.notes.emplace_back(
       "contacts rebuilt from overlaps: a data file carries no tangential history, "
       "so every tangential force starts at zero");
-  sim.neighbors.skin = opt.skin > 0 ? opt.skin : 0.15 * dmin;
+  sim.neighbors.skin = skin;
   sim.invalidate();
   return sim;
 }
@@ -524,7 +532,7 @@ inline Simulation parse_data(const std::string& text, const std::string& name,
 /// Reads a data file (plain or gzip) from disk. See parse_data.
 inline Simulation read_data(const std::string& path, const Material& material,
                             const ImportOptions& opt = {}, ImportReport* report = nullptr) {
-  return parse_data(detail::slurp(path), path, material, opt, report);
+  return parse_data(detail::slurp(path, opt.max_bytes), path, material, opt, report);
 }
 
 /// Density of body i as written to a data file: the shortest decimal rho (6 to 17 significant
@@ -714,7 +722,7 @@ inline std::string input_script(const Simulation& sim, const ExportOptions& o) {
   return os.str();
 }
 
-/// Writes <stem>.data and <stem>.in (atomically). The script reads the data file by its base name,
+/// Writes <stem>.data and <stem>.in, both or neither (io/output_set.hpp). The script reads the data file by its base name,
 /// so `cd <dir> && mpirun lmp -in <stem>.in` works.
 inline void export_scene(const Simulation& sim, const std::string& stem, ExportOptions o = {}) {
   const std::string data = stem + ".data";
@@ -722,9 +730,10 @@ inline void export_scene(const Simulation& sim, const std::string& stem, ExportO
     const auto slash = data.find_last_of('/');
     o.data_file = slash == std::string::npos ? data : data.substr(slash + 1);
   }
-  const std::string d = data_text(sim), s = input_script(sim, o);
-  gapstiff::io::write_file_atomically(data, d);
-  gapstiff::io::write_file_atomically(stem + ".in", s);
+  gapstiff::io::OutputSet files;
+  files.add(data, data_text(sim));
+  files.add(stem + ".in", input_script(sim, o));
+  files.commit();  // both files or neither
 }
 
 }  // namespace gapstiff::dem::lammps

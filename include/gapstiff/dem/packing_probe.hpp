@@ -20,6 +20,7 @@
 #include "gapstiff/dem/state.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/format.hpp"
 
 namespace gapstiff::dem {
 
@@ -31,9 +32,10 @@ struct PackingProbeSettings {
   double sigma3 = -1.0;  ///< stress of the settling and lateral stress of the dynamic probe, Pa;
                          ///< <= 0: the packing's mean stress as loaded
   bool settle = true;    ///< re-equilibrate isotropically before the probe
-  std::uint64_t settle_max = 200000;  ///< at most this many settling steps
-  double probe_strain = 1e-5;         ///< axial strain of the dynamic probe
-  std::uint64_t probe_steps = 4000;   ///< steps of the dynamic probe
+  std::uint64_t settle_max = 200000;   ///< at most this many settling steps
+  double probe_strain = 1e-5;          ///< axial strain of the dynamic probe
+  std::uint64_t probe_steps = 4000;    ///< steps of the dynamic probe
+  std::string source = "the packing";  ///< the packing's file, named in refusals
 };
 
 /// What the probe of a packing found.
@@ -50,7 +52,7 @@ struct PackingProbe {
 /// Prepares a loaded packing: masses scaled by settings.density_scale, the probe friction set,
 /// the contact list built and the forces and net body forces of the positions as loaded (no
 /// step). Returns its mean stress; a packing without compressive stress is refused
-/// (gapstiff::run_error) when a probe is asked for.
+/// (gapstiff::input_error naming settings.source) when a probe is asked for.
 inline double prepare_packing(Simulation& sim, const PackingProbeSettings& settings) {
   if (settings.density_scale != 1.0) scale_density(sim, settings.density_scale);
   sim.material.friction = settings.friction;
@@ -59,8 +61,8 @@ inline double prepare_packing(Simulation& sim, const PackingProbeSettings& setti
   sim.gather();  // net body forces: the unbalanced force ratio of the state as loaded
   const double p = mean_stress(sim);
   if (!(p > 0) && settings.probe)
-    throw run_error("the packing carries no compressive stress (p = " + std::to_string(p) +
-                    " Pa): nothing to probe");
+    throw input_error(settings.source, "the packing carries no compressive stress (p = " +
+                                           io::format_significant(p) + " Pa): nothing to probe");
   return p;
 }
 
@@ -68,6 +70,15 @@ inline double prepare_packing(Simulation& sim, const PackingProbeSettings& setti
 /// an export.
 inline void ensure_time_step(Simulation& sim, double stress) {
   if (!(sim.dt > 0)) set_stage_time_step(sim, protocol_settings_for(sim), std::max(stress, 1.0));
+}
+
+/// Refuses a packing in which no body has the contacts to carry load (every body a rattler):
+/// input_error naming `source`, rather than a stiffness of 0.
+inline void refuse_without_network(const Rattlers& r, const std::string& source) {
+  if (r.removed < r.kept.size()) return;
+  throw input_error(source, "no load-bearing contact network: all " + std::to_string(r.removed) +
+                                " bodies are rattlers (fewer than 2 contacts); a stiffness needs "
+                                "a connected network, not G = 0");
 }
 
 /// Settles (unless told not to), measures and probes a packing prepared by prepare_packing
@@ -88,9 +99,17 @@ inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
   }
   out.state = measure_state(sim, out.sigma3_target);
   out.rattlers = find_rattlers(sim);
+  if (settings.probe) refuse_without_network(out.rattlers, settings.source);
   if (settings.probe == ProbeKind::static_only) {
     out.state.probes = ProbeKind::static_only;
     out.state.static_result = static_probe(sim);
+    if (out.state.static_result->bodies_active == 0) {
+      throw input_error(settings.source,
+                        "no load-bearing contact network: 0 of " +
+                            std::to_string(out.state.static_result->bodies) +
+                            " bodies remain once rattlers and floating clusters are removed "
+                            "(a stiffness needs a connected network, not G = 0)");
+    }
   } else if (settings.probe) {
     out.state.probes = ProbeKind::dynamic_only;
     out.probe_strain = settings.probe_strain;

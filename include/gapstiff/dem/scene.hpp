@@ -23,8 +23,24 @@ struct LoadedScene {
   std::vector<std::string> notes;  ///< for the user (what a data file cannot carry)
 };
 
+/// Refuses a scene whose state cannot be measured: no bodies, or no fines (the matrix of Eqs.
+/// 2-3: e_m and phi_a need its volume), e.g. every type mapped to coarse. input_error naming
+/// `source`.
+inline void refuse_unmeasurable_scene(const Simulation& sim, const std::string& source) {
+  const std::size_t n = sim.bodies.size();
+  if (n == 0) throw input_error(source, "no bodies");
+  std::size_t fines = 0;
+  for (std::size_t i = 0; i < n; ++i) fines += sim.bodies.phase[i] == Phase::fine ? 1 : 0;
+  if (fines == 0) {
+    throw input_error(source, "no fines: all " + std::to_string(n) +
+                                  " bodies are coarse; the matrix void ratio and phi_a (Eqs. "
+                                  "2-3) need fines (check the type map)");
+  }
+}
+
 /// Loads a gapstiff checkpoint (material and contact history as saved) or a LAMMPS data file
-/// (material `material`, import options `opt`). Refusals: gapstiff::input_error naming the file.
+/// (material `material`, import options `opt`), and refuses a scene without fines
+/// (refuse_unmeasurable_scene). Refusals: gapstiff::input_error naming the file.
 inline LoadedScene load_scene(const std::string& path, const Material& material,
                               const lammps::ImportOptions& opt = {}) {
   LoadedScene s;
@@ -32,11 +48,13 @@ inline LoadedScene load_scene(const std::string& path, const Material& material,
     s.sim = load_checkpoint(path);
     s.checkpoint = true;
     s.notes.emplace_back("checkpoint: material and contact history as saved");
+    refuse_unmeasurable_scene(s.sim, path);
     return s;
   }
   lammps::ImportReport rep;
   s.sim = lammps::read_data(path, material, opt, &rep);
   s.notes = std::move(rep.notes);
+  refuse_unmeasurable_scene(s.sim, path);
   return s;
 }
 

@@ -19,6 +19,7 @@
 #include <functional>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -33,6 +34,8 @@
 #include "gapstiff/dem/state.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
+#include "gapstiff/io/file_lock.hpp"
+#include "gapstiff/io/read_file.hpp"
 
 namespace gapstiff::dem {
 
@@ -95,11 +98,13 @@ inline std::filesystem::path part_path(const std::filesystem::path& parts, const
   return parts / (c.name + ".csv");
 }
 
-/// The whole file at `path` (input_error when it cannot be read).
+/// The most bytes of one series file (a part or a merged table: about 1 kB per state).
+inline constexpr std::size_t max_series_file_bytes = std::size_t{64} << 20;
+
+/// The whole file at `path` (input_error when it cannot be read or passes
+/// max_series_file_bytes).
 inline std::string read_series_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path.string(), "cannot open");
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return io::read_file(path.string(), max_series_file_bytes);
 }
 
 /// The fine matrices of a series, each prepared once per (density, fines, seed, mu_prep or target
@@ -134,19 +139,21 @@ class MatrixCache {
     if (log_) log_(line);
   }
 
-  /// Waits while another process prepares the checkpoint (it holds <checkpoint>.lock); returns
-  /// true when this process took the lock (and must prepare), false when the checkpoint exists.
-  [[nodiscard]] bool take_lock_or_wait(const std::filesystem::path& ck,
-                                       const std::string& matrix) const {
-    const std::filesystem::path lock = ck.string() + ".lock";
+  /// Waits while another process prepares the checkpoint (it holds <checkpoint>.lock, which
+  /// records its pid: a lock whose owner is gone is broken, io/file_lock.hpp); returns the lock
+  /// when this process took it (and must prepare), nothing when the checkpoint exists.
+  [[nodiscard]] std::optional<io::FileLock> take_lock_or_wait(const std::filesystem::path& ck,
+                                                              const std::string& matrix) const {
+    const std::string lock = ck.string() + ".lock";
     for (;;) {
-      if (std::filesystem::exists(ck)) return false;
-      const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-      if (fd >= 0) {
-        ::close(fd);
-        return true;
+      if (std::filesystem::exists(ck)) return std::nullopt;
+      if (auto held = io::FileLock::try_take(lock)) {
+        if (!std::filesystem::exists(ck)) return held;
+        return std::nullopt;  // made by the previous owner just before it released the lock
       }
-      log("matrix " + matrix + ": waiting for another shard (" + lock.string() + ")");
+      const auto owner = io::FileLock::owner_of(lock);
+      log("matrix " + matrix + ": waiting for another shard (" + lock +
+          (owner ? ", pid " + std::to_string(owner->pid) + " on " + owner->host : "") + ")");
       std::this_thread::sleep_for(std::chrono::seconds(5));
     }
   }
@@ -154,7 +161,7 @@ class MatrixCache {
   [[nodiscard]] FinesSpecimen load_or_prepare(const std::string& matrix) const {
     const MatrixSpec& ms = settings_.matrices.at(matrix);
     const std::filesystem::path ck = checkpoint_path(matrix);
-    const bool own_lock = take_lock_or_wait(ck, matrix);
+    std::optional<io::FileLock> lock = take_lock_or_wait(ck, matrix);
     FinesSpecimen f;
     if (std::filesystem::exists(ck)) {
       f.sim = load_checkpoint(ck.string());
@@ -182,7 +189,7 @@ class MatrixCache {
       log(m.str());
     }
     save_checkpoint(f.sim, ck.string());
-    if (own_lock) std::filesystem::remove(ck.string() + ".lock");
+    if (lock) lock->release();
     return f;
   }
 
@@ -257,7 +264,9 @@ struct MergeResult {
 
 /// Merges the part files of the selected cases (in the selection's order) into `out`,
 /// atomically: a header of comments (the merging command, seed, fines, date, material, and the
-/// commands that made the parts), the table's header and every part's rows.
+/// commands that made the parts), the table's header and every part's rows. Every part is read
+/// and checked (read_series_csv) before `out` is written; a merge that finds no part at all is
+/// refused (input_error naming the parts folder) and leaves `out` as it was.
 inline MergeResult merge_series_parts(const std::vector<CaseSpec>& selected,
                                       const std::filesystem::path& parts, const std::string& out,
                                       const SeriesSettings& s) {
@@ -273,6 +282,12 @@ inline MergeResult merge_series_parts(const std::vector<CaseSpec>& selected,
     tables.push_back(read_series_csv(read_series_file(f), f.string()));
     for (const auto& line : tables.back().comments)
       if (line.rfind("# command: ", 0) == 0) made_by.insert(line.substr(11));
+  }
+  if (tables.empty()) {
+    throw input_error(parts.string(), "holds none of the " + std::to_string(selected.size()) +
+                                          " selected cases' part files (e.g. '" +
+                                          part_path(parts, selected.front()).filename().string() +
+                                          "'): nothing to merge, '" + out + "' is left as it was");
   }
   const std::time_t now = std::time(nullptr);
   char date[64];

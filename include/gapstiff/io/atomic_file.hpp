@@ -3,7 +3,9 @@
 /// and fsynced (a `StagedFile`), then renamed over the destination. A crash or a kill at any
 /// moment leaves either the previous file or the complete new one, never a half-written file.
 /// Several files that belong together are committed all or none by `OutputSet`
-/// (output_set.hpp), which stages every one of them before it renames any.
+/// (output_set.hpp), which stages every one of them before it renames any. A temporary file that
+/// has a name is registered for removal on SIGINT, SIGTERM and SIGHUP (signal_cleanup.hpp: the
+/// first StagedFile installs the handler where those signals have their default action).
 #pragma once
 
 #include <fcntl.h>
@@ -19,6 +21,7 @@
 #include <utility>
 
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/signal_cleanup.hpp"
 
 namespace gapstiff::io {
 
@@ -39,6 +42,7 @@ class StagedFile {
  public:
   /// Writes `contents` to a temporary file beside `path`; throws output_error naming `path`.
   StagedFile(std::string path, std::string_view contents) : path_(std::move(path)) {
+    remove_registered_files_on_signals();
     std::random_device rd;
     temporary_ = path_ + ".tmp-" + std::to_string(::getpid()) + '-' + std::to_string(rd());
 #ifdef O_TMPFILE
@@ -51,6 +55,7 @@ class StagedFile {
     }
 #endif
     if (fd_ < 0) {
+      cleanup_ = RemoveOnSignal(temporary_);
       fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
       named_ = true;
     }
@@ -78,7 +83,8 @@ class StagedFile {
         temporary_(std::move(other.temporary_)),
         fd_(std::exchange(other.fd_, -1)),
         named_(std::exchange(other.named_, false)),
-        published_(std::exchange(other.published_, true)) {}
+        published_(std::exchange(other.published_, true)),
+        cleanup_(std::move(other.cleanup_)) {}
   StagedFile& operator=(StagedFile&&) = delete;
   ~StagedFile() { discard(); }
 
@@ -90,6 +96,7 @@ class StagedFile {
   /// space.
   void name() {
     if (fd_ >= 0 && !named_) {
+      cleanup_ = RemoveOnSignal(temporary_);
       const std::string proc = "/proc/self/fd/" + std::to_string(fd_);
       if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, temporary_.c_str(), AT_SYMLINK_FOLLOW) != 0) {
         throw detail::io_failure("name the temporary file for", path_);
@@ -110,6 +117,7 @@ class StagedFile {
       throw failure("rename a temporary file onto");
     }
     published_ = true;
+    cleanup_.clear();
   }
 
  private:
@@ -119,6 +127,7 @@ class StagedFile {
     if (fd_ >= 0) ::close(std::exchange(fd_, -1));
     if (named_) ::unlink(temporary_.c_str());
     named_ = false;
+    cleanup_.clear();
   }
   output_error failure(const char* action) {
     output_error e = detail::io_failure(action, path_);
@@ -131,6 +140,7 @@ class StagedFile {
   int fd_ = -1;
   bool named_ = false;  ///< the temporary file has a name (temporary_) to remove or rename
   bool published_ = false;
+  RemoveOnSignal cleanup_;  ///< the temporary file's name, removed on a signal while it has one
 };
 
 /// Writes `contents` to `path` atomically (a StagedFile published at once); throws output_error.

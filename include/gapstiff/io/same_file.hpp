@@ -1,12 +1,16 @@
 /// @file
-/// The refusal of an output that would replace an input, or another output, checked before any
-/// work is done. Files are compared by what they are, not by how they are spelled: an existing
-/// file by its device and inode (so `./a.csv`, a hard link or a symbolic link to the input all
-/// count), a file still to be made by its folder's device and inode and its name.
+/// Output paths checked before any work is done: the refusal of an output that would replace an
+/// input, or another output, and of one that cannot be a file (a folder, a folder that does not
+/// exist). Files are compared by what they are, not by how they are spelled: an existing file by
+/// its device and inode (so `./a.csv`, a hard link or a symbolic link to the input all count), a
+/// file still to be made by its folder's device and inode and its name.
 #pragma once
 
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,14 +39,19 @@ struct FileIdentity {
   }
 };
 
+/// The folder of `path` ("." for a bare name).
+inline std::string folder_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
 /// The identity of `path`, or nothing when it cannot be told (then writing or reading it will
 /// report the system's reason by name).
 inline std::optional<FileIdentity> identity(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) return FileIdentity{st.st_dev, st.st_ino, {}};
   const auto slash = path.find_last_of('/');
-  const std::string folder =
-      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string folder = folder_of(path);
   const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
   if (name.empty() || ::stat(folder.c_str(), &st) != 0) return std::nullopt;
   return FileIdentity{st.st_dev, st.st_ino, name};
@@ -74,6 +83,35 @@ inline void refuse_overlapping_files(const std::vector<NamedPath>& inputs,
     }
     seen.emplace_back(&out, *id);
   }
+}
+
+/// Throws input_error (source: the output's role) when an output cannot be a file: it is a
+/// folder, its folder does not exist or is not a folder, or its folder cannot be written, e.g.
+/// "--residuals: error: 'out' is a folder; an output must be a file". Empty paths are skipped.
+inline void refuse_unwritable_outputs(const std::vector<NamedPath>& outputs) {
+  for (const NamedPath& out : outputs) {
+    if (out.path.empty()) continue;
+    struct stat st {};
+    if (out.path.back() == '/' || (::stat(out.path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))) {
+      throw input_error(out.role, "'" + out.path + "' is a folder; an output must be a file");
+    }
+    const std::string folder = detail::folder_of(out.path);
+    if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+      throw input_error(out.role, "'" + out.path + "': the folder '" + folder +
+                                      "' does not exist (create it first)");
+    }
+    if (::access(folder.c_str(), W_OK) != 0) {
+      throw input_error(out.role, "'" + out.path + "': cannot write into the folder '" + folder +
+                                      "' (" + std::strerror(errno) + ")");
+    }
+  }
+}
+
+/// Both checks: refuse_unwritable_outputs, then refuse_overlapping_files.
+inline void check_output_paths(const std::vector<NamedPath>& inputs,
+                               const std::vector<NamedPath>& outputs) {
+  refuse_unwritable_outputs(outputs);
+  refuse_overlapping_files(inputs, outputs);
 }
 
 }  // namespace gapstiff::io
