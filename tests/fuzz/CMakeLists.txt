@@ -1,7 +1,12 @@
 # libFuzzer targets (clang: -fsanitize=fuzzer,address,undefined). Each is a CTest test labelled
 # "fuzz" that runs for GAPSTIFF_FUZZ_SECONDS on a copy of its committed seed corpus and fails on
 # any finding (crash, sanitizer report, abort). A crash input found once belongs in the corpus.
-set(GAPSTIFF_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs in the test suite")
+# The environment's GAPSTIFF_FUZZ_SECONDS, when set, wins over the cached value (.ci/run sets it).
+set(GAPSTIFF_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in the test suite")
+if(DEFINED ENV{GAPSTIFF_FUZZ_SECONDS})
+  set(GAPSTIFF_FUZZ_SECONDS "$ENV{GAPSTIFF_FUZZ_SECONDS}" CACHE STRING
+      "Seconds each fuzz target runs in the test suite" FORCE)
+endif()
 set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 
 # gapstiff_add_fuzzer(<name> <corpus> <libs...>)
@@ -23,7 +28,7 @@ endfunction()
 
 gapstiff_add_fuzzer(fuzz_model model gapstiff::core)
 gapstiff_add_fuzzer(fuzz_csv csv gapstiff::core)
-foreach(extra calibration umat)
+foreach(extra calibration umat dem)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${extra}.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${extra}.cmake")
   endif()

@@ -139,6 +139,16 @@ if(TARGET gapstiff-dem-probe AND TARGET gapstiff-dem-series)
   gapstiff_check_program(dem_probe:refuses-oversized-grid ${probe}
     "COPY=${pdata}/sparse-box.data>sparse.data" "ARGS=sparse.data|--no-probe" RC=2 ONE_LINE=ON
     "STDERR_REGEX=sparse.data: error: the box \\(10 x 10 x 10 m\\) holds 1.074e\\+09 neighbour-grid cells")
+  # Damaged checkpoints (sealed with a correct checksum): refused by name, not a crash.
+  gapstiff_check_program(dem_probe:refuses-checkpoint-body-index ${probe}
+    "COPY=${pdata}/bad-body-index.ckpt>c.ckpt" "ARGS=c.ckpt|--no-probe" RC=2 ONE_LINE=ON
+    "STDERR_REGEX=c.ckpt: error: checkpoint: sphere 1 belongs to body 99 of 3")
+  gapstiff_check_program(dem_probe:refuses-checkpoint-flag ${probe}
+    "COPY=${pdata}/bad-flag.ckpt>c.ckpt" "ARGS=c.ckpt|--no-probe" RC=2 ONE_LINE=ON
+    "STDERR_REGEX=c.ckpt: error: checkpoint flag at byte 747 is 7 \\(allowed: 0 or 1\\)")
+  gapstiff_check_program(dem_probe:refuses-checkpoint-nan ${probe}
+    "COPY=${pdata}/nan-position.ckpt>c.ckpt" "ARGS=c.ckpt|--no-probe" RC=2 ONE_LINE=ON
+    "STDERR_REGEX=c.ckpt: error: checkpoint: a body value is not finite")
   # Numbers of options: NaN, trailing characters, out of range; one line, exit 2 (not 105).
   gapstiff_check_program(dem_probe:refuses-nan-option ${probe}
     "COPY=${ddata}/good.data>g.data" "ARGS=g.data|--friction|nan" RC=2 ONE_LINE=ON

@@ -100,6 +100,8 @@ inline std::string real_option_problem(std::string_view text, const RealRange& r
   const char* first = text.data();
   const char* last = first + text.size();
   if (*first == '+') ++first;  // from_chars refuses a leading '+'
+  if (first != last && (*first == '-' || *first == '+'))
+    return problem("is not a number");  // "+-4"
   double v = 0.0;
   const auto res = std::from_chars(first, last, v, std::chars_format::general);
   if (res.ec == std::errc::result_out_of_range) return problem("is out of the range of a double");
