@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/scene.hpp"
+#include "gapstiff/io/process.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -81,7 +83,7 @@ std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int
 
 /// Writes <work>/bench.data and bench.in: the scene, then `steps` steps with the contact counts.
 void write_lammps_run(const Simulation& base, const std::string& work, std::uint64_t steps) {
-  std::system(("mkdir -p '" + work + "'").c_str());
+  std::filesystem::create_directories(work);
   lammps::ExportOptions eo;
   eo.probe = false;
   lammps::export_scene(base, work + "/bench", eo);
@@ -101,10 +103,14 @@ std::optional<Row> run_lammps(const std::string& work, const std::string& lmp,
   r.code = "lammps";
   r.cores = n;
   const std::string out = "bench_" + std::to_string(n) + ".out";
-  std::string cmd = "cd '" + work + "' && ";
-  if (n > 1) cmd += mpirun + " --allow-run-as-root --oversubscribe -np " + std::to_string(n) + " ";
-  cmd += lmp + " -in bench.in -log none -screen " + out + " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
+  // started with an argument vector in the work folder (no shell: paths may hold anything)
+  std::vector<std::string> argv;
+  if (n > 1) argv = {mpirun, "--allow-run-as-root", "--oversubscribe", "-np", std::to_string(n)};
+  argv.insert(argv.end(), {lmp, "-in", "bench.in", "-log", "none", "-screen", out});
+  gapstiff::io::ProgramOptions po;
+  po.working_directory = work;
+  const gapstiff::io::ProgramRun run = gapstiff::io::run_program(argv, po);
+  const int rc = run.ok() ? 0 : (run.exit_code != 0 ? run.exit_code : -1);
   const std::string text = slurp(work + "/" + out);
   std::vector<double> p0, nc0v, end;
   const auto lt = text.rfind("Loop time of ");
