@@ -11,12 +11,12 @@
 /// committed all or none whichever thread the signal reaches.
 #pragma once
 
-#include <limits.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <climits>
+#include <csignal>
 #include <cstddef>
 #include <cstring>
 #include <string>
