@@ -35,6 +35,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } else {
     check_problem(rp);
+    // a plain decimal number that strtod reads in full, finite and in range, must be accepted
+    const bool plain = !text.empty() &&
+                       text.find_first_not_of("+-.0123456789eE") == std::string::npos &&
+                       text[0] != 'e' && text[0] != 'E';
+    if (plain) {
+      char* end = nullptr;
+      const double ref = std::strtod(text.c_str(), &end);
+      if (*end == '\0' && std::isfinite(ref) && r.contains(ref) && ref != 0.0) std::abort();
+    }
   }
   const io::CountRange& c = counts[(data[0] >> 2) % 3];
   std::uint64_t n = 0;

@@ -10,4 +10,5 @@ gapstiff_add_catch_test(io_wide_header_tests SOURCES test_wide_header.cpp LIBS g
 # Staging files removed on SIGINT/SIGTERM, a commit of several outputs all or none under a signal,
 # lock files broken when their owner is gone.
 gapstiff_add_catch_test(io_signal_tests SOURCES test_signal_cleanup.cpp test_file_lock.cpp
+  test_option_number.cpp
   LIBS gapstiff::core PROPERTIES LABELS "io\\;reliability" TIMEOUT 60)

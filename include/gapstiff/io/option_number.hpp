@@ -99,9 +99,10 @@ inline std::string real_option_problem(std::string_view text, const RealRange& r
   if (text.empty()) return problem("is empty");
   const char* first = text.data();
   const char* last = first + text.size();
-  if (*first == '+') ++first;  // from_chars refuses a leading '+'
-  if (first != last && (*first == '-' || *first == '+'))
-    return problem("is not a number");  // "+-4"
+  if (*first == '+') {  // from_chars refuses a leading '+', and a sign after it ("+-4")
+    ++first;
+    if (first != last && (*first == '-' || *first == '+')) return problem("is not a number");
+  }
   double v = 0.0;
   const auto res = std::from_chars(first, last, v, std::chars_format::general);
   if (res.ec == std::errc::result_out_of_range) return problem("is out of the range of a double");
