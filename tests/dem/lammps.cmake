@@ -40,5 +40,4 @@ if(TARGET gapstiff-dem-probe)
 endif()
 
 # Checkpoints and data files refused by name before any memory or work is given to them.
-gapstiff_add_catch_test(scene_file_tests SOURCES test_scene_files.cpp LIBS gapstiff::dem
-  PROPERTIES LABELS "dem\\;reliability")
+gapstiff_add_catch_test(scene_file_tests SOURCES test_scene_files.cpp LIBS gapstiff::dem)

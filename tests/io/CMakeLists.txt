@@ -6,9 +6,9 @@ gapstiff_add_catch_test(io_tests
 # Reading time linear in the header's width, bounded by the timeout (a quadratic reader takes
 # minutes here; the linear one well under a second).
 gapstiff_add_catch_test(io_wide_header_tests SOURCES test_wide_header.cpp LIBS gapstiff::core
-  PROPERTIES TIMEOUT 30 LABELS "io\\;reliability")
+  PROPERTIES TIMEOUT 30)
 # Staging files removed on SIGINT/SIGTERM, a commit of several outputs all or none under a signal,
 # lock files broken when their owner is gone.
 gapstiff_add_catch_test(io_signal_tests SOURCES test_signal_cleanup.cpp test_file_lock.cpp
   test_option_number.cpp
-  LIBS gapstiff::core PROPERTIES LABELS "io\\;reliability" TIMEOUT 60)
+  LIBS gapstiff::core PROPERTIES TIMEOUT 60)

@@ -82,7 +82,7 @@ endif()
 if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver AND TARGET gapstiff_speed_vs_error)
   find_package(nlohmann_json 3 REQUIRED)
   gapstiff_add_catch_test(program_output_tests SOURCES test_outputs.cpp
-    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs\\;cli\\;reliability"
+    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs;cli"
     TIMEOUT 300)
   target_compile_definitions(program_output_tests PRIVATE
     GAPSTIFF_CALIBRATE="$<TARGET_FILE:gapstiff_calibrate>"
