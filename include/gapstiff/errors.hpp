@@ -6,7 +6,8 @@
 ///   what is allowed. Programs exit with code 2 on it.
 /// - `output_error`: an output that cannot be written: the path and the system's reason.
 /// - `run_error`: a computation that failed while it ran (a DEM run that blew up, a fit that did
-///   not converge): what failed, where, and why.
+///   not converge): what failed, where, and why; `cancelled`, one of them, a computation its
+///   caller stopped (cancel.hpp).
 /// Every `what()` is one line: control characters in file names or values are escaped.
 #pragma once
 
@@ -91,6 +92,13 @@ class output_error : public std::runtime_error {
 class run_error : public std::runtime_error {
  public:
   explicit run_error(std::string_view message) : std::runtime_error(one_line(message)) {}
+};
+
+/// A computation stopped because its caller asked (a gapstiff::Cancel that returned true,
+/// cancel.hpp); the message names the call. The call returns nothing and writes nothing.
+class cancelled : public run_error {
+ public:
+  explicit cancelled(std::string_view call) : run_error(std::string(call) + ": cancelled") {}
 };
 
 }  // namespace gapstiff

@@ -3,6 +3,7 @@
 // see all of the header code. Built as part of the test suite.
 #include <Eigen/Core>
 #include <cmath>
+#include <gapstiff/cancel.hpp>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/atomic_file.hpp>
 #include <gapstiff/io/columns.hpp>

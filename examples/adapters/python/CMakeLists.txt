@@ -50,7 +50,7 @@ set(_package "${GAPSTIFF_PYTHON_DIR}/gapstiff")
 
 # NO_EXTRAS: no link-time optimisation (GCC's LTO link step compiles without the vector flags
 # below: the array kernel ran at half speed).
-pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp)
+pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp errors.cpp)
 target_link_libraries(gapstiff_python PRIVATE gapstiff::core)
 set_target_properties(gapstiff_python PROPERTIES
   OUTPUT_NAME _gapstiff
@@ -71,6 +71,25 @@ set(GAPSTIFF_PYTHON_VECTOR_FLAGS "${GAPSTIFF_PYTHON_VECTOR_FLAGS}" CACHE INTERNA
 # for bit; the array kernels use the vector units' FMA explicitly.
 target_compile_options(gapstiff_python PRIVATE ${GAPSTIFF_PYTHON_VECTOR_FLAGS} -ffp-contract=off)
 
+# gapstiff._calibration: the fits (Ceres), when the calibration component is built. Without the
+# vector flags: Ceres (built for SSE2) frees Eigen storage with free(), which an AVX build
+# allocates aligned.
+set(_extensions gapstiff_python)
+if(TARGET gapstiff::calibration)
+  pybind11_add_module(gapstiff_python_calibration MODULE NO_EXTRAS calibration.cpp columns.cpp
+                      errors.cpp)
+  target_link_libraries(gapstiff_python_calibration PRIVATE gapstiff::calibration)
+  set_target_properties(gapstiff_python_calibration PROPERTIES
+    OUTPUT_NAME _calibration
+    LIBRARY_OUTPUT_DIRECTORY "${_package}")
+  gapstiff_set_warnings(gapstiff_python_calibration)
+  add_dependencies(gapstiff_python gapstiff_python_calibration)
+  list(APPEND _extensions gapstiff_python_calibration)
+else()
+  message(STATUS "gapstiff: Python calibration (gapstiff.calibrate) skipped: no calibration "
+                 "component (Ceres)")
+endif()
+
 # The pure-Python files of the package, beside the extension.
 set(_package_files gapstiff/__init__.py gapstiff/__init__.pyi gapstiff/units.pyi gapstiff/py.typed)
 foreach(_file IN LISTS _package_files)
@@ -81,7 +100,7 @@ if(GAPSTIFF_INSTALL)
   set(GAPSTIFF_PYTHON_INSTALL_DIR
       "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages" CACHE STRING
       "Where the gapstiff package goes, relative to the install prefix")
-  install(TARGETS gapstiff_python LIBRARY DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"
+  install(TARGETS ${_extensions} LIBRARY DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"
           COMPONENT python)
   list(TRANSFORM _package_files PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
   install(FILES ${_package_files} DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"

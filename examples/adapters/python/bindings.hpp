@@ -14,8 +14,8 @@ namespace gapstiff::python {
 
 namespace py = pybind11;
 
-/// Registers InvalidState (a ValueError) and the classes: Parameters, Mixture, Preset (and the
-/// presets of Table 2), Evaluation, ShearModulusGradient.
+/// Registers the classes: Parameters, Mixture, Preset (and the presets of Table 2), Evaluation,
+/// ShearModulusGradient.
 void bind_types(py::module_& m);
 
 /// Registers the model's functions (Eqs. 1-4, 10-17).

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "errors.hpp"
+
 namespace gapstiff::python {
 
 namespace py = pybind11;
@@ -66,9 +68,6 @@ class Arguments {
   const Signature& signature_;
   const std::array<PyObject*, max_parameters>& slots_;
 };
-
-/// Sets the Python error for the exception being handled (the module's translators first).
-void set_python_error();
 
 namespace vectorcall {
 

@@ -4,6 +4,7 @@
 #include <gapstiff/gapstiff.hpp>
 
 #include "bindings.hpp"
+#include "errors.hpp"
 
 PYBIND11_MODULE(_gapstiff, m) {
   m.doc() =
@@ -13,6 +14,8 @@ PYBIND11_MODULE(_gapstiff, m) {
   m.attr("__version__") = std::to_string(GAPSTIFF_VERSION_MAJOR) + "." +
                           std::to_string(GAPSTIFF_VERSION_MINOR) + "." +
                           std::to_string(GAPSTIFF_VERSION_PATCH);
+  gapstiff::python::define_errors(m);
+  gapstiff::python::register_error_translation();
   gapstiff::python::bind_types(m);
   gapstiff::python::bind_model(m);
   pybind11::module_ units =

@@ -1,5 +1,4 @@
-// The module's classes: Parameters, Mixture, Preset (Table 2), Evaluation, ShearModulusGradient,
-// and the InvalidState exception with the refusal's parts as attributes.
+// The module's classes: Parameters, Mixture, Preset (Table 2), Evaluation, ShearModulusGradient.
 #include "types.hpp"
 
 #include <pybind11/numpy.h>
@@ -38,39 +37,7 @@ const Preset& preset_by_key(const std::string& key) {
   return *p;
 }
 
-py::object invalid_state_type;
-
-/// Raises gapstiff.InvalidState for the library's refusal, its parts as attributes.
-void set_invalid_state(const invalid_state& ex) {
-  const Diagnostic& d = ex.diagnostic();
-  py::object error = invalid_state_type(ex.what());
-  error.attr("status") = to_string(d.status);
-  error.attr("quantity") = d.quantity;
-  error.attr("index") = d.index >= 0 ? py::object(py::int_(d.index)) : py::object(py::none());
-  error.attr("value") = d.value;
-  error.attr("allowed") = d.allowed;
-  PyErr_SetObject(invalid_state_type.ptr(), error.ptr());
-}
-
 }  // namespace
-
-void set_python_error() {
-  try {
-    throw;
-  } catch (const invalid_state& ex) {
-    set_invalid_state(ex);
-  } catch (py::error_already_set& ex) {
-    ex.restore();
-  } catch (const py::builtin_exception& ex) {
-    ex.set_error();
-  } catch (const std::bad_alloc&) {
-    PyErr_NoMemory();
-  } catch (const std::exception& ex) {
-    PyErr_SetString(PyExc_RuntimeError, ex.what());
-  } catch (...) {
-    PyErr_SetString(PyExc_RuntimeError, "gapstiff: unknown C++ exception");
-  }
-}
 
 Constants constants_of(py::handle preset, py::handle parameters) {
   const Preset* p = &presets::dem_spherical;
@@ -130,24 +97,6 @@ MixtureArguments mixture_of(const Constants& c, py::handle psi_a, std::optional<
 }
 
 void bind_types(py::module_& m) {
-  // InvalidState: the library's refusal (gapstiff::invalid_state), a ValueError whose message is
-  // the library's, with its parts as attributes.
-  invalid_state_type = py::reinterpret_borrow<py::object>(
-      PyErr_NewExceptionWithDoc("gapstiff.InvalidState",
-                                "The model's refusal of an input (gapstiff::invalid_state): the "
-                                "message names the quantity, its array index when it is an array "
-                                "element, its value and what is allowed.\n\nAttributes: status, "
-                                "quantity, index (None for a scalar), value, allowed.",
-                                PyExc_ValueError, nullptr));
-  m.attr("InvalidState") = invalid_state_type;
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const invalid_state& ex) {
-      set_invalid_state(ex);
-    }
-  });
-
   py::class_<Parameters<double>>(m, "Parameters",
                                  "The constants of the model, in SI (Eqs. 10, 11, 16).\n\n"
                                  "A: Hardin's coefficient of Eq. (11), dimensionless in G_m / "

@@ -91,6 +91,9 @@ def main():
     parser.add_argument("--cpp", required=True, help="the gapstiff-bench-python-cpp program")
     parser.add_argument("--states", type=int, default=1_000_000)
     parser.add_argument("--repeats", type=int, default=21)
+    parser.add_argument("--calibration-cpp", help="the gapstiff-bench-python-calibration program")
+    parser.add_argument("--calibration-data", help="the CSV file of the calibration benchmark")
+    parser.add_argument("--fit-repeats", type=int, default=51)
     args = parser.parse_args()
     n, repeats = args.states, args.repeats
 
@@ -162,7 +165,39 @@ def main():
     print(f"  (a Python call of math.hypot(0.5, 1.0) for scale: {baseline:.1f} ns)")
     print(f"  overhead of the call   {worst:5.0f} ns (target < 1000 ns)  "
           f"{'met' if worst < 1000 else 'NOT met'}")
+    if args.calibration_cpp and args.calibration_data:
+        calibration(args.calibration_cpp, args.calibration_data, args.fit_repeats)
     print("\n" + machine())
+
+
+def calibration(program, path, repeats):
+    """gapstiff.calibrate on a file (read and fit, as in C++) and on its columns already in
+    memory, against C++'s read_csv + calibrate of the same file."""
+    done = subprocess.run([program, path, str(repeats)], capture_output=True, text=True,
+                          check=True)
+    cpp = json.loads(done.stdout)
+    from_file = median_seconds(lambda: gs.calibrate(path), repeats)
+    import csv
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    columns = {}
+    for name in rows[0]:
+        try:
+            columns[name] = np.array([float(r[name]) for r in rows])
+        except ValueError:
+            columns[name] = [r[name] for r in rows]
+    from_columns = median_seconds(lambda: gs.calibrate(columns), repeats)
+    same = gs.calibrate(path).estimates["eta"] == cpp["eta"]
+    print(f"\nTwo-stage calibration of {cpp['rows']} rows ({os.path.basename(path)}), median of "
+          f"{repeats} calls:")
+    for label, seconds in [("C++ calibration::read_csv + calibrate", cpp["seconds_per_call"]),
+                           ("Python gapstiff.calibrate(path)", from_file),
+                           ("Python gapstiff.calibrate(dict of numpy columns)", from_columns)]:
+        print(f"  {label:58s} {seconds * 1e3:8.3f} ms")
+    print(f"  (the same fit as C++'s: eta {'agrees' if same else 'DIFFERS'})")
+    ratio = from_file / cpp["seconds_per_call"]
+    print(f"\n  Python / C++ (the file)  {ratio:5.2f}   (target <= 1.5)  "
+          f"{'met' if ratio <= 1.5 else 'NOT met'}")
 
 
 if __name__ == "__main__":

@@ -182,11 +182,11 @@ inline std::vector<std::string> column_warnings(const io::BoundHeader& b,
 
 }  // namespace detail
 
-/// Parses CSV text (see the file comment for the format). `file` names the source in messages.
-inline Dataset parse_csv(std::string_view text, const std::string& file,
-                         const ReadOptions& options = {}) {
+/// The measurements of a table (a CSV file's, or one made in memory by io::make_table) with the
+/// lab columns (see the file comment); its source names it in messages.
+inline Dataset read_table(const io::CsvTable& t, const ReadOptions& options = {}) {
   using namespace detail;
-  const io::CsvTable t = io::parse_csv(text, file);
+  const std::string& file = t.source;
   const io::Schema schema = lab_schema();
   const io::BoundHeader b = io::bind_header(t, schema, options.only_columns);
   io::require_fields(t, schema, b);
@@ -274,6 +274,12 @@ inline Dataset parse_csv(std::string_view text, const std::string& file,
     d.rows.push_back(std::move(m));
   }
   return d;
+}
+
+/// Parses CSV text (see the file comment for the format). `file` names the source in messages.
+inline Dataset parse_csv(std::string_view text, const std::string& file,
+                         const ReadOptions& options = {}) {
+  return read_table(io::parse_csv(text, file), options);
 }
 
 /// Reads a CSV file (see parse_csv); a missing or unreadable file is an input_error too.

@@ -90,11 +90,9 @@ inline std::vector<double> stress_levels(const Dataset& d, std::vector<int>& lev
   return levels;
 }
 
-}  // namespace detail
-
-namespace detail {
-
 inline std::string g(double x, int digits = 6) { return io::format_significant(x, digits); }
+
+}  // namespace detail
 
 /// What both panels are drawn from: the fitted constants, the stress levels and each row's
 /// level, the reference matrix void ratio, the axes' ranges.
@@ -109,7 +107,10 @@ struct PlotLayout {
   double e_lo = 1e300, e_hi = 0.0;  ///< panel (b)'s e_m range (pure fines)
 };
 
+/// The layout of the picture of fit `r` of data `d`; throws std::invalid_argument when the fit is
+/// of other data (another row count).
 inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
+  using detail::g;
   if (r.rows.size() != d.rows.size() || d.rows.empty()) {
     throw std::invalid_argument("gnuplot_script: the fit has " + std::to_string(r.rows.size()) +
                                 " rows, the data " + std::to_string(d.rows.size()) +
@@ -117,7 +118,7 @@ inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
   }
   PlotLayout L;
   L.p = r.model();
-  L.levels = stress_levels(d, L.level_of);
+  L.levels = detail::stress_levels(d, L.level_of);
   std::vector<double> em;
   for (const auto& m : d.rows) {
     if (m.is_matrix()) em.push_back(m.e_m());
@@ -154,6 +155,36 @@ inline double normalised_G(const Dataset& d, const PlotLayout& L, std::size_t i)
   return m.G * void_factor * std::pow(lv / (m.mu_sigma * m.sigma3), L.p.n);
 }
 
+/// One point of a fitted curve of panel (b): phi_a (or e_m for pure fines) and G, Pa.
+struct CurvePoint {
+  double x;
+  double G;
+};
+
+/// The fitted curve of stress level `level` in panel (b), `steps` + 1 points: G against phi_a
+/// from 0 to phi_end at e_m = e_ref, or for pure fines G against e_m over the data's range.
+inline std::vector<CurvePoint> level_curve(const PlotLayout& L, std::size_t level,
+                                           int steps = 200) {
+  const Parameters<double>& p = L.p;
+  std::vector<CurvePoint> c;
+  c.reserve(static_cast<std::size_t>(steps) + 1);
+  for (int k = 0; k <= steps; ++k) {
+    if (L.structure) {
+      const double phi = L.phi_end * k / steps;
+      const double gm = p.A * p.sigma_r * std::pow(L.e_ref, -p.alpha) *
+                        std::pow(L.levels[level] / p.sigma_r, p.n);
+      c.push_back({phi, gm * std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta)});
+    } else {
+      const double e = L.e_lo + (L.e_hi - L.e_lo) * k / steps;
+      c.push_back({e, p.A * p.sigma_r * std::pow(e, -p.alpha) *
+                          std::pow(L.levels[level] / p.sigma_r, p.n)});
+    }
+  }
+  return c;
+}
+
+namespace detail {
+
 inline const char* level_color(std::size_t l) {
   const char* colors[8] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                            "#E69F00", "#56B4E9", "#000000", "#999999"};
@@ -163,7 +194,6 @@ inline const char* level_color(std::size_t l) {
 /// The data blocks: per stress level, $Ll (G_model G_measured phi_a G_normalised, MPa) and the
 /// fitted curve $Cl (G against phi_a, or against e_m for pure fines: the paper's Fig. 8).
 inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L) {
-  const Parameters<double>& p = L.p;
   std::string s;
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     s += "$L" + std::to_string(l) + " << EOD\n";
@@ -175,21 +205,7 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
     }
     s += "EOD\n";
     s += "$C" + std::to_string(l) + " << EOD\n";
-    const int steps = 200;
-    for (int k = 0; k <= steps; ++k) {
-      if (L.structure) {
-        const double phi = L.phi_end * k / steps;
-        const double gm =
-            p.A * p.sigma_r * std::pow(L.e_ref, -p.alpha) * std::pow(L.levels[l] / p.sigma_r, p.n);
-        const double xi = std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta);
-        s += g(phi, 8) + " " + g(gm * xi / 1e6, 8) + "\n";
-      } else {
-        const double e = L.e_lo + (L.e_hi - L.e_lo) * k / steps;
-        const double gm =
-            p.A * p.sigma_r * std::pow(e, -p.alpha) * std::pow(L.levels[l] / p.sigma_r, p.n);
-        s += g(e, 8) + " " + g(gm / 1e6, 8) + "\n";
-      }
-    }
+    for (const CurvePoint& c : level_curve(L, l)) s += g(c.x, 8) + " " + g(c.G / 1e6, 8) + "\n";
     s += "EOD\n";
   }
   return s;
@@ -275,7 +291,7 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
 /// `output` is empty (render_gnuplot); `format` is the picture's (plot_format of its name).
 inline std::string gnuplot_script(const Dataset& d, const FitResult& r, PlotFormat format,
                                   const std::string& output, const std::string& title) {
-  const detail::PlotLayout L = detail::plot_layout(d, r);
+  const PlotLayout L = plot_layout(d, r);
   std::string s = "# gapstiff-calibrate: " + title + "\n";
   s += "# Run: gnuplot THIS_FILE  (needs gnuplot >= 5 for datablocks)\n";
   s += format == PlotFormat::svg

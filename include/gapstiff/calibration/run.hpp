@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,14 +56,12 @@ struct RunOutcome {
   std::vector<std::string> notes;
 };
 
-/// "name=value" of --fix as (the constant's index, its value in SI): A in SI or A_paper in
-/// Table 2's MPa/kPa, alpha, n, eta, phi_tilde. Throws input_error("--fix") naming the
-/// defect: no '=', an unknown name, not a number, a value out of the physical range.
-inline std::pair<int, double> parse_fix(const std::string& spec) {
-  const auto eq = spec.find('=');
-  if (eq == std::string::npos) throw input_error("--fix", "'" + spec + "': expected name=value");
-  std::string name = spec.substr(0, eq);
-  const std::string value = spec.substr(eq + 1);
+/// The constant `name` held at `value` (A in SI or A_paper in Table 2's MPa/kPa, alpha, n, eta,
+/// phi_tilde) as (its index, its value in SI). Throws input_error(option) quoting `spec` for an
+/// unknown name or a value out of the physical range.
+inline std::pair<int, double> fixed_constant(std::string name, double value,
+                                             const std::string& spec,
+                                             const std::string& option = "--fix") {
   double scale = 1.0;
   if (name == "A_paper") {
     name = "A";
@@ -70,23 +69,36 @@ inline std::pair<int, double> parse_fix(const std::string& spec) {
   }
   const int k = parameter_index(name);
   if (k < 0) {
-    throw input_error("--fix", "'" + spec + "': unknown parameter '" + name +
-                                   "' (A, A_paper, alpha, n, eta, phi_tilde)");
+    throw input_error(option, "'" + spec + "': unknown parameter '" + name +
+                                  "' (A, A_paper, alpha, n, eta, phi_tilde)");
   }
+  // Checked as one constant among neutral others, by the core's parameter checks.
+  std::array<double, parameter_count> probe{100.0, 1.0, 0.5, 1.0, 0.5};
+  probe[static_cast<std::size_t>(k)] = value * scale;
+  if (!check_parameters(parameters_of_values(probe, 1e5)).ok()) {
+    throw input_error(option, "'" + spec +
+                                  "': value out of the physical range (A > 0, alpha >= 0, "
+                                  "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)");
+  }
+  return {k, value * scale};
+}
+
+/// "name=value" of --fix as (the constant's index, its value in SI), see fixed_constant. Throws
+/// input_error("--fix") naming the defect: no '=', an unknown name, not a number, a value out of
+/// the physical range.
+inline std::pair<int, double> parse_fix(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) throw input_error("--fix", "'" + spec + "': expected name=value");
+  const std::string value = spec.substr(eq + 1);
   double v = 0.0;
   const io::NumberText read = io::read_number(value, v);
   if (read == io::NumberText::empty || read == io::NumberText::not_a_number) {
     throw input_error("--fix", "'" + spec + "': not a number: \"" + value + "\"");
   }
-  // Checked as one constant among neutral others, by the core's parameter checks.
-  std::array<double, parameter_count> probe{100.0, 1.0, 0.5, 1.0, 0.5};
-  probe[static_cast<std::size_t>(k)] = v * scale;
-  if (read != io::NumberText::ok || !check_parameters(parameters_of_values(probe, 1e5)).ok()) {
-    throw input_error("--fix", "'" + spec +
-                                   "': value out of the physical range (A > 0, alpha >= 0, "
-                                   "0 <= n <= 1, eta >= 0, 0 < phi_tilde < 1)");
-  }
-  return {k, v * scale};
+  // a number out of range or not finite is out of the physical range
+  return fixed_constant(spec.substr(0, eq),
+                        read == io::NumberText::ok ? v : std::numeric_limits<double>::quiet_NaN(),
+                        spec);
 }
 
 /// The preset as the run's reference (the values unidentifiable constants are held at) and, where
@@ -113,6 +125,14 @@ inline void check_outputs(const RunRequest& r) {
                                 {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"}});
 }
 
+/// The comparison's options for these data: the request's, with the phi_tilde the fits would
+/// hold (given_phi_tilde: --fix, the data's e_min_a, the preset).
+inline CompareOptions comparison_options(const RunRequest& r, const Dataset& data) {
+  CompareOptions co = r.compare_options;
+  if (const auto given = given_phi_tilde(data, r.fit)) co.phi_tilde = given->value;
+  return co;
+}
+
 namespace detail {
 
 /// Stages the picture's script and, where gnuplot runs, the picture it draws; returns whether
@@ -128,8 +148,7 @@ bool stage_picture(io::OutputSet& outputs, const std::string& plot, Script&& scr
 
 /// The model comparison's run.
 inline RunOutcome run_comparison(const RunRequest& r, const Dataset& data) {
-  CompareOptions co = r.compare_options;
-  if (const auto given = given_phi_tilde(data, r.fit)) co.phi_tilde = given->value;
+  const CompareOptions co = comparison_options(r, data);
   const std::vector<ModelScore> scores = compare_models(data, co);
   RunOutcome out;
   out.report = comparison_report(r.input, data, scores, co);

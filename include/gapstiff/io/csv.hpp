@@ -182,14 +182,14 @@ struct CsvTable {
   }
 };
 
-/// Parses CSV text with a header row (see the file comment); `source` names it in messages.
-inline CsvTable parse_csv(std::string_view text, const std::string& source) {
-  if (text.empty() || text == "\xEF\xBB\xBF") {
-    throw input_error(source, 1, 1, "empty file (expected a header row)");
-  }
-  std::vector<CsvRecord> records = split_csv(text, source);
-  if (records.empty()) {
-    throw input_error(source, 1, 1, "no header row (the file has only comments or blank lines)");
+/// A table from its records, the first one the header, checked as a file's are (see the file
+/// comment): a header with names, none empty or given twice, and at least one row, each as long
+/// as the header. Records made in memory (a table given as columns) carry their own positions:
+/// line 0 for the header and the row's number from 1 for each row, column 0 (messages then name
+/// the row, and the column by its name).
+inline CsvTable make_table(std::vector<CsvRecord> records, const std::string& source) {
+  if (records.empty() || records.front().cells.empty()) {
+    throw input_error(source, "no header (no column names)");
   }
   CsvTable t;
   t.source = source;
@@ -209,7 +209,9 @@ inline CsvTable parse_csv(std::string_view text, const std::string& source) {
     }
   }
   if (records.size() == 1) {
-    throw input_error(source, t.header.line() + 1, 1, "header only: no data rows after the header");
+    const bool in_file = t.header.line() > 0;
+    throw input_error(source, in_file ? t.header.line() + 1 : 0, in_file ? 1 : 0,
+                      "header only: no data rows after the header");
   }
   const std::size_t width = t.header.cells.size();
   t.rows.reserve(records.size() - 1);
@@ -226,6 +228,18 @@ inline CsvTable parse_csv(std::string_view text, const std::string& source) {
     t.rows.push_back(std::move(rec));
   }
   return t;
+}
+
+/// Parses CSV text with a header row (see the file comment); `source` names it in messages.
+inline CsvTable parse_csv(std::string_view text, const std::string& source) {
+  if (text.empty() || text == "\xEF\xBB\xBF") {
+    throw input_error(source, 1, 1, "empty file (expected a header row)");
+  }
+  std::vector<CsvRecord> records = split_csv(text, source);
+  if (records.empty()) {
+    throw input_error(source, 1, 1, "no header row (the file has only comments or blank lines)");
+  }
+  return make_table(std::move(records), source);
 }
 
 /// Reads and parses a CSV file (read_file.hpp, then parse_csv).

@@ -15,7 +15,12 @@ set(_environment
   "PYTHONDONTWRITEBYTECODE=1"
   "GAPSTIFF_DATA_DIR=${PROJECT_SOURCE_DIR}/examples/data"
   "GAPSTIFF_EVALUATE=$<TARGET_FILE:gapstiff_evaluate>")
-foreach(_file model arrays refusals resources stub)
+set(_files model arrays refusals resources stub)
+if(TARGET gapstiff_python_calibration AND TARGET gapstiff_calibrate)
+  list(APPEND _files calibration)
+  list(APPEND _environment "GAPSTIFF_CALIBRATE=$<TARGET_FILE:gapstiff_calibrate>")
+endif()
+foreach(_file IN LISTS _files)
   add_test(NAME python:${_file}
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider
                    "${CMAKE_CURRENT_SOURCE_DIR}/test_${_file}.py"

@@ -7,6 +7,7 @@ import inspect
 import pathlib
 
 import gapstiff as gs
+import gapstiff._calibration as calibration
 import gapstiff._gapstiff as extension
 
 PACKAGE = pathlib.Path(gs.__file__).parent
@@ -55,25 +56,39 @@ def test_every_public_name_has_a_stub_entry():
     names = top_level_names(stub("__init__.pyi"))
     public = set(gs.__all__)
     assert public == {n for n in names if not n.startswith("_")}
-    # and the package exports everything public of the extension
-    assert {n for n in dir(extension) if not n.startswith("_")} == public
+    # and the package exports everything public of the extensions
+    exported = {n for module in (extension, calibration) for n in dir(module)
+                if not n.startswith("_")}
+    assert exported == public
     assert "__version__" in names
+
+
+def docstring_parameters(function):
+    """The parameters pybind11 writes in the first line of a function's docstring."""
+    first = function.__doc__.strip().splitlines()[0]
+    header = "def f" + first[first.index("("):first.rindex(")") + 1] + ": pass"
+    return stub_parameters(ast.parse(header).body[0])
 
 
 def test_stub_functions_have_the_runtime_signatures():
     names = top_level_names(stub("__init__.pyi"))
     functions = [n for n in gs.__all__ if inspect.isroutine(getattr(gs, n))]
-    assert len(functions) == 18
+    assert len(functions) == 20
     for name in functions:
         node = names[name]
         assert isinstance(node, ast.FunctionDef), name
-        assert stub_parameters(node) == runtime_parameters(inspect.signature(getattr(gs, name))), name
+        function = getattr(gs, name)
+        try:
+            runtime = runtime_parameters(inspect.signature(function))
+        except ValueError:  # a pybind11 function: its signature is its docstring's first line
+            runtime = docstring_parameters(function)
+        assert stub_parameters(node) == runtime, name
 
 
 def test_stub_classes_have_the_runtime_members():
     names = top_level_names(stub("__init__.pyi"))
     for name in ("Parameters", "Mixture", "Preset", "Evaluation", "ShearModulusGradient",
-                 "InvalidState"):
+                 "InvalidState", "InputError", "Calibration", "Comparison"):
         node = names[name]
         assert isinstance(node, ast.ClassDef), name
         members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
@@ -87,6 +102,15 @@ def test_stub_classes_have_the_runtime_members():
             except gs.InvalidState as ex:
                 error = ex
             assert {"status", "quantity", "index", "value", "allowed"} == members
+            assert all(hasattr(error, m) for m in members)
+            continue
+        if name == "InputError":
+            assert issubclass(runtime, ValueError)
+            try:
+                gs.calibrate({"e": [0.6], "psi_a": [0], "sigma3_kPa": [100], "G_MPa": ["x"]})
+            except gs.InputError as ex:
+                error = ex
+            assert {"source", "line", "column", "reason"} == members
             assert all(hasattr(error, m) for m in members)
             continue
         public = {m for m in dir(runtime) if not m.startswith("_")}

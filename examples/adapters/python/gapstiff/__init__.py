@@ -16,7 +16,10 @@ import sys as _sys
 from ._gapstiff import (
     A_printed_to_SI,
     Evaluation,
+    InputError,
     InvalidState,
+    OutputError,
+    RunError,
     Mixture,
     Parameters,
     Preset,
@@ -46,10 +49,29 @@ from ._gapstiff import (
 
 _sys.modules[__name__ + ".units"] = units
 
+try:  # the calibration (Ceres), when the library was built with it
+    from ._calibration import Calibration, Comparison, calibrate, compare
+except ImportError as _missing:  # pragma: no cover - a build without Ceres
+    _calibration_missing = str(_missing)
+
+    def calibrate(*args, **kwargs):
+        raise ImportError("gapstiff.calibrate: this build has no calibration (" +
+                          _calibration_missing + ")")
+
+    compare = calibrate
+    Calibration = Comparison = None
+
 __all__ = [
     "A_printed_to_SI",
+    "Calibration",
+    "Comparison",
     "Evaluation",
+    "InputError",
     "InvalidState",
+    "OutputError",
+    "RunError",
+    "calibrate",
+    "compare",
     "Mixture",
     "Parameters",
     "Preset",

@@ -1,8 +1,10 @@
-"""Type stub of the gapstiff package (the extension gapstiff._gapstiff): the model of Shi, Nie,
-Zhao & Gao on numbers and numpy arrays. Quantities in SI: stresses and moduli in Pa, densities
+"""Type stub of the gapstiff package (the extensions gapstiff._gapstiff, gapstiff._calibration):
+the model of Shi, Nie, Zhao & Gao on numbers and numpy arrays, and its calibration. Quantities in SI: stresses and moduli in Pa, densities
 in kg/m^3."""
 
-from typing import Any, Optional, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+
+import os
 
 import numpy
 import numpy.typing
@@ -17,6 +19,8 @@ _Values = Union[float, numpy.typing.ArrayLike]
 _Result = Union[float, numpy.floating[Any], numpy.typing.NDArray[numpy.floating[Any]]]
 _Out = Optional[numpy.typing.NDArray[numpy.floating[Any]]]
 _PresetLike = Union["Preset", str, None]
+#: A CSV file's path, or its columns: a dict of numpy arrays (or sequences), a pandas DataFrame.
+_Data = Union[str, "os.PathLike[str]", Mapping[str, Any], Any]
 
 class InvalidState(ValueError):
     """The model's refusal of an input (gapstiff::invalid_state), with the library's message."""
@@ -26,6 +30,20 @@ class InvalidState(ValueError):
     index: Optional[int]
     value: float
     allowed: str
+
+class InputError(ValueError):
+    """An input refused before any work (gapstiff::input_error), with the library's message."""
+
+    source: str
+    line: Optional[int]
+    column: Optional[int]
+    reason: str
+
+class OutputError(OSError):
+    """An output that cannot be written (gapstiff::output_error)."""
+
+class RunError(RuntimeError):
+    """A computation that failed while it ran (gapstiff::run_error)."""
 
 class Parameters:
     """The constants of the model, in SI (Eqs. 10, 11, 16); A dimensionless (1000 x Table 2's)."""
@@ -246,3 +264,99 @@ def matrix_sustained_limit(e_max_a: _Values, *, out: _Out = None) -> _Result:
 
 def densest_packing_fraction(e_min_a: _Values, *, out: _Out = None) -> _Result:
     """phi_tilde, Eq. (14b)."""
+
+class Calibration:
+    """A fit of the model's constants (Eqs. 10-17); report and to_dict() are gapstiff-calibrate's
+    text and --json."""
+
+    @property
+    def source(self) -> str: ...
+    @property
+    def n_rows(self) -> int: ...
+    @property
+    def stage(self) -> str: ...
+    @property
+    def loss(self) -> str: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def confidence(self) -> float: ...
+    @property
+    def preset(self) -> Optional[str]: ...
+    @property
+    def names(self) -> Tuple[str, ...]: ...
+    @property
+    def estimates(self) -> Dict[str, float]: ...
+    @property
+    def std_errors(self) -> Dict[str, float]: ...
+    @property
+    def intervals(self) -> Dict[str, Tuple[float, float]]: ...
+    @property
+    def status(self) -> Dict[str, str]: ...
+    @property
+    def notes(self) -> Dict[str, str]: ...
+    @property
+    def unidentifiable(self) -> List[str]: ...
+    @property
+    def parameters(self) -> Parameters: ...
+    @property
+    def theta_names(self) -> Tuple[str, ...]: ...
+    @property
+    def covariance(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def correlation(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def goodness(self) -> Dict[str, Any]: ...
+    @property
+    def residuals(self) -> Dict[str, Any]: ...
+    @property
+    def stages(self) -> List[Dict[str, Any]]: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    @property
+    def report(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def picture_data(self) -> Dict[str, Any]: ...
+
+class Comparison:
+    """The model comparison of gapstiff-calibrate --compare, best first."""
+
+    @property
+    def source(self) -> str: ...
+    @property
+    def rows(self) -> List[Dict[str, Any]]: ...
+    @property
+    def phi_tilde(self) -> Optional[float]: ...
+    @property
+    def report(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def __len__(self) -> int: ...
+
+def calibrate(
+    data: _Data,
+    *,
+    stage: str = 'two-stage',
+    loss: str = 'none',
+    loss_scale: Optional[float] = None,
+    fix: Optional[Mapping[str, float]] = None,
+    preset: _PresetLike = None,
+    fit_phi_tilde: bool = False,
+    rho_f: Optional[float] = None,
+    rho_a: Optional[float] = None,
+    columns: Optional[List[str]] = None,
+    max_iterations: int = 200,
+) -> Calibration:
+    """The fit of gapstiff-calibrate: A, alpha, n (Eqs. 10-12), then eta (Eq. 16), on ln G (Eq. 17)."""
+
+def compare(
+    data: _Data,
+    *,
+    phi_tilde: Optional[float] = None,
+    nu_m: float = 0.25,
+    preset: _PresetLike = None,
+    rho_f: Optional[float] = None,
+    rho_a: Optional[float] = None,
+    columns: Optional[List[str]] = None,
+    max_iterations: int = 200,
+) -> Comparison:
+    """The ranking of gapstiff-calibrate --compare: Eqs. 10-17 among the alternative models."""
