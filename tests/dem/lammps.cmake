@@ -2,6 +2,11 @@
 gapstiff_add_catch_test(lammps_io_tests SOURCES test_lammps_io.cpp LIBS gapstiff::dem)
 target_compile_definitions(lammps_io_tests PRIVATE
   GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# the cancellation hook on the packing LAMMPS wrote
+gapstiff_add_catch_test(dem_cancel_tests SOURCES test_cancel.cpp LIBS gapstiff::dem
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+target_compile_definitions(dem_cancel_tests PRIVATE
+  GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Tests against the real LAMMPS (Debian package `lammps`, binary lmp): only where it is installed.
 find_program(GAPSTIFF_LMP NAMES lmp lmp_serial lmp_mpi)

@@ -20,6 +20,7 @@
 #include <gapstiff/dem/neighbors.hpp>
 #include <gapstiff/dem/packing_probe.hpp>
 #include <gapstiff/dem/particles.hpp>
+#include <gapstiff/dem/probe_report.hpp>
 #include <gapstiff/dem/protocol.hpp>
 #include <gapstiff/dem/rotation.hpp>
 #include <gapstiff/dem/scene.hpp>
@@ -66,7 +67,13 @@ int main(int argc, char** argv) try {
     sum += static_cast<double>(merge_series_parts(cases, argv[1], argv[1], settings).rows);
     const PackingProbeSettings pps;
     Simulation loaded = load_scene(argv[1], Material{}).sim;
-    sum += probe_packing(loaded, prepare_packing(loaded, pps), pps).state.G();
+    ProbeReport report{argv[1],
+                       loaded.bodies.size(),
+                       probe_packing(loaded, prepare_packing(loaded, pps), pps),
+                       0.0,
+                       {}};
+    sum += report.probe.state.G() +
+           static_cast<double>(probe_table(report).size() + probe_json(report).size());
     save_checkpoint(loaded, argv[1]);
     lammps::export_scene(loaded, argv[1]);
   }

@@ -90,8 +90,24 @@ else()
                  "component (Ceres)")
 endif()
 
+# gapstiff._dem: the probe of a packing (gapstiff.dem.probe), when the DEM component is built;
+# with the DEM programs' flags, so that a probe gives what gapstiff-dem-probe gives.
+if(TARGET gapstiff::dem)
+  pybind11_add_module(gapstiff_python_dem MODULE NO_EXTRAS dem.cpp errors.cpp)
+  target_link_libraries(gapstiff_python_dem PRIVATE gapstiff::dem)
+  set_target_properties(gapstiff_python_dem PROPERTIES
+    OUTPUT_NAME _dem
+    LIBRARY_OUTPUT_DIRECTORY "${_package}")
+  gapstiff_set_warnings(gapstiff_python_dem)
+  add_dependencies(gapstiff_python gapstiff_python_dem)
+  list(APPEND _extensions gapstiff_python_dem)
+else()
+  message(STATUS "gapstiff: Python DEM probe (gapstiff.dem) skipped: no DEM component")
+endif()
+
 # The pure-Python files of the package, beside the extension.
-set(_package_files gapstiff/__init__.py gapstiff/__init__.pyi gapstiff/units.pyi gapstiff/py.typed)
+set(_package_files gapstiff/__init__.py gapstiff/__init__.pyi gapstiff/units.pyi gapstiff/py.typed
+                   gapstiff/dem.py gapstiff/dem.pyi)
 foreach(_file IN LISTS _package_files)
   configure_file(${_file} "${GAPSTIFF_PYTHON_DIR}/${_file}" COPYONLY)
 endforeach()

@@ -1,7 +1,6 @@
 # gapstiff-dem-probe: probe a LAMMPS or gapstiff packing.
 add_executable(gapstiff-dem-probe main.cpp)
-target_link_libraries(gapstiff-dem-probe PRIVATE gapstiff::dem CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(gapstiff-dem-probe PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(gapstiff-dem-probe PRIVATE gapstiff::dem CLI11::CLI11)
 gapstiff_set_warnings(gapstiff-dem-probe)
 if(GAPSTIFF_INSTALL)
   install(TARGETS gapstiff-dem-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -38,7 +38,8 @@ struct DynamicProbeResult {
 
 /// The dynamic probe (Eq. 7): axial (z) strain-controlled compression to eps_a = strain in `steps`
 /// steps, lateral stresses servoed at sigma3; G = dq / (3 deps_s) from the start of the probe,
-/// principal strains logarithmic. Runs on `sim` (pass a copy to keep the specimen).
+/// principal strains logarithmic. Runs on `sim` (pass a copy to keep the specimen); ps.cancel is
+/// polled after every step.
 inline DynamicProbeResult dynamic_probe(Simulation& sim, double sigma3, double strain,
                                         std::uint64_t steps, std::uint64_t samples,
                                         const ProtocolSettings& ps) {
@@ -53,6 +54,7 @@ inline DynamicProbeResult dynamic_probe(Simulation& sim, double sigma3, double s
       std::max<std::uint64_t>(1, steps / std::max<std::uint64_t>(1, samples));
   for (std::uint64_t k = 1; k <= steps; ++k) {
     sim.step();
+    poll_cancel(ps.cancel, "dem::dynamic_probe");
     if (k % every == 0 || k == steps) {
       ProbePoint p;
       const auto& l = sim.cell.log_strain;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/dynamic_probe.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
@@ -34,6 +35,9 @@ struct PackingProbeSettings {
   std::uint64_t settle_max = 200000;  ///< at most this many settling steps
   double probe_strain = 1e-5;         ///< axial strain of the dynamic probe
   std::uint64_t probe_steps = 4000;   ///< steps of the dynamic probe
+  /// polled once per step of the settling and the dynamic probe and once per PCG iteration of
+  /// the static probe (cancel.hpp)
+  Cancel cancel;
 };
 
 /// What the probe of a packing found.
@@ -72,10 +76,12 @@ inline void ensure_time_step(Simulation& sim, double stress) {
 
 /// Settles (unless told not to), measures and probes a packing prepared by prepare_packing
 /// (its mean stress as loaded: p_loaded). The static probe leaves the packing as it is; the
-/// dynamic one runs on a copy.
+/// dynamic one runs on a copy. settings.cancel stops it (gapstiff::cancelled) between two steps
+/// or PCG iterations.
 inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
                                   const PackingProbeSettings& settings) {
-  const ProtocolSettings ps = protocol_settings_for(sim);
+  ProtocolSettings ps = protocol_settings_for(sim);
+  ps.cancel = settings.cancel;
   PackingProbe out;
   out.p_loaded = p_loaded;
   out.sigma3_target = settings.sigma3 > 0 ? settings.sigma3 : p_loaded;
@@ -90,7 +96,9 @@ inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
   out.rattlers = find_rattlers(sim);
   if (settings.probe == ProbeKind::static_only) {
     out.state.probes = ProbeKind::static_only;
-    out.state.static_result = static_probe(sim);
+    StaticProbeSettings st;
+    st.cancel = settings.cancel;
+    out.state.static_result = static_probe(sim, st);
   } else if (settings.probe) {
     out.state.probes = ProbeKind::dynamic_only;
     out.probe_strain = settings.probe_strain;

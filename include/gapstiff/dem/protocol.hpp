@@ -20,6 +20,7 @@
 #include <functional>
 #include <string>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/contact_law.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/simulation.hpp"
@@ -48,6 +49,7 @@ struct ProtocolSettings {
   double aggregate_gap = 0.5;         ///< two-step placement: oversize = d_coarse + gap * d_fine
   std::uint64_t growth_steps = 4000;  ///< aggregate growth from the free radius to full size
   std::function<void(const std::string&)> log;  ///< optional progress sink
+  Cancel cancel;  ///< polled once per step of the equilibration and the dynamic probe (cancel.hpp)
 };
 
 /// The time step from the contact stiffness at the largest expected contact force
@@ -72,7 +74,8 @@ struct EquilibriumResult {
 };
 
 /// Servo all axes to p (friction mu) until every axis is within stress_tolerance and the
-/// unbalanced force ratio below tol (checked every 100 steps) or max_steps.
+/// unbalanced force ratio below tol (checked every 100 steps) or max_steps; ps.cancel is polled
+/// after every step.
 inline EquilibriumResult equilibrate_isotropic(Simulation& sim, double p, double mu,
                                                const ProtocolSettings& ps, double tol,
                                                std::uint64_t max_steps) {
@@ -84,7 +87,10 @@ inline EquilibriumResult equilibrate_isotropic(Simulation& sim, double p, double
   const std::uint64_t chunk = 100;
   int good = 0;
   while (r.steps < max_steps) {
-    sim.run(chunk);
+    for (std::uint64_t k = 0; k < chunk; ++k) {
+      sim.step();
+      poll_cancel(ps.cancel, "dem::equilibrate_isotropic");
+    }
     r.steps += chunk;
     double err = 0.0;
     for (std::size_t k = 0; k < 3; ++k) err = std::max(err, std::abs(sim.stress[4 * k] - p) / p);

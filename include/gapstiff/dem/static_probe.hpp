@@ -53,6 +53,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/linalg/block_sparse.hpp"
 #include "gapstiff/dem/linalg/reverse_cuthill_mckee.hpp"
 #include "gapstiff/dem/linalg/schur_pcg.hpp"
@@ -115,6 +116,7 @@ struct StaticProbeSettings {
   /// pcg: SSOR (default; at 20,000 fines 17 iterations against 38 and 0.7x the time of block
   /// Jacobi, its setup included) or block Jacobi
   linalg::Preconditioner pcg_preconditioner = linalg::Preconditioner::ssor;
+  Cancel cancel;  ///< polled once per PCG iteration (cancel.hpp; the direct solvers are not)
 };
 
 struct StaticProbeResult {
@@ -267,6 +269,7 @@ inline std::optional<Condensed> condense_pcg(const BlockNetwork& N, double V,
   ps.tolerance = st.pcg_tolerance;
   ps.max_iterations = st.pcg_max_iterations;
   ps.preconditioner = st.pcg_preconditioner;
+  ps.cancel = st.cancel;
   const double shift = std::max(st.regularisation, 1e-6);
   const linalg::SchurPcgResult r =
       linalg::solve_schur_pcg(N.K, N.kbe, N.kee, {shift * s.t, shift * s.r}, ps);

@@ -20,6 +20,12 @@ if(TARGET gapstiff_python_calibration AND TARGET gapstiff_calibrate)
   list(APPEND _files calibration)
   list(APPEND _environment "GAPSTIFF_CALIBRATE=$<TARGET_FILE:gapstiff_calibrate>")
 endif()
+if(TARGET gapstiff_python_dem AND TARGET gapstiff-dem-probe)
+  list(APPEND _files dem)
+  list(APPEND _environment "GAPSTIFF_DEM_PROBE=$<TARGET_FILE:gapstiff-dem-probe>"
+       "GAPSTIFF_DEM_PACKING=${PROJECT_SOURCE_DIR}/tests/dem/data/lammps-written-160.data.gz"
+       "OMP_NUM_THREADS=1")
+endif()
 foreach(_file IN LISTS _files)
   add_test(NAME python:${_file}
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider

@@ -59,7 +59,7 @@ def test_every_public_name_has_a_stub_entry():
     # and the package exports everything public of the extensions
     exported = {n for module in (extension, calibration) for n in dir(module)
                 if not n.startswith("_")}
-    assert exported == public
+    assert exported | {"dem"} == public
     assert "__version__" in names
 
 
@@ -143,3 +143,12 @@ def test_docstrings_name_the_paper_equations():
     assert "Eq. (16)" in gs.structure_variable.__doc__
     assert "Eq. (12) + Eq. (17)" in gs.shear_modulus.__doc__
     assert (PACKAGE / "py.typed").exists()
+
+
+def test_dem_stub():
+    names = top_level_names(stub("dem.pyi"))
+    assert set(gs.dem.__all__) == {n for n in names if not n.startswith("_")}
+    assert stub_parameters(names["probe"]) == docstring_parameters(gs.dem.probe)
+    members = {n.name for n in names["Probe"].body if isinstance(n, ast.FunctionDef)}
+    assert members == {m for m in dir(gs.dem.Probe) if not m.startswith("_")}
+    assert "Eq. (7)" in gs.dem.probe.__doc__

@@ -49,6 +49,8 @@ from ._gapstiff import (
 
 _sys.modules[__name__ + ".units"] = units
 
+from . import dem  # noqa: E402  (the DEM probe: gapstiff.dem.probe)
+
 try:  # the calibration (Ceres), when the library was built with it
     from ._calibration import Calibration, Comparison, calibrate, compare
 except ImportError as _missing:  # pragma: no cover - a build without Ceres
@@ -72,6 +74,7 @@ __all__ = [
     "RunError",
     "calibrate",
     "compare",
+    "dem",
     "Mixture",
     "Parameters",
     "Preset",

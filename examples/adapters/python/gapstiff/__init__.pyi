@@ -9,6 +9,7 @@ import os
 import numpy
 import numpy.typing
 
+from . import dem as dem
 from . import units as units
 
 __version__: str

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/linalg/block_sparse.hpp"
 #include "gapstiff/elasticity.hpp"
 #include "gapstiff/errors.hpp"
@@ -54,6 +55,7 @@ struct PcgSettings {
   int window = 0;
   Preconditioner preconditioner = Preconditioner::ssor;
   double omega = 1.2;  ///< SSOR relaxation (1.0-1.2 measured best; 1.4 and 1.6 slower)
+  Cancel cancel;       ///< polled once per iteration (cancel.hpp)
 };
 
 struct SchurPcgResult {
@@ -236,6 +238,7 @@ inline SchurPcgResult solve_schur_jacobi_pcg(const BlockSymmetricMatrix& K, cons
     }
     beta = stop.advance(alpha, rho, rho_new);
     out.iterations = it + 1;
+    poll_cancel(st.cancel, "dem::linalg::solve_schur_jacobi_pcg");
   }
   detail::finish(out, stop, K, B, E, Q);
   return out;
@@ -384,6 +387,7 @@ inline SchurPcgResult solve_schur_ssor_pcg(const BlockSymmetricMatrix& K, const 
     }
     beta = stop.advance(alpha, rho, rho_new);
     out.iterations = it + 1;
+    poll_cancel(st.cancel, "dem::linalg::solve_schur_ssor_pcg");
   }
   for (std::size_t b = 0; b < m; ++b) {  // X = L^-T X'
     const Tangent6<double> x = out.X[b];
