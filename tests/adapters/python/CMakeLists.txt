@@ -21,7 +21,7 @@ if(TARGET gapstiff_python_calibration AND TARGET gapstiff_calibrate)
   list(APPEND _environment "GAPSTIFF_CALIBRATE=$<TARGET_FILE:gapstiff_calibrate>")
 endif()
 if(TARGET gapstiff_python_dem AND TARGET gapstiff-dem-probe)
-  list(APPEND _files dem)
+  list(APPEND _files dem examples)
   list(APPEND _environment "GAPSTIFF_DEM_PROBE=$<TARGET_FILE:gapstiff-dem-probe>"
        "GAPSTIFF_DEM_PACKING=${PROJECT_SOURCE_DIR}/tests/dem/data/lammps-written-160.data.gz"
        "OMP_NUM_THREADS=1")

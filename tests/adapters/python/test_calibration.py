@@ -224,3 +224,34 @@ def test_refusals_of_columns_name_the_row_and_column(spherical):
         gapstiff.calibrate({k: v[:0] for k, v in columns.items()})
     with pytest.raises(TypeError, match="one-dimensional"):
         gapstiff.calibrate(dict(columns, e=np.ones((30, 2))))
+
+
+def resident_kib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise RuntimeError("no VmRSS in /proc/self/status")
+
+
+def test_no_memory_kept_per_call(spherical):
+    """2,000 fits (columns and file alternately, with their results read, and a refusal each):
+    resident memory within 1 MiB of what it was after 300 (a fit's result holds its 30 rows'
+    data and residuals, kilobytes: a leak of it would add megabytes)."""
+    columns = read_columns(spherical)
+    bad = dict(columns, G_MPa=np.where(np.arange(30) == 3, -1.0, columns["G_MPa"]))
+
+    def call(k):
+        c = gapstiff.calibrate(columns if k % 2 else spherical)
+        c.to_dict(), c.covariance, c.residuals
+        try:
+            gapstiff.calibrate(bad)
+        except gapstiff.InputError:
+            pass
+
+    for k in range(300):
+        call(k)
+    before = resident_kib()
+    for k in range(2000):
+        call(k)
+    assert resident_kib() - before < 1024
