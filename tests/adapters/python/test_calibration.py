@@ -255,3 +255,11 @@ def test_no_memory_kept_per_call(spherical):
     for k in range(2000):
         call(k)
     assert resident_kib() - before < 1024
+
+
+def test_a_fit_that_does_not_converge_raises_run_error(spherical):
+    with pytest.raises(gapstiff.RunError) as e:
+        gapstiff.calibrate(spherical, max_iterations=0)
+    assert isinstance(e.value, RuntimeError)
+    assert str(e.value) == refusal(spherical, "--max-iterations", "0")
+    assert "did not converge" in str(e.value)
