@@ -55,3 +55,17 @@ class Evaluate:
 @pytest.fixture(scope="session")
 def evaluate_program():
     return Evaluate(_path("GAPSTIFF_EVALUATE"))
+
+
+def _resident_kib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise RuntimeError("no VmRSS in /proc/self/status")
+
+
+@pytest.fixture(scope="session")
+def resident_kib():
+    """The process's resident memory, KiB (a function)."""
+    return _resident_kib

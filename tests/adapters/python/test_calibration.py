@@ -226,15 +226,7 @@ def test_refusals_of_columns_name_the_row_and_column(spherical):
         gapstiff.calibrate(dict(columns, e=np.ones((30, 2))))
 
 
-def resident_kib():
-    with open("/proc/self/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    raise RuntimeError("no VmRSS in /proc/self/status")
-
-
-def test_no_memory_kept_per_call(spherical):
+def test_no_memory_kept_per_call(spherical, resident_kib):
     """2,000 fits (columns and file alternately, with their results read, and a refusal each):
     resident memory within 1 MiB of what it was after 300 (a fit's result holds its 30 rows'
     data and residuals, kilobytes: a leak of it would add megabytes)."""

@@ -139,15 +139,11 @@ def test_ctrl_c_raises_keyboard_interrupt(tmp_path):
     assert hashlib.sha256(pathlib.Path(PACKING).read_bytes()).hexdigest() == before
 
 
-def test_to_dict_round_trips_and_nothing_is_kept():
+def test_to_dict_round_trips_and_nothing_is_kept(resident_kib):
     r = gapstiff.dem.probe(PACKING, settle=False)
     d = r.to_dict()
     assert json.loads(json.dumps(d, allow_nan=False)) == d
     np.testing.assert_array_equal(np.array(d["C_6x6_Pa"]), r.C)
-
-    def resident_kib():
-        with open("/proc/self/status") as f:
-            return int(next(line for line in f if line.startswith("VmRSS:")).split()[1])
 
     for _ in range(10):
         gapstiff.dem.probe(PACKING, probe=None, settle=False).to_dict()

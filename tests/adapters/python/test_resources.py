@@ -9,14 +9,6 @@ import pytest
 import gapstiff as gs
 
 
-def resident_kib():
-    with open("/proc/self/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    raise RuntimeError("no VmRSS in /proc/self/status")
-
-
 E16 = np.linspace(0.5, 0.8, 16)
 BAD = np.full(16, 0.6)
 BAD[9] = -1.0
@@ -41,7 +33,7 @@ CALLS = {
 
 
 @pytest.mark.parametrize("name", list(CALLS))
-def test_no_memory_kept_per_call(name):
+def test_no_memory_kept_per_call(name, resident_kib):
     """10^5 calls: resident memory after them within 1 MiB of what it was after 10^4 calls (a
     leak of the smallest object a call makes, a 24-byte float, would add 2.3 MiB; of a result
     array or an exception, far more)."""
