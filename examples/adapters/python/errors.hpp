@@ -8,7 +8,7 @@
 ///   (None where the message names no position) and reason;
 /// - gapstiff::output_error -> gapstiff.OutputError (an OSError);
 /// - gapstiff::cancelled -> the exception its Cancel left set (KeyboardInterrupt on Ctrl-C:
-///   interrupt.hpp), else gapstiff.RunError;
+///   dem.cpp's PythonSignals), else gapstiff.RunError;
 /// - gapstiff::run_error -> gapstiff.RunError (a RuntimeError).
 /// The message is always the library's what().
 #pragma once
