@@ -50,7 +50,7 @@ set(_package "${GAPSTIFF_PYTHON_DIR}/gapstiff")
 
 # NO_EXTRAS: no link-time optimisation (GCC's LTO link step compiles without the vector flags
 # below: the array kernel ran at half speed).
-pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp)
+pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp errors.cpp)
 target_link_libraries(gapstiff_python PRIVATE gapstiff::core)
 set_target_properties(gapstiff_python PROPERTIES
   OUTPUT_NAME _gapstiff
@@ -71,8 +71,43 @@ set(GAPSTIFF_PYTHON_VECTOR_FLAGS "${GAPSTIFF_PYTHON_VECTOR_FLAGS}" CACHE INTERNA
 # for bit; the array kernels use the vector units' FMA explicitly.
 target_compile_options(gapstiff_python PRIVATE ${GAPSTIFF_PYTHON_VECTOR_FLAGS} -ffp-contract=off)
 
+# gapstiff._calibration: the fits (Ceres), when the calibration component is built. Without the
+# vector flags: Ceres (built for SSE2) frees Eigen storage with free(), which an AVX build
+# allocates aligned.
+set(_extensions gapstiff_python)
+if(TARGET gapstiff::calibration)
+  pybind11_add_module(gapstiff_python_calibration MODULE NO_EXTRAS calibration.cpp columns.cpp
+                      errors.cpp)
+  target_link_libraries(gapstiff_python_calibration PRIVATE gapstiff::calibration)
+  set_target_properties(gapstiff_python_calibration PROPERTIES
+    OUTPUT_NAME _calibration
+    LIBRARY_OUTPUT_DIRECTORY "${_package}")
+  gapstiff_set_warnings(gapstiff_python_calibration)
+  add_dependencies(gapstiff_python gapstiff_python_calibration)
+  list(APPEND _extensions gapstiff_python_calibration)
+else()
+  message(STATUS "gapstiff: Python calibration (gapstiff.calibrate) skipped: no calibration "
+                 "component (Ceres)")
+endif()
+
+# gapstiff._dem: the probe of a packing (gapstiff.dem.probe), when the DEM component is built;
+# with the DEM programs' flags, so that a probe gives what gapstiff-dem-probe gives.
+if(TARGET gapstiff::dem)
+  pybind11_add_module(gapstiff_python_dem MODULE NO_EXTRAS dem.cpp errors.cpp)
+  target_link_libraries(gapstiff_python_dem PRIVATE gapstiff::dem)
+  set_target_properties(gapstiff_python_dem PROPERTIES
+    OUTPUT_NAME _dem
+    LIBRARY_OUTPUT_DIRECTORY "${_package}")
+  gapstiff_set_warnings(gapstiff_python_dem)
+  add_dependencies(gapstiff_python gapstiff_python_dem)
+  list(APPEND _extensions gapstiff_python_dem)
+else()
+  message(STATUS "gapstiff: Python DEM probe (gapstiff.dem) skipped: no DEM component")
+endif()
+
 # The pure-Python files of the package, beside the extension.
-set(_package_files gapstiff/__init__.py gapstiff/__init__.pyi gapstiff/units.pyi gapstiff/py.typed)
+set(_package_files gapstiff/__init__.py gapstiff/__init__.pyi gapstiff/units.pyi gapstiff/py.typed
+                   gapstiff/dem.py gapstiff/dem.pyi)
 foreach(_file IN LISTS _package_files)
   configure_file(${_file} "${GAPSTIFF_PYTHON_DIR}/${_file}" COPYONLY)
 endforeach()
@@ -81,7 +116,7 @@ if(GAPSTIFF_INSTALL)
   set(GAPSTIFF_PYTHON_INSTALL_DIR
       "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages" CACHE STRING
       "Where the gapstiff package goes, relative to the install prefix")
-  install(TARGETS gapstiff_python LIBRARY DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"
+  install(TARGETS ${_extensions} LIBRARY DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"
           COMPONENT python)
   list(TRANSFORM _package_files PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
   install(FILES ${_package_files} DESTINATION "${GAPSTIFF_PYTHON_INSTALL_DIR}/gapstiff"

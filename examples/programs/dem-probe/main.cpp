@@ -8,16 +8,18 @@
 // --export that would replace the input), 4 an output could not be written.
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdio>
 #include <iostream>
+<<<<<<< HEAD
 #include <nlohmann/json.hpp>
 #include <optional>
+=======
+>>>>>>> python
 
 #include "../common/cli_options.hpp"
 #include "gapstiff/dem/lammps_io.hpp"
 #include "gapstiff/dem/packing_probe.hpp"
+#include "gapstiff/dem/probe_report.hpp"
 #include "gapstiff/dem/scene.hpp"
-#include "gapstiff/dem/static_probe.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/same_file.hpp"
 
@@ -27,6 +29,7 @@ using gapstiff::io::CountRange;
 using gapstiff::io::RealRange;
 
 namespace {
+<<<<<<< HEAD
 const char* const program = "gapstiff-dem-probe";
 
 /// What the report prints: the packing and its probe.
@@ -140,6 +143,9 @@ nlohmann::json report_json(const Outcome& o, const std::string& input, const std
   j["seconds"] = o.seconds;
   return j;
 }
+=======
+constexpr int exit_bad_input = 2;
+>>>>>>> python
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -191,7 +197,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print JSON instead of the table");
   if (const int rc = cli::parse(app, argc, argv, program); rc >= 0) return rc;
   const auto t0 = std::chrono::steady_clock::now();
-  Outcome o;
+  ProbeReport o;
+  o.input = input;
   Simulation sim;
   PackingProbeSettings settings;
   settings.friction = mu;
@@ -262,9 +269,6 @@ int main(int argc, char** argv) {
     return rc;
   }
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (json)
-    std::cout << report_json(o, input, probe).dump(2) << "\n";
-  else
-    print_table(o, input, probe);
+  std::cout << (json ? probe_json(o).dump(2) + "\n" : probe_table(o));
   return 0;
 }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/dynamic_probe.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
@@ -36,6 +37,9 @@ struct PackingProbeSettings {
   double probe_strain = 1e-5;          ///< axial strain of the dynamic probe
   std::uint64_t probe_steps = 4000;    ///< steps of the dynamic probe
   std::string source = "the packing";  ///< the packing's file, named in refusals
+  /// polled once per step of the settling and the dynamic probe and once per PCG iteration of
+  /// the static probe (cancel.hpp)
+  Cancel cancel;
 };
 
 /// What the probe of a packing found.
@@ -83,10 +87,12 @@ inline void refuse_without_network(const Rattlers& r, const std::string& source)
 
 /// Settles (unless told not to), measures and probes a packing prepared by prepare_packing
 /// (its mean stress as loaded: p_loaded). The static probe leaves the packing as it is; the
-/// dynamic one runs on a copy.
+/// dynamic one runs on a copy. settings.cancel stops it (gapstiff::cancelled) between two steps
+/// or PCG iterations.
 inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
                                   const PackingProbeSettings& settings) {
-  const ProtocolSettings ps = protocol_settings_for(sim);
+  ProtocolSettings ps = protocol_settings_for(sim);
+  ps.cancel = settings.cancel;
   PackingProbe out;
   out.p_loaded = p_loaded;
   out.sigma3_target = settings.sigma3 > 0 ? settings.sigma3 : p_loaded;
@@ -102,7 +108,9 @@ inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
   if (settings.probe) refuse_without_network(out.rattlers, settings.source);
   if (settings.probe == ProbeKind::static_only) {
     out.state.probes = ProbeKind::static_only;
-    out.state.static_result = static_probe(sim);
+    StaticProbeSettings st;
+    st.cancel = settings.cancel;
+    out.state.static_result = static_probe(sim, st);
     if (out.state.static_result->bodies_active == 0) {
       throw input_error(settings.source,
                         "no load-bearing contact network: 0 of " +
