@@ -19,6 +19,7 @@
 #include "gapstiff/calibration/plot.hpp"
 #include "gapstiff/calibration/report.hpp"
 #include "gapstiff/calibration/residual.hpp"
+#include "gapstiff/calibration/residual_statistics.hpp"
 #include "gapstiff/calibration/stage.hpp"
 #include "gapstiff/calibration/student_t.hpp"
 #include "gapstiff/calibration/synthetic.hpp"

@@ -27,6 +27,7 @@
 #include "gapstiff/calibration/fit_result.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/calibration/residual.hpp"
+#include "gapstiff/calibration/residual_statistics.hpp"
 #include "gapstiff/calibration/stage.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/format.hpp"
@@ -187,6 +188,7 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
   result.stage = o.stage;
   result.loss = o.loss;
   result.confidence = o.confidence;
+  result.sigma_r = o.sigma_r;
   if (data.rows.empty()) throw input_error(data.source, "no data rows");
   std::vector<Measurement> matrix;
   std::vector<Measurement> mixture;
@@ -253,6 +255,7 @@ inline FitResult calibrate_impl(const Dataset& data, const FitOptions& o, const 
   result.covariance = V;
   result.correlation = correlation_of(V, has_interval);
   fill_row_results(result, data.rows, used, o.sigma_r);
+  fill_residual_statistics(result, data.rows, w.theta, o.sigma_r, prior != nullptr);
   if (const auto warning = regime_warning(data.rows)) w.warnings.push_back(*warning);
   result.warnings = w.warnings;
   return result;

@@ -86,6 +86,10 @@ struct RowResult {
   double residual_ln = 0.0;     ///< ln G_measured - ln G_model
   double relative_error = 0.0;  ///< G_model / G_measured - 1
   std::string used_in;          ///< "matrix", "structure", "joint"
+  std::size_t line = 0;         ///< the row's line in the source file (Measurement::line)
+  double leverage = 0.0;        ///< h_ii of its stage's hat matrix (residual_statistics.hpp)
+  /// residual_ln / (s sqrt(1 - h_ii)), s^2 the residual variance; NaN without degrees of freedom
+  double studentized = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Goodness {
@@ -114,15 +118,23 @@ struct FitResult {
   std::vector<RowResult> rows;
   std::vector<std::string> warnings;
   double confidence = 0.95;
+  double sigma_r = units::reference_stress;  ///< the reference stress of Eq. (10), Pa
+  /// The residual variance of ln G over every row with the final constants, RSS / (N - p), and
+  /// its degrees of freedom N - p (p: the constants estimated from these rows); what a
+  /// prediction interval adds to the model's own uncertainty (residual_statistics.hpp).
+  double residual_variance = std::numeric_limits<double>::quiet_NaN();
+  int residual_dof = 0;
 
   /// The fitted constants as the core's Parameters (eta = 0, phi_tilde = 0.999 if not applicable).
-  [[nodiscard]] Parameters<double> model(double sigma_r = units::reference_stress) const {
+  [[nodiscard]] Parameters<double> model() const { return model(sigma_r); }
+  /// The same with another reference stress.
+  [[nodiscard]] Parameters<double> model(double reference_stress) const {
     const std::array<double, parameter_count> fallback{1.0, 0.0, 0.0, 0.0, 0.999};
     std::array<double, parameter_count> v{};
     for (std::size_t k = 0; k < v.size(); ++k) {
       v[k] = std::isfinite(parameters[k].value) ? parameters[k].value : fallback[k];
     }
-    return parameters_of_values(v, sigma_r);
+    return parameters_of_values(v, reference_stress);
   }
 };
 
