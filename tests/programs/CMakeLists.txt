@@ -87,3 +87,17 @@ if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver AND TARGET gapstiff
   add_dependencies(program_output_tests gapstiff_calibrate gapstiff_umat_driver
                    gapstiff_speed_vs_error)
 endif()
+
+# From a fit to predictions: the fit file of gapstiff-calibrate --json read by gapstiff-evaluate
+# and gapstiff-umat-driver (seconds).
+if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver)
+  find_package(nlohmann_json 3 REQUIRED)
+  gapstiff_add_catch_test(fit_flow_tests SOURCES test_fit_flow.cpp
+    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs;cli" TIMEOUT 120)
+  target_compile_definitions(fit_flow_tests PRIVATE
+    GAPSTIFF_CALIBRATE="$<TARGET_FILE:gapstiff_calibrate>"
+    GAPSTIFF_EVALUATE="$<TARGET_FILE:gapstiff_evaluate>"
+    GAPSTIFF_UMAT_DRIVER="$<TARGET_FILE:gapstiff_umat_driver>"
+    GAPSTIFF_EXAMPLES_DATA="${PROJECT_SOURCE_DIR}/examples/data")
+  add_dependencies(fit_flow_tests gapstiff_calibrate gapstiff_evaluate gapstiff_umat_driver)
+endif()

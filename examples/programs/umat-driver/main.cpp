@@ -1,10 +1,12 @@
 // gapstiff-umat-driver: calls libgapstiff_umat like an FE code over the stress paths of issue 6
 // (isotropic compression 10 -> 400 kPa; drained triaxial probes to 1e-4 axial strain at 50, 100,
 // 200 kPa; an oedometric path; a small strain cycle), prints the secant G next to the closed-form
-// shear_modulus at each state, and plots both with gnuplot.
+// shear_modulus at each state, and plots both with gnuplot. The constants and densities are a
+// Table 2 preset's (--preset) or a fit file's (--fit, of gapstiff-calibrate --json).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <gapstiff/calibration/fit_file.hpp>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/gnuplot.hpp>
 #include <gapstiff/io/output_set.hpp>
@@ -137,6 +139,7 @@ bool write_outputs(const std::string& out, const std::string& dat, const std::st
 int main(int argc, char** argv) {
   CLI::App app{"Drive libgapstiff_umat over the issue-6 stress paths; table + gnuplot picture"};
   std::string preset_key = "dem-spherical";
+  std::string fit_file;
   double psi_a = 0.20;
   Setup s;
   std::string rule_name = "midpoint";
@@ -146,6 +149,9 @@ int main(int argc, char** argv) {
                  "Table 2 preset: dem-spherical, dem-natural, "
                  "gonzalez-hurtado-newson, ruan-et-al")
       ->capture_default_str();
+  app.add_option("--fit", fit_file,
+                 "fit file of gapstiff-calibrate --json: its constants and densities in place of "
+                 "the preset's");
   app.add_option("--psi-a", psi_a, "coarse mass fraction")->capture_default_str();
   app.add_option("--e0", s.e0, "void ratio at 10 kPa (zero strain)")->capture_default_str();
   app.add_option("--nu", s.nu, "Poisson's ratio")->capture_default_str();
@@ -180,6 +186,24 @@ int main(int argc, char** argv) {
   s.mix.psi_a = psi_a;
   s.mix.rho_f = preset->rho_f;
   s.mix.rho_a = preset->rho_a;
+  std::string source = "preset " + std::string(preset->key);
+  if (!fit_file.empty()) {
+    try {
+      if (app.count("--preset") > 0) {
+        throw gapstiff::input_error("--fit", "give either --fit FILE or --preset, not both");
+      }
+      const gapstiff::calibration::FitFile fit = gapstiff::calibration::read_fit_file(fit_file);
+      fit.require_structure("--psi-a", psi_a);
+      s.par = fit.model();
+      s.mix.rho_f = fit.rho_f.value_or(preset->rho_f);
+      s.mix.rho_a = fit.rho_a.value_or(preset->rho_a);
+      for (const std::string& n : fit.notes()) std::cerr << "gapstiff-umat-driver: " << n << '\n';
+      source = "fit " + fit_file;
+    } catch (const std::exception& ex) {
+      std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
+      return 2;
+    }
+  }
   try {
     (void)s.closed_form(s.e0, 10e3);
   } catch (const std::exception& ex) {
@@ -305,8 +329,8 @@ int main(int argc, char** argv) {
   }
 
   // --- the table --------------------------------------------------------------------------------
-  std::cout << "gapstiff-umat-driver: preset " << preset->key << ", psi_a = " << psi_a
-            << ", e0 = " << s.e0 << " at 10 kPa, nu = " << s.nu << ", rule = " << rule_name << "\n"
+  std::cout << "gapstiff-umat-driver: " << source << ", psi_a = " << psi_a << ", e0 = " << s.e0
+            << " at 10 kPa, nu = " << s.nu << ", rule = " << rule_name << "\n"
             << "sigma3 of the closed form: p' on isotropic and oedometric paths (the UMAT's "
                "convention), the cell pressure for triaxial probes\n"
             << "G_secant: isotropic/oedometric = d tau / d gamma of a 1e-6 shear probe; triaxial = "
@@ -343,7 +367,7 @@ int main(int argc, char** argv) {
   dat << "\n\n" << cycle_data.str();  // index 3: eps_v eps_s p'[kPa] q[kPa]
   bool plotted = false;
   try {
-    plotted = write_outputs(out, dat.str(), std::string(preset->key), psi_a, no_plot);
+    plotted = write_outputs(out, dat.str(), source, psi_a, no_plot);
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
     return 1;

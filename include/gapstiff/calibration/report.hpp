@@ -7,14 +7,17 @@
 #include <cmath>
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "gapstiff/calibration/dataset.hpp"
+#include "gapstiff/calibration/fit_file.hpp"
 #include "gapstiff/calibration/fit_options.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
+#include "gapstiff/calibration/student_t.hpp"
 #include "gapstiff/io/columns.hpp"
 #include "gapstiff/io/csv.hpp"
 #include "gapstiff/io/format.hpp"
@@ -156,12 +159,32 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
   return out;
 }
 
-/// Everything as JSON.
+namespace detail {
+
+/// The particle densities rho_f and rho_a of the rows, each where every row has the same.
+inline std::pair<std::optional<double>, std::optional<double>> common_densities(const Dataset& d) {
+  std::optional<double> f, a;
+  if (d.rows.empty()) return {f, a};
+  f = d.rows.front().rho_f;
+  a = d.rows.front().rho_a;
+  for (const Measurement& m : d.rows) {
+    if (f && m.rho_f != *f) f.reset();
+    if (a && m.rho_a != *a) a.reset();
+  }
+  return {f, a};
+}
+
+}  // namespace detail
+
+/// Everything as JSON: the fit file (fit_file.hpp; its schema in
+/// examples/programs/calibrate/README.md), which the programs that use a fit read back.
 inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
                                   const ReportContext& ctx) {
   using nlohmann::json;
   auto fin = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json j;
+  j["schema"] = std::string(fit_schema_name);
+  j["version"] = fit_schema_version;
   j["input"] = ctx.input;
   j["rows"] = data.rows.size();
   j["matrix_rows"] = data.matrix_rows();
@@ -200,8 +223,18 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
     corr.push_back(ci);
     cov.push_back(vi);
   }
-  j["correlation"] = {{"names", {"ln_A", "alpha", "n", "eta", "phi_tilde"}}, {"matrix", corr}};
-  j["covariance"] = {{"names", {"ln_A", "alpha", "n", "eta", "phi_tilde"}}, {"matrix", cov}};
+  j["correlation"] = {{"names", theta_names}, {"matrix", corr}};
+  j["covariance"] = {{"names", theta_names}, {"matrix", cov}};
+  j["sigma_r_Pa"] = r.sigma_r;
+  const bool has_dof = r.residual_dof > 0;
+  j["prediction"] = {
+      {"residual_variance", fin(r.residual_variance)},
+      {"dof", r.residual_dof},
+      {"t_quantile",
+       has_dof ? fin(student_t_quantile(0.5 + 0.5 * r.confidence, r.residual_dof)) : json()}};
+  const auto [rho_f, rho_a] = detail::common_densities(data);
+  j["densities"] = {{"rho_f", rho_f ? json(*rho_f) : json()},
+                    {"rho_a", rho_a ? json(*rho_a) : json()}};
   j["goodness"] = {{"N", r.goodness.N},
                    {"rmse_ln_G", r.goodness.rmse_ln},
                    {"r2_G", fin(r.goodness.r2_G)},
@@ -243,9 +276,12 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
                     {"G_model_Pa", rr.G_model},
                     {"residual_ln", rr.residual_ln},
                     {"relative_error", rr.relative_error},
-                    {"used_in", rr.used_in}});
+                    {"used_in", rr.used_in},
+                    {"leverage", rr.leverage},
+                    {"studentized", fin(rr.studentized)}});
   }
   j["residuals"] = rows;
+  j["checksum"] = fit_checksum(j);
   return j;
 }
 
