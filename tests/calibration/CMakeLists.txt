@@ -8,7 +8,7 @@ gapstiff_add_catch_test(calibration_reader_tests
   LIBS gapstiff::calibration
   PROPERTIES LABELS calibration)
 gapstiff_add_catch_test(calibration_fit_tests
-  SOURCES test_fit.cpp test_compare.cpp test_residual_statistics.cpp test_fit_file.cpp
+  SOURCES test_fit.cpp test_compare.cpp test_residual_statistics.cpp test_fit_file.cpp test_prediction.cpp
   LIBS gapstiff::calibration nlohmann_json::nlohmann_json
   PROPERTIES LABELS calibration)
 target_compile_definitions(calibration_fit_tests PRIVATE

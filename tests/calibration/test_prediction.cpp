@@ -1,0 +1,118 @@
+// G with its uncertainty (prediction.hpp): the delta-method confidence interval against a
+// Monte-Carlo interval drawn from the fit's covariance, the prediction interval's coverage of a
+// fresh noisy measurement over seeded synthetic data sets, arrays against scalars.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/calibration/prediction.hpp"
+
+// After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
+#include <catch2/catch.hpp>
+
+namespace cal = gapstiff::calibration;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+const gapstiff::Preset& preset = gapstiff::presets::ruan_et_al;
+
+cal::FitResult fit_of(std::uint64_t seed, bool fit_phi_tilde) {
+  cal::FitOptions o;
+  o.fit_phi_tilde = fit_phi_tilde;
+  const cal::FitResult r =
+      cal::calibrate(cal::synthesize(preset, cal::paper_design(preset.key), 0.03, seed), o);
+  REQUIRE(r.converged);
+  return r;
+}
+
+const gapstiff::Mixture mixture{0.4, preset.rho_f, preset.rho_a, {}};
+const gapstiff::State<double> state(0.62, 150e3);
+
+}  // namespace
+
+TEST_CASE("the delta-method interval equals a Monte-Carlo interval from the covariance",
+          "[prediction][monte-carlo]") {
+  // phi_tilde given (the bundled data's e_min_a): within 2 % of the width. phi_tilde fitted: ln xi
+  // is curved in phi_tilde over its wide interval, and the Monte-Carlo interval sits 2.3 % of
+  // the width above the linearized one at this state (Monte-Carlo noise: ~0.2 %): within 3 %.
+  for (const bool fit_pt : {false, true}) {
+    INFO("phi_tilde fitted: " << fit_pt);
+    const double tolerance = fit_pt ? 0.03 : 0.02;
+    const cal::FitResult r = fit_of(11, fit_pt);
+    const cal::FitUncertainty u = cal::uncertainty_of(r);
+    const auto d = cal::shear_modulus_interval(u, mixture, state);
+    // theta ~ N(theta_hat, V) by the eigenvectors of V (semi-definite: zero rows where not
+    // estimated), widened by t/z so that the draws' 2.5 and 97.5 % quantiles of ln G are the
+    // t interval's ends where ln G is linear in theta.
+    std::array<double, 5> theta{};
+    for (int k = 0; k < 5; ++k) theta[k] = cal::to_theta(k, r.parameters[k].value);
+    const Eigen::SelfAdjointEigenSolver<cal::ThetaMatrix> eig(r.covariance);
+    const cal::ThetaMatrix L =
+        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    const double z975 = 1.959963984540054;
+    const double widen = u.t_quantile() / z975;
+    cal::PortableNormal normal(20261217);
+    const int draws = 100000;
+    std::vector<double> G(draws);
+    for (int i = 0; i < draws; ++i) {
+      Eigen::Matrix<double, 5, 1> z;
+      for (int k = 0; k < 5; ++k) z(k) = normal();
+      const Eigen::Matrix<double, 5, 1> dt = widen * (L * z);
+      std::array<double, 5> v{};
+      for (int k = 0; k < 5; ++k) v[k] = cal::from_theta(k, theta[k] + dt(k));
+      G[i] = gapstiff::shear_modulus(cal::parameters_of_values(v, r.sigma_r), mixture, state);
+    }
+    std::sort(G.begin(), G.end());
+    const double lo = G[static_cast<std::size_t>(0.025 * draws)];
+    const double hi = G[static_cast<std::size_t>(0.975 * draws)];
+    const double width = d.confidence_upper - d.confidence_lower;
+    CHECK(width > 0.0);
+    CHECK(std::abs(lo - d.confidence_lower) < tolerance * width);
+    CHECK(std::abs(hi - d.confidence_upper) < tolerance * width);
+  }
+}
+
+TEST_CASE("the 95 % prediction interval covers a fresh measurement in 92-98 % of 200 data sets",
+          "[prediction][coverage]") {
+  cal::PortableNormal fresh(777);
+  const std::vector<cal::DesignPoint> design = cal::paper_design(preset.key);
+  const double G_true = gapstiff::shear_modulus(preset.parameters, mixture, state);
+  int covered = 0;
+  int confidence_covered = 0;
+  const int sets = 200;
+  for (int s = 0; s < sets; ++s) {
+    const cal::FitResult r = fit_of(1000 + static_cast<std::uint64_t>(s), false);
+    const auto iv = cal::shear_modulus_interval(cal::uncertainty_of(r), mixture, state);
+    const double measured = G_true * std::exp(0.03 * fresh());
+    covered += iv.prediction_lower <= measured && measured <= iv.prediction_upper ? 1 : 0;
+    confidence_covered += iv.confidence_lower <= G_true && G_true <= iv.confidence_upper ? 1 : 0;
+  }
+  const double rate = static_cast<double>(covered) / sets;
+  INFO("prediction coverage " << rate << ", confidence coverage of the true G "
+                              << static_cast<double>(confidence_covered) / sets);
+  CHECK(rate >= 0.92);
+  CHECK(rate <= 0.98);
+}
+
+TEST_CASE("intervals over an array of states equal those of each state alone", "[prediction]") {
+  const cal::FitUncertainty u = cal::uncertainty_of(fit_of(5, true));
+  Eigen::ArrayXd e(3), s3(3), mu(3);
+  e << 0.55, 0.62, 0.75;
+  s3 << 50e3, 150e3, 400e3;
+  mu << 1.0, 1.1, 0.9;
+  const auto a =
+      cal::shear_modulus_interval(u, mixture, gapstiff::State<Eigen::ArrayXd>(e, s3, mu));
+  for (int i = 0; i < 3; ++i) {
+    const auto one =
+        cal::shear_modulus_interval(u, mixture, gapstiff::State<double>(e(i), s3(i), mu(i)));
+    CHECK_THAT(a.G(i), WithinRel(one.G, 1e-14));  // Eigen's vectorized log and exp
+    CHECK_THAT(a.confidence_lower(i), WithinRel(one.confidence_lower, 1e-14));
+    CHECK_THAT(a.prediction_upper(i), WithinRel(one.prediction_upper, 1e-14));
+  }
+  cal::FitUncertainty none = u;
+  none.dof = 0.0;
+  CHECK_THROWS_AS(cal::shear_modulus_interval(none, mixture, state), gapstiff::input_error);
+}
