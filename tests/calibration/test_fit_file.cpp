@@ -110,7 +110,7 @@ TEST_CASE("a truncated, edited or other-version fit file is refused with its nam
   CHECK(refusal(text) == "(accepted)");
 }
 
-TEST_CASE("constants not estimated are marked; a matrix-only fit refuses coarse states",
+TEST_CASE("constants not estimated are marked, a matrix-only fit refuses coarse states",
           "[fit-file]") {
   Written w = written_fit();
   const cal::FitFile f = cal::parse_fit_file(w.doc.dump(), "fit.json");
