@@ -29,9 +29,18 @@ struct PathMaterial {
 
   /// PROPS in the order of gapstiff_umat.h.
   [[nodiscard]] std::vector<double> props() const {
-    return {parameters.A,      parameters.alpha, parameters.n,  parameters.eta,
-            parameters.phi_tilde, mixture.psi_a, mixture.rho_f, mixture.rho_a,
-            nu,                e0,               parameters.sigma_r, double(rule)};
+    return {parameters.A,
+            parameters.alpha,
+            parameters.n,
+            parameters.eta,
+            parameters.phi_tilde,
+            mixture.psi_a,
+            mixture.rho_f,
+            mixture.rho_a,
+            nu,
+            e0,
+            parameters.sigma_r,
+            double(rule)};
   }
   /// The closed-form G (Pa) at void ratio e and sigma3 (Pa).
   [[nodiscard]] double closed_form(double e, double sigma3) const {
@@ -41,8 +50,7 @@ struct PathMaterial {
   [[nodiscard]] MaterialPoint point(double p) const {
     MaterialPoint mp(props(), isotropic_stress(p));
     mp.initialize_statev(
-        {e0,
-         gapstiff::coarse_volume_fraction(e0, mixture.psi_a, mixture.rho_f, mixture.rho_a), 0.0,
+        {e0, gapstiff::coarse_volume_fraction(e0, mixture.psi_a, mixture.rho_f, mixture.rho_a), 0.0,
          closed_form(e0, p), p});
     return mp;
   }
@@ -79,7 +87,7 @@ struct StressPaths {
   double cycle_work = 0.0;             ///< work over the closed cycle (J/m^3)
   double cycle_first_leg_work = 0.0;   ///< work of its first leg (J/m^3)
   double residue_eps_v = 0.0, residue_eps_s = 0.0;  ///< strain left when the cycle closes
-  bool accepted = true;  ///< false when the UMAT refused an increment
+  bool accepted = true;                             ///< false when the UMAT refused an increment
 };
 
 namespace detail {
@@ -126,8 +134,14 @@ inline void triaxial_probes(StressPaths& out, const PathMaterial& m) {
       const double eps_s = 2.0 / 3.0 * (eps_a - eps_r);
       const double q = -(mp.stress()(0) - mp.stress()(1));
       const double e = mp.statev()[0];
-      const PathRow r{name, eps_a,         mp.mean_stress(),          p0,
-                      e,    mp.statev()[1], q / (3 * eps_s),          m.closed_form(e_start, p0),
+      const PathRow r{name,
+                      eps_a,
+                      mp.mean_stress(),
+                      p0,
+                      e,
+                      mp.statev()[1],
+                      q / (3 * eps_s),
+                      m.closed_form(e_start, p0),
                       m.closed_form(e, mp.mean_stress())};
       out.rows.push_back(r);
       if (k == steps) out.triaxial_ends.push_back(r);

@@ -2,7 +2,10 @@
 // (isotropic compression 10 -> 400 kPa; drained triaxial probes to 1e-4 axial strain at 50, 100,
 // 200 kPa; an oedometric path; a small stress cycle: stress_paths.hpp), prints the secant G next
 // to the closed-form shear_modulus at each state, and plots both with gnuplot (paths_report.hpp).
+// The constants and densities are a Table 2 preset's (--preset) or a fit file's (--fit, of
+// gapstiff-calibrate --json).
 #include <CLI/CLI.hpp>
+#include <gapstiff/calibration/fit_file.hpp>
 #include <gapstiff/gapstiff.hpp>
 #include <iostream>
 #include <string>
@@ -21,11 +24,15 @@ int main(int argc, char** argv) {
   gapstiff_umat::PathMaterial s;
   std::string rule_name = "midpoint";
   std::string out = "gapstiff-umat-paths";
+  std::string fit_file;
   bool no_plot = false;
   app.add_option("--preset", preset_key,
                  "Table 2 preset: dem-spherical, dem-natural, "
                  "gonzalez-hurtado-newson, ruan-et-al")
       ->capture_default_str();
+  app.add_option("--fit", fit_file,
+                 "fit file of gapstiff-calibrate --json: its constants and densities in place of "
+                 "the preset's");
   using gapstiff::io::RealRange;
   app.add_option("--psi-a", psi_a, "coarse mass fraction")
       ->capture_default_str()
@@ -69,6 +76,24 @@ int main(int argc, char** argv) {
   s.mixture.psi_a = psi_a;
   s.mixture.rho_f = preset->rho_f;
   s.mixture.rho_a = preset->rho_a;
+  std::string source = "preset " + std::string(preset->key);
+  if (!fit_file.empty()) {
+    try {
+      if (app.count("--preset") > 0) {
+        throw gapstiff::input_error("--fit", "give either --fit FILE or --preset, not both");
+      }
+      const gapstiff::calibration::FitFile fit = gapstiff::calibration::read_fit_file(fit_file);
+      fit.require_structure("--psi-a", psi_a);
+      s.parameters = fit.model();
+      s.mixture.rho_f = fit.rho_f.value_or(preset->rho_f);
+      s.mixture.rho_a = fit.rho_a.value_or(preset->rho_a);
+      for (const std::string& n : fit.notes()) std::cerr << "gapstiff-umat-driver: " << n << '\n';
+      source = "fit " + fit_file;
+    } catch (const std::exception& ex) {
+      std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
+      return 2;
+    }
+  }
   try {
     (void)s.closed_form(s.e0, 10e3);
   } catch (const std::exception& ex) {
@@ -77,12 +102,11 @@ int main(int argc, char** argv) {
   }
 
   const gapstiff_umat::StressPaths paths = gapstiff_umat::run_stress_paths(s);
-  umat_driver::print_table(std::cout, {std::string(preset->key), psi_a, s.e0, s.nu, rule_name},
-                           paths);
+  umat_driver::print_table(std::cout, {source, psi_a, s.e0, s.nu, rule_name}, paths);
   bool plotted = false;
   try {
-    plotted = umat_driver::write_outputs(out, umat_driver::paths_data(paths),
-                                         std::string(preset->key), psi_a, no_plot);
+    plotted =
+        umat_driver::write_outputs(out, umat_driver::paths_data(paths), source, psi_a, no_plot);
   } catch (const std::exception& ex) {
     std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
     return gapstiff::cli::exit_code_of(ex);  // 4: an output could not be written

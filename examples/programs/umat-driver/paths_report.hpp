@@ -18,9 +18,10 @@ using gapstiff::io::format_fixed;
 using gapstiff_umat::PathRow;
 using gapstiff_umat::StressPaths;
 
-/// What the table's heading names: the material and how it is integrated.
+/// What the table's heading names: where the constants come from ("preset dem-spherical",
+/// "fit FILE"), the material and how it is integrated.
 struct RunLabel {
-  std::string preset;
+  std::string source;
   double psi_a, e0, nu;
   std::string rule;
 };
@@ -36,7 +37,7 @@ inline void print_row(std::ostream& os, const PathRow& r) {
 
 /// The table of every state, K0 and the closed cycle's work and strain residue.
 inline void print_table(std::ostream& os, const RunLabel& label, const StressPaths& paths) {
-  os << "gapstiff-umat-driver: preset " << label.preset << ", psi_a = " << label.psi_a
+  os << "gapstiff-umat-driver: " << label.source << ", psi_a = " << label.psi_a
      << ", e0 = " << label.e0 << " at 10 kPa, nu = " << label.nu << ", rule = " << label.rule
      << "\n"
      << "sigma3 of the closed form: p' on isotropic and oedometric paths (the UMAT's "
@@ -82,13 +83,15 @@ inline std::string paths_data(const StressPaths& paths) {
 /// The gnuplot script of the two panels: the data from `data` (a quoted file name or a
 /// datablock), the picture into `output` (standard output when empty).
 inline std::string paths_script(const std::string& data, const std::string& output,
-                                const std::string& preset, double psi_a) {
+                                const std::string& source, double psi_a) {
+  std::ostringstream title;
+  title << "G of libgapstiff_umat vs closed-form shear_modulus (" << source << ", psi_a = " << psi_a
+        << ")";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1200,520 font ',10'\n"
      << gapstiff::io::gnuplot_set_output(output)
      << "set termoption noenhanced\nset multiplot layout 1,2\n"
-     << "set title 'G of libgapstiff_umat vs closed-form shear_modulus (" << preset
-     << ", psi_a = " << psi_a << ")'\n"
+     << "set title " << gapstiff::io::gnuplot_string(title.str()) << "\n"
      << "set xlabel \"sigma_3 [kPa]\"\nset ylabel 'G [MPa]'\nset logscale xy\nset xrange "
         "[8:500]\nset key top left\n"
      << "plot " << data
@@ -114,17 +117,17 @@ inline std::string paths_script(const std::string& data, const std::string& outp
 /// drawn from the same script with the data inline, sent to gnuplot's standard output (no shell,
 /// io/gnuplot.hpp). Without gnuplot the data and the script are written and the user is told.
 /// Returns whether the picture was drawn; throws output_error.
-inline bool write_outputs(const std::string& out, const std::string& dat,
-                          const std::string& preset, double psi_a, bool no_plot) {
+inline bool write_outputs(const std::string& out, const std::string& dat, const std::string& source,
+                          double psi_a, bool no_plot) {
   const std::string png = out + ".png";
   gapstiff::io::OutputSet outputs;
   outputs.add(out + ".dat", dat);
   outputs.add(out + ".gp",
-              paths_script(gapstiff::io::gnuplot_string(out + ".dat"), png, preset, psi_a));
+              paths_script(gapstiff::io::gnuplot_string(out + ".dat"), png, source, psi_a));
   const bool draw = !no_plot && gapstiff::io::gnuplot_available();
   if (draw) {
     const std::string script =
-        "$paths << EOD\n" + dat + "EOD\n" + paths_script("$paths", "", preset, psi_a);
+        "$paths << EOD\n" + dat + "EOD\n" + paths_script("$paths", "", source, psi_a);
     outputs.add(png, gapstiff::io::render_gnuplot(script, png));
   }
   outputs.commit();
