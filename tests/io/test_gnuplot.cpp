@@ -1,11 +1,15 @@
 // gnuplot: string literals that gnuplot itself reads back as the exact text (quotes, line
 // breaks, backslashes, control characters), pictures rendered from standard output, and a
-// failing or missing gnuplot reported by name.
+// failing or missing gnuplot reported by name; a picture staged with its script (or the script
+// alone without gnuplot).
 #include <stdlib.h>
 
 #include <catch2/catch.hpp>
 #include <gapstiff/io/gnuplot.hpp>
+#include <gapstiff/io/output_set.hpp>
+#include <gapstiff/io/picture.hpp>
 #include <string>
+#include <vector>
 
 using Catch::Contains;
 using Catch::StartsWith;
@@ -66,4 +70,45 @@ TEST_CASE("a missing gnuplot is named with what to do", "[io][gnuplot]") {
   } else {
     ::unsetenv("GAPSTIFF_GNUPLOT");
   }
+}
+
+TEST_CASE("a picture's format is its extension", "[io][picture]") {
+  CHECK(picture_format_of("a.svg") == PictureFormat::svg);
+  CHECK(picture_format_of("dir.png/A.PNG") == PictureFormat::png);
+  CHECK_FALSE(picture_format_of("a.pdf").has_value());
+  CHECK_FALSE(picture_format_of("svg").has_value());
+  CHECK_THROWS_WITH(
+      picture_format("a.pdf", "--plot"),
+      "--plot: error: 'a.pdf': unknown picture format (use a .svg or .png file name)");
+  CHECK(gnuplot_datablock("D", "1 2\n3 4") == "$D << EOD\n1 2\n3 4\nEOD\n");
+}
+
+TEST_CASE("a picture is staged with its script; without gnuplot the script alone",
+          "[io][picture]") {
+  const auto script = [](const std::string& to) {
+    return "set terminal svg\n" + gnuplot_set_output(to) + "plot x\n";
+  };
+  const char* old = std::getenv("GAPSTIFF_GNUPLOT");
+  const std::string saved = old != nullptr ? old : "";
+  ::setenv("GAPSTIFF_GNUPLOT", "/nonexistent/gnuplot", 1);
+  OutputSet missing;
+  const PictureOutcome none = stage_picture(missing, "p.svg", script);
+  if (old != nullptr) {
+    ::setenv("GAPSTIFF_GNUPLOT", saved.c_str(), 1);
+  } else {
+    ::unsetenv("GAPSTIFF_GNUPLOT");
+  }
+  CHECK_FALSE(none.drawn);
+  CHECK(missing.paths() == std::vector<std::string>{"p.svg.gp"});
+  CHECK(none.message ==
+        "gnuplot (/nonexistent/gnuplot) not found: the picture p.svg was NOT drawn; its data and "
+        "script are in p.svg.gp: run `gnuplot p.svg.gp` once gnuplot is installed");
+  if (!gnuplot_available()) {
+    WARN("gnuplot not found: no picture drawn");
+    return;
+  }
+  OutputSet found;
+  const PictureOutcome drawn = stage_picture(found, "p.svg", script);
+  CHECK(drawn.drawn);
+  CHECK(found.paths() == std::vector<std::string>{"p.svg.gp", "p.svg"});
 }

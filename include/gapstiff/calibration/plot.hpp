@@ -27,31 +27,19 @@
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gnuplot.hpp"
+#include "gapstiff/io/picture.hpp"
 
 namespace gapstiff::calibration {
 
-enum class PlotFormat { svg, png };
+using PlotFormat = io::PictureFormat;
 
 /// The format from a file name's extension (.svg or .png, any case), or nothing.
 inline std::optional<PlotFormat> plot_format_of(const std::string& path) {
-  auto ends = [&](const char* ext) {
-    const std::string e(ext);
-    if (path.size() < e.size()) return false;
-    std::string tail = path.substr(path.size() - e.size());
-    std::transform(tail.begin(), tail.end(), tail.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return tail == e;
-  };
-  if (ends(".svg")) return PlotFormat::svg;
-  if (ends(".png")) return PlotFormat::png;
-  return std::nullopt;
+  return io::picture_format_of(path);
 }
 
 /// The format from a file name's extension, or throws input_error naming the file.
-inline PlotFormat plot_format(const std::string& path) {
-  if (const auto f = plot_format_of(path)) return *f;
-  throw input_error(path, "unknown picture format (use a .svg or .png file name)");
-}
+inline PlotFormat plot_format(const std::string& path) { return io::picture_format(path); }
 
 namespace detail {
 

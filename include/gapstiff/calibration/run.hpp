@@ -29,6 +29,7 @@
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gnuplot.hpp"
 #include "gapstiff/io/output_set.hpp"
+#include "gapstiff/io/picture.hpp"
 #include "gapstiff/io/same_file.hpp"
 #include "gapstiff/presets.hpp"
 
@@ -115,17 +116,6 @@ inline void check_outputs(const RunRequest& r) {
 
 namespace detail {
 
-/// Stages the picture's script and, where gnuplot runs, the picture it draws; returns whether
-/// it drew (without gnuplot only the script is written, for the user to run).
-template <class Script, class Render>
-bool stage_picture(io::OutputSet& outputs, const std::string& plot, Script&& script,
-                   Render&& render) {
-  outputs.add(plot + ".gp", script());
-  if (!io::gnuplot_available()) return false;
-  outputs.add(plot, render());
-  return true;
-}
-
 /// The model comparison's run.
 inline RunOutcome run_comparison(const RunRequest& r, const Dataset& data) {
   CompareOptions co = r.compare_options;
@@ -135,9 +125,11 @@ inline RunOutcome run_comparison(const RunRequest& r, const Dataset& data) {
   out.report = comparison_report(r.input, data, scores, co);
   if (!r.plot.empty()) {
     const std::string title = detail::file_name(r.input) + ": the best three models by AIC";
-    const bool drawn = stage_picture(
-        out.outputs, r.plot, [&] { return comparison_gnuplot_script(data, scores, r.plot, title); },
-        [&] { return render_comparison_plot(data, scores, r.plot, title); });
+    // the script, and the picture where gnuplot runs (io/picture.hpp)
+    const bool drawn =
+        io::stage_picture(out.outputs, r.plot, [&](const std::string& to) {
+          return comparison_gnuplot_script(data, scores, plot_format(r.plot), to, title);
+        }).drawn;
     out.report +=
         drawn ? "\npicture: " + r.plot + " (gnuplot script: " + r.plot + ".gp)\n"
               : "\ngnuplot not found: the picture was NOT drawn; run `gnuplot " + r.plot + ".gp`\n";
@@ -162,9 +154,9 @@ inline RunOutcome run_fit(const RunRequest& r, const Dataset& data) {
                               " fit, N = " + std::to_string(result.goodness.N) +
                               ", RMSE ln G = " + io::format_fixed(result.goodness.rmse_ln, 3) +
                               ", R² = " + io::format_fixed(result.goodness.r2_G, 4);
-    if (stage_picture(
-            out.outputs, r.plot, [&] { return gnuplot_script(data, result, r.plot, title); },
-            [&] { return render_plot(data, result, r.plot, title); })) {
+    if (io::stage_picture(out.outputs, r.plot, [&](const std::string& to) {
+          return gnuplot_script(data, result, plot_format(r.plot), to, title);
+        }).drawn) {
       lines.push_back("picture: " + r.plot + " (gnuplot script: " + r.plot + ".gp)");
     } else {
       lines.push_back("gnuplot (" + io::gnuplot_program() +
