@@ -2,6 +2,7 @@ set_property(DIRECTORY PROPERTY LABELS programs)
 # The example programs as a user runs them: the main job on bundled data, and bad input.
 set(evaluate $<TARGET_FILE:gapstiff_evaluate>)
 set(data "${PROJECT_SOURCE_DIR}/examples/data")
+find_program(GAPSTIFF_GNUPLOT_PROGRAM gnuplot)
 add_test(NAME evaluate:table1 COMMAND ${evaluate} --states "${data}/table1-states.csv")
 set_tests_properties(evaluate:table1 PROPERTIES
   PASS_REGULAR_EXPRESSION "Series-3 psi=51.9% +dem-natural +0.5190 +100.0 +0.4600 +0.9563 +0.3555")
@@ -38,8 +39,32 @@ set_tests_properties(evaluate:dem-series-states PROPERTIES
 gapstiff_expect_refusal(evaluate:refuses-incomplete-state "one state needs --e, --psi-a and --sigma3-kPa"
   ${evaluate} --e 0.5)
 
+# gapstiff_picture_test(<name> <exe> <args|...> <picture> <table> <block regex> <mode>): the
+# picture's data are the rows of the table (check_picture.cmake), drawn where gnuplot is found
+# (<name>); without gnuplot on the PATH the data and script are written and the user is told
+# (<name>-without-gnuplot).
+function(gapstiff_picture_test name exe args picture table block mode)
+  foreach(no_gnuplot IN ITEMS OFF ON)
+    if(no_gnuplot)
+      set(suffix "-without-gnuplot")
+    elseif(GAPSTIFF_GNUPLOT_PROGRAM)
+      set(suffix "")
+    else()
+      continue()
+    endif()
+    string(REGEX REPLACE "[^A-Za-z0-9_-]" "_" dir "${name}${suffix}")
+    add_test(NAME ${name}${suffix}
+             COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${args}"
+                     -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/pictures/${dir}
+                     -DPICTURE=${picture} -DTABLE=${table} "-DBLOCK=${block}" -DMODE=${mode}
+                     -DNO_GNUPLOT=${no_gnuplot}
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/check_picture.cmake")
+    set_tests_properties(${name}${suffix} PROPERTIES LABELS "cli" TIMEOUT 60)
+  endforeach()
+endfunction()
+
 # gapstiff-speed-vs-error with tiny settings: the CSV has every calibration method with a finite
-# error against the generating truth (a few seconds); bad options and a missing gnuplot refused.
+# error against the generating truth (a few seconds); bad options refused.
 if(TARGET gapstiff_speed_vs_error)
   set(speed $<TARGET_FILE:gapstiff_speed_vs_error>)
   add_test(NAME speed_vs_error:calibration-csv
@@ -48,27 +73,20 @@ if(TARGET gapstiff_speed_vs_error)
                    -DCLEAN_BOUND=0.05 -DBOUND=0.2
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_speed_vs_error.cmake")
   set_tests_properties(speed_vs_error:calibration-csv PROPERTIES LABELS "cli" TIMEOUT 60)
-  find_program(GAPSTIFF_GNUPLOT_PROGRAM gnuplot)
-  if(GAPSTIFF_GNUPLOT_PROGRAM)
-    add_test(NAME speed_vs_error:plot
-             COMMAND ${CMAKE_COMMAND} -DEXE=${speed}
-                     "-DARGS=--sections|calibration|--repeats|1|--cal-rows|30|--plot|sve.svg"
-                     -DRC=0 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/speed-vs-error/plot
-                     -DPRESENT=sve.svg
-                     -P "${PROJECT_SOURCE_DIR}/tests/calibration/check_cli.cmake")
-    set_tests_properties(speed_vs_error:plot PROPERTIES LABELS "cli" TIMEOUT 60)
-  endif()
-  gapstiff_expect_refusal(speed_vs_error:refuses-missing-gnuplot
-    "--plot: error: 'out.svg': gnuplot \\(/nonexistent/gnuplot\\) not found"
-    ${CMAKE_COMMAND} -E env GAPSTIFF_GNUPLOT=/nonexistent/gnuplot
-    ${speed} --sections calibration --cal-rows 30 --plot out.svg)
+  # The pictures: their data are the rows of the CSV.
+  gapstiff_picture_test(speed_vs_error:plot-rows ${speed}
+    "--sections|calibration|--repeats|1|--cal-rows|30|--csv|out.csv|--plot|sve.svg"
+    sve.svg out.csv "P[0-9]+" speed)
+  set(_rev_csv "${PROJECT_SOURCE_DIR}/examples/bench/speed-vs-error/rev-size.csv")
+  gapstiff_picture_test(speed_vs_error:rev-plot-rows ${speed}
+    "--from-csv|${_rev_csv}|--rev-plot|rev.svg" rev.svg ${_rev_csv} R rev)
   gapstiff_expect_refusal(speed_vs_error:refuses-plot-format
-    "--plot: error: 'out.png': the picture must be an .svg file"
-    ${speed} --sections calibration --cal-rows 30 --plot out.png)
+    "--plot: error: 'out.pdf': unknown picture format \\(use a .svg or .png file name\\)"
+    ${speed} --sections calibration --cal-rows 30 --plot out.pdf)
   gapstiff_expect_refusal(speed_vs_error:refuses-unknown-section
     "--sections: error: unknown section 'fe' in 'model,fe' \\(allowed: a comma-separated list of model, calibration, dem\\)"
     ${speed} --sections model,fe)
-  foreach(t refuses-missing-gnuplot refuses-plot-format refuses-unknown-section)
+  foreach(t refuses-plot-format refuses-unknown-section)
     set_tests_properties(speed_vs_error:${t} PROPERTIES LABELS "cli")
   endforeach()
 endif()
