@@ -91,6 +91,19 @@ if(TARGET gapstiff_speed_vs_error)
   endforeach()
 endif()
 
+# gapstiff-dem-series --plot: the picture of the bundled quick series, its data the CSV's rows,
+# with gnuplot and without it on the PATH.
+if(TARGET gapstiff-dem-series)
+  gapstiff_picture_test(dem_series:plot-rows $<TARGET_FILE:gapstiff-dem-series>
+    "--from-csv|${data}/dem-quick.csv|--plot|quick.svg" quick.svg ${data}/dem-quick.csv D series)
+  gapstiff_expect_refusal(dem_series:refuses-plot-format
+    "--plot: error: 'out.pdf': unknown picture format"
+    $<TARGET_FILE:gapstiff-dem-series> --from-csv ${data}/dem-quick.csv --plot out.pdf)
+  gapstiff_expect_refusal(dem_series:refuses-from-csv-without-plot
+    "--from-csv: error: needs --plot FILE.svg"
+    $<TARGET_FILE:gapstiff-dem-series> --from-csv ${data}/dem-quick.csv)
+endif()
+
 # The programs' outputs (injection, awkward paths, an output that is an input, --compare's
 # outputs): a Catch2 test that runs them through the library's argument-vector spawn.
 if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver AND TARGET gapstiff_speed_vs_error)

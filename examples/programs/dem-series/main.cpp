@@ -14,6 +14,10 @@
 #include "gapstiff/dem/state.hpp"
 #include "gapstiff/dem/static_probe.hpp"
 #include "gapstiff/errors.hpp"
+#include "gapstiff/io/output_set.hpp"
+#include "gapstiff/io/picture.hpp"
+#include "gapstiff/io/same_file.hpp"
+#include "plot.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -34,6 +38,19 @@ std::string format_seconds(double s) {
   return b;
 }
 
+/// Writes the picture of the series CSV `csv` to `plot` (and its script to `plot`.gp); tells
+/// on stderr what was written.
+void draw_series(const std::string& csv, const std::string& plot) {
+  const auto states = dem_series_plot::read_states(csv);
+  const auto format = gapstiff::io::picture_format(plot, "--plot");
+  gapstiff::io::OutputSet outputs;
+  const auto outcome = gapstiff::io::stage_picture(outputs, plot, [&](const std::string& to) {
+    return dem_series_plot::series_script(states, csv, format, to);
+  });
+  outputs.commit();
+  std::cerr << outcome.message << "\n";
+}
+
 void report_merge(const MergeResult& m, const std::string& out) {
   std::cerr << "merged " << m.rows << " rows into " << out;
   if (m.missing) std::cerr << " (" << m.missing << " case(s) not finished yet)";
@@ -45,7 +62,7 @@ void report_merge(const MergeResult& m, const std::string& out) {
 int main(int argc, char** argv) {
   CLI::App app{"Regenerate the paper's DEM reference data (Table 1) with gapstiff's DEM kernel"};
   std::string scale = "quick", cases_opt, out, shard_opt, mu_opt, parts_opt;
-  std::string probe = "auto", static_solver = "auto";
+  std::string probe = "auto", static_solver = "auto", plot, from_csv;
   bool merge_only = false, list = false, force = false;
   int threads = 0;
   SeriesSettings s;
@@ -69,6 +86,10 @@ int main(int argc, char** argv) {
                "prepare each matrix to the paper's void ratio (secant search over mu_prep)");
   app.add_option("--mu-prep", mu_opt,
                  "mu_prep per matrix, e.g. dense=0.035,medium=0.09,loose=0.20");
+  app.add_option("--plot", plot,
+                 "draw G against phi_a (the paper's Fig. 3) and e, phi_a against Table 1 into "
+                 "FILE.svg or FILE.png from the merged CSV (gnuplot; data and script: FILE.gp)");
+  app.add_option("--from-csv", from_csv, "draw --plot from this series CSV and exit (no run)");
   app.add_flag("--force", force, "rerun cases whose results already exist");
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
       ->check(CLI::Range(1, 1024));
@@ -112,6 +133,17 @@ int main(int argc, char** argv) {
     s.probes.static_settings.solver = static_solver_from(static_solver, "--static-solver");
     s.probes.kind = probe == "auto" ? automatic_probe_kind(s.probes.static_settings.solver, s.fines)
                                     : probe_kind_from(probe, "--probe");
+    if (!plot.empty()) {
+      gapstiff::io::picture_format(plot, "--plot");
+      gapstiff::io::refuse_overlapping_files(
+          {{"--from-csv", from_csv}, {"--out", from_csv.empty() ? out : ""}},
+          {{"--plot", plot}, {"--plot (its script)", gapstiff::io::picture_script_path(plot)}});
+    }
+    if (!from_csv.empty()) {
+      if (plot.empty()) throw gapstiff::input_error("--from-csv", "needs --plot FILE.svg");
+      draw_series(from_csv, plot);
+      return 0;
+    }
     if (out.empty()) out = "dem-" + scale + ".csv";
     const std::filesystem::path parts = parts_opt.empty() ? out + ".parts" : parts_opt;
     const auto all = table1_cases();
@@ -130,6 +162,7 @@ int main(int argc, char** argv) {
     if (merge_only) {
       const MergeResult m = merge_series_parts(selected, parts, out, s);
       report_merge(m, out);
+      if (!plot.empty() && m.rows > 0) draw_series(out, plot);
       return m.missing ? 3 : 0;
     }
 
@@ -169,9 +202,10 @@ int main(int argc, char** argv) {
           std::cerr << "gapstiff-dem-series: case " << c.name << " FAILED: " << why << "\n";
         });
     std::cerr << "done in " << format_seconds(elapsed()) << "\n";
-    if (shard.n == 1)
+    if (shard.n == 1) {
       report_merge(merge_series_parts(selected, parts, out, s), out);
-    else
+      if (!plot.empty()) draw_series(out, plot);
+    } else
       std::cerr
           << "shard finished; run with --merge (same --out/--cases) once all shards are done\n";
     if (failed) {
@@ -182,6 +216,9 @@ int main(int argc, char** argv) {
   } catch (const gapstiff::input_error& e) {
     std::cerr << "gapstiff-dem-series: " << e.what() << "\n";
     return 2;
+  } catch (const gapstiff::output_error& e) {
+    std::cerr << "gapstiff-dem-series: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-series: error: " << e.what() << "\n";
     return 1;
