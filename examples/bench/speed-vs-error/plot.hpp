@@ -87,9 +87,8 @@ struct LegendEntry {
 namespace detail {
 
 inline const char* color_of(int k) {
-  static const char* colors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
-                                 "#E69F00", "#56B4E9", "#000000", "#999999",
-                                 "#8C564B", "#1F3A93", "#B8860B", "#7B2D8E"};
+  static const char* colors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9",
+                                 "#000000", "#999999", "#8C564B", "#1F3A93", "#B8860B", "#7B2D8E"};
   return k < 0 ? "#666666" : colors[k % 12];
 }
 /// gnuplot point types: filled circle, square, triangle, diamond, pentagon, then open ones.
