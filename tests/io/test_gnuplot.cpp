@@ -83,7 +83,7 @@ TEST_CASE("a picture's format is its extension", "[io][picture]") {
   CHECK(gnuplot_datablock("D", "1 2\n3 4") == "$D << EOD\n1 2\n3 4\nEOD\n");
 }
 
-TEST_CASE("a picture is staged with its script; without gnuplot the script alone",
+TEST_CASE("a picture is staged with its script, and without gnuplot the script alone",
           "[io][picture]") {
   const auto script = [](const std::string& to) {
     return "set terminal svg\n" + gnuplot_set_output(to) + "plot x\n";
