@@ -223,8 +223,8 @@ if(TARGET gapstiff-dem-probe AND TARGET gapstiff-dem-series)
   endif()
 endif()
 
-# Option numbers in the other programs: NaN accepted, 105 and two-line CLI11 messages, a
-# 309-digit bound in the message before; one line and exit code 2 now.
+# Option numbers in the other programs: NaN, trailing characters and fractional counts refused
+# in one line naming the option, exit code 2.
 if(TARGET gapstiff_calibrate)
   set(calibrate_exe $<TARGET_FILE:gapstiff_calibrate>)
   gapstiff_expect_refusal(calibrate:refuses-nan-density
@@ -245,12 +245,13 @@ if(TARGET gapstiff_umat_driver)
     "^gapstiff-umat-driver: --psi-a: error: 'nan' is not a finite number \\(allowed: a number in \\[0, 1\\)\\)"
     $<TARGET_FILE:gapstiff_umat_driver> --psi-a nan --no-plot)
   set_tests_properties(umat_driver:refuses-nan-option PROPERTIES LABELS "programs;reliability")
+endif()
 # From a fit to predictions: the fit file of gapstiff-calibrate --json read by gapstiff-evaluate
 # and gapstiff-umat-driver (seconds).
 if(TARGET gapstiff_calibrate AND TARGET gapstiff_umat_driver)
   find_package(nlohmann_json 3 REQUIRED)
   gapstiff_add_catch_test(fit_flow_tests SOURCES test_fit_flow.cpp
-    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS "programs;cli" TIMEOUT 120)
+    LIBS gapstiff::core nlohmann_json::nlohmann_json PROPERTIES LABELS programs TIMEOUT 120)
   target_compile_definitions(fit_flow_tests PRIVATE
     GAPSTIFF_CALIBRATE="$<TARGET_FILE:gapstiff_calibrate>"
     GAPSTIFF_EVALUATE="$<TARGET_FILE:gapstiff_evaluate>"
