@@ -4,7 +4,7 @@ set_property(DIRECTORY PROPERTY LABELS calibration)
 find_package(nlohmann_json 3 REQUIRED)
 
 gapstiff_add_catch_test(calibration_reader_tests
-  SOURCES test_reader.cpp
+  SOURCES test_reader.cpp test_lab_columns.cpp
   LIBS gapstiff::calibration
   PROPERTIES LABELS calibration)
 gapstiff_add_catch_test(calibration_fit_tests

@@ -4,6 +4,7 @@
 /// and a per-row residual CSV.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <nlohmann/json.hpp>
@@ -42,6 +43,7 @@ inline std::string file_name(const std::string& path) {
 struct ReportContext {
   std::string input;               ///< file name
   const Preset* preset = nullptr;  ///< Table 2 row to compare with, if any
+  std::string group{};             ///< the group the fit is of, if the file has several
 };
 
 /// The text report (several lines, ends with a newline).
@@ -55,10 +57,17 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
   };
   std::string out;
   const std::size_t nm = data.matrix_rows();
-  out += "gapstiff-calibrate: " + ctx.input + "\n";
+  out += "gapstiff-calibrate: " + ctx.input +
+         (ctx.group.empty() ? std::string() : ", group '" + ctx.group + "'") + "\n";
   out += std::to_string(data.rows.size()) + " rows (" + std::to_string(nm) + " pure fines, " +
          std::to_string(data.rows.size() - nm) + " mixtures); " + to_string(r.stage) +
          " fit; loss " + to_string(r.loss) + "\n";
+  if (!data.columns.empty()) {
+    std::string cols;
+    for (const std::string& c : data.columns) cols += (cols.empty() ? "" : ", ") + c;
+    out += "  columns: " + cols + "\n";
+  }
+  if (!data.modulus_from.empty()) out += "  modulus: " + data.modulus_from + "\n";
   for (const auto& s : r.stages) {
     std::string f;
     for (int k : s.free)
@@ -100,17 +109,20 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
     out += ref + status + "\n";
   }
 
-  // Table 2 row itself.
-  out += "\n  " + pad("Sources", 40) + pad("eta", 8) + pad("A", 8) + pad("alpha", 8) + pad("n", 8) +
-         "phi_tilde\n";
+  // Table 2 row itself; the first column as wide as its longest name.
+  const std::string this_fit =
+      "this fit (" + (ctx.group.empty() ? detail::file_name(ctx.input) : ctx.group) + ")";
+  std::size_t source_width = std::max<std::size_t>(40, this_fit.size() + 2);
+  if (ctx.preset) source_width = std::max(source_width, ctx.preset->source.size() + 2);
+  out += "\n  " + pad("Sources", source_width) + pad("eta", 8) + pad("A", 8) + pad("alpha", 8) +
+         pad("n", 8) + "phi_tilde\n";
   auto t2 = [&](const std::string& name, double eta, double A, double alpha, double n, double pt) {
-    out += "  " + pad(name, 40) + pad(num(eta, 3), 8) + pad(num(A, 2), 8) + pad(num(alpha, 2), 8) +
-           pad(num(n, 2), 8) + num(pt, 2) + "\n";
+    out += "  " + pad(name, source_width) + pad(num(eta, 3), 8) + pad(num(A, 2), 8) +
+           pad(num(alpha, 2), 8) + pad(num(n, 2), 8) + num(pt, 2) + "\n";
   };
   const auto& P = r.parameters;
-  t2("this fit (" + detail::file_name(ctx.input) + ")", P[eta_index].value,
-     P[ln_A].value / A_printed_to_SI, P[alpha_index].value, P[n_index].value,
-     P[phi_tilde_index].value);
+  t2(this_fit, P[eta_index].value, P[ln_A].value / A_printed_to_SI, P[alpha_index].value,
+     P[n_index].value, P[phi_tilde_index].value);
   if (ctx.preset) {
     const auto& p = ctx.preset->parameters;
     t2(std::string(ctx.preset->source), p.eta, ctx.preset->A_printed, p.alpha, p.n, p.phi_tilde);
@@ -163,8 +175,11 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
   auto fin = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json j;
   j["input"] = ctx.input;
+  if (!ctx.group.empty()) j["group"] = ctx.group;
   j["rows"] = data.rows.size();
   j["matrix_rows"] = data.matrix_rows();
+  j["columns"] = data.columns;
+  j["modulus_from"] = data.modulus_from;
   j["stage"] = to_string(r.stage);
   j["loss"] = to_string(r.loss);
   j["converged"] = r.converged;

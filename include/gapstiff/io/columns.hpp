@@ -1,8 +1,10 @@
 /// @file
 /// The column schema of every CSV file the project reads or writes: each column's name as it
 /// stands in the header, the quantity, its unit and its meaning. The unit of a dimensional
-/// quantity is part of the column's name (`sigma3_kPa`, `G_MPa`): a reader takes a stress or a
-/// modulus under any of its unit suffixes and scales it to SI, and refuses a name without one.
+/// quantity is part of the column's name (`sigma3_kPa`, `G_MPa`): a reader takes a stress, a
+/// modulus or a velocity under any of its unit suffixes and scales it to SI, and refuses a name
+/// without one. A field may have aliases, other stems as labs write them (`sigma_kPa`,
+/// `Gmax_MPa`), taking the same unit suffixes.
 /// - lab_fields: what gapstiff-calibrate reads (one row per test);
 /// - state_fields: what gapstiff-evaluate --states reads (one row per state);
 /// - dem_series_columns: what gapstiff-dem-series writes, in file order (its model inputs are
@@ -13,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iterator>
 #include <string_view>
 
 namespace gapstiff::io {
@@ -27,9 +30,23 @@ struct UnitSuffix {
 inline constexpr UnitSuffix stress_units[] = {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}};
 /// Moduli: G_Pa, G_MPa, G_GPa.
 inline constexpr UnitSuffix modulus_units[] = {{"Pa", 1.0}, {"MPa", 1e6}, {"GPa", 1e9}};
+/// Velocities: Vs_mps, Vs_m_per_s.
+inline constexpr UnitSuffix velocity_units[] = {{"mps", 1.0}, {"m_per_s", 1.0}};
 
 /// The units a suffixed field takes (none: the name is the field's name alone).
-enum class UnitFamily { none, stress, modulus };
+enum class UnitFamily { none, stress, modulus, velocity };
+
+/// Other stems of a field, as labs write them; each takes the field's unit suffixes.
+struct Aliases {
+  const std::string_view* stems = nullptr;
+  std::size_t count = 0;
+};
+
+/// The confining stress as sigma_<unit> and, for isotropic tests, the mean effective stress
+/// p_<unit> (equal to sigma3 when the three principal stresses are equal).
+inline constexpr std::string_view confining_stress_aliases[] = {"sigma", "p"};
+/// The small-strain shear modulus as Gmax_<unit> or G0_<unit>.
+inline constexpr std::string_view modulus_aliases[] = {"Gmax", "G0"};
 
 /// A quantity a reader takes from a column.
 struct Field {
@@ -39,6 +56,7 @@ struct Field {
   std::string_view meaning;
   bool required;
   std::string_view unless{};  ///< not read when this other field is there too
+  Aliases aliases{};          ///< other stems that give the field
 };
 
 /// A column of a file the project writes: its name (with the unit suffix), the unit and the
@@ -52,14 +70,31 @@ struct Column {
 
 /// What gapstiff-calibrate reads (calibration/dataset.hpp). Of psi_a and phi_a one is required;
 /// when a file has both, psi_a is read (the mass fraction is the model's input, Eq. 3; phi_a then
-/// follows from e and the densities, Eq. 2) and phi_a is not.
+/// follows from e and the densities, Eq. 2) and phi_a is not. Of G and Vs exactly one is
+/// required: a shear-wave velocity gives G = rho Vs^2 with the bulk density rho, or, without a
+/// rho column, the dry density rho_d = rho_s / (1 + e) from the particle densities.
 inline constexpr Field lab_fields[] = {
     {"e", UnitFamily::none, "-", "overall void ratio, > 0", true},
     {"psi_a", UnitFamily::none, "-", "coarse mass fraction, in [0, 1)", false},
     {"phi_a", UnitFamily::none, "-", "coarse volume fraction, in [0, 1) (when psi_a is absent)",
      false, "psi_a"},
-    {"sigma3", UnitFamily::stress, "Pa", "overall effective confining stress, > 0", true},
-    {"G", UnitFamily::modulus, "Pa", "measured small-strain shear modulus, > 0", true},
+    {"sigma3",
+     UnitFamily::stress,
+     "Pa",
+     "overall effective confining stress (p: mean effective stress of an isotropic test), > 0",
+     true,
+     {},
+     {std::data(confining_stress_aliases), std::size(confining_stress_aliases)}},
+    {"G",
+     UnitFamily::modulus,
+     "Pa",
+     "measured small-strain shear modulus, > 0",
+     false,
+     {},
+     {std::data(modulus_aliases), std::size(modulus_aliases)}},
+    {"Vs", UnitFamily::velocity, "m/s",
+     "shear-wave velocity (bender element, resonant column), > 0: G = rho Vs^2", false},
+    {"rho", UnitFamily::none, "kg/m^3", "bulk density of the specimen (with Vs), > 0", false},
     {"rho_f", UnitFamily::none, "kg/m^3", "particle density of the fines, > 0", false},
     {"rho_a", UnitFamily::none, "kg/m^3", "particle density of the aggregates, > 0", false},
     {"mu_sigma", UnitFamily::none, "-", "matrix stress ratio sigma3_m / sigma3 (Eq. 12), > 0",
