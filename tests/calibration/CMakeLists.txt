@@ -8,7 +8,7 @@ gapstiff_add_catch_test(calibration_reader_tests
   LIBS gapstiff::calibration
   PROPERTIES LABELS calibration)
 gapstiff_add_catch_test(calibration_fit_tests
-  SOURCES test_fit.cpp test_compare.cpp
+  SOURCES test_fit.cpp test_compare.cpp test_groups.cpp
   LIBS gapstiff::calibration nlohmann_json::nlohmann_json
   PROPERTIES LABELS calibration)
 target_compile_definitions(calibration_fit_tests PRIVATE
@@ -55,6 +55,18 @@ if(TARGET gapstiff_calibrate)
   # Success: report, JSON, residuals, picture and its script.
   gapstiff_cli_case(bundled-dem-spherical RC 0 ARGS "${_bundled}/dem-spherical.csv|${_outs}"
                     PRESENT "${_all_outs}")
+  # Real data, a fit per material: report, JSON, residuals, one faceted picture; a comparison per
+  # material; a group column that is not there.
+  gapstiff_cli_case(groups-clean-sands RC 0
+                    ARGS "${_bundled}/clean-sands.csv|--group-by|material|${_outs}"
+                    PRESENT "${_all_outs}")
+  gapstiff_cli_case(groups-compare RC 0
+                    ARGS "${_bundled}/clean-sands.csv|--group-by|material|--compare|--json|out.json"
+                    PRESENT "out.json")
+  gapstiff_cli_case(groups-missing-column RC 2
+                    ARGS "${_bundled}/dem-spherical.csv|--group-by|material|${_outs}"
+                    REGEX "the group column 'material' is not in the header" ONE_LINE
+                    ABSENT "${_all_outs}")
   gapstiff_cli_case(bundled-png RC 0 ARGS "${_bundled}/gonzalez-hurtado-newson.csv|--plot|fit.png|--stage|joint|--loss|huber"
                     PRESENT "fit.png|fit.png.gp")
   # A gapstiff-dem-series CSV: only the selected columns are read (the DEM kernel's own data).

@@ -1,6 +1,6 @@
 // gapstiff-calibrate: fits A, alpha, n, eta (and phi_tilde when asked) to a CSV of small-strain
 // shear moduli and prints a report in the layout of the paper's Table 2; or, with --compare,
-// ranks the paper's model among the alternatives. Option parsing over calibration/run.hpp.
+// ranks the paper's model among the alternatives; with --group-by, for each group on its own. Option parsing over calibration/run.hpp.
 //
 // Exit status: 0 success; 2 bad input (file, options, data that cannot support the fit, or a fit
 // that did not converge); 1 an output could not be written. On any failure no output file is
@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
                  "read only these columns and ignore the others (comma-separated); a "
                  "gapstiff-dem-series CSV needs none")
       ->delimiter(',');
+  app.add_option("--group-by", request.read.group_by,
+                 "fit (or, with --compare, compare) each group of rows on its own: COLUMN is the "
+                 "column whose text is a row's group (e.g. material, or group); a summary, a "
+                 "report and a picture (FILE-GROUP.svg) per group, one JSON entry per group");
   app.add_option("--preset", preset_key,
                  "Table 2 row to compare with and to fall back on for constants the data cannot "
                  "identify: dem-spherical, dem-natural, gonzalez-hurtado-newson, ruan-et-al");

@@ -1,8 +1,8 @@
 /// @file
 /// Umbrella header of the calibration component (needs Ceres): the dataset and its reader, the
 /// parameter vector, the closed-form start, the fits with uncertainties (options, residual,
-/// identifiability, stages, estimates, results), the model comparison, reports, plots and
-/// synthetic data.
+/// identifiability, stages, estimates, results), the fits of a file's groups, the model
+/// comparison, reports, plots and synthetic data.
 #pragma once
 
 #include "gapstiff/calibration/compare.hpp"
@@ -12,6 +12,9 @@
 #include "gapstiff/calibration/fit.hpp"
 #include "gapstiff/calibration/fit_options.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/group_plot.hpp"
+#include "gapstiff/calibration/group_report.hpp"
+#include "gapstiff/calibration/groups.hpp"
 #include "gapstiff/calibration/identifiability.hpp"
 #include "gapstiff/calibration/least_squares.hpp"
 #include "gapstiff/calibration/linear_start.hpp"

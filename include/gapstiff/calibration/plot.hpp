@@ -160,13 +160,15 @@ inline const char* level_color(std::size_t l) {
   return colors[l % 8];
 }
 
-/// The data blocks: per stress level, $Ll (G_model G_measured phi_a G_normalised, MPa) and the
-/// fitted curve $Cl (G against phi_a, or against e_m for pure fines: the paper's Fig. 8).
-inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L) {
+/// The data blocks: per stress level, $<prefix>Ll (G_model G_measured phi_a G_normalised, MPa)
+/// and the fitted curve $<prefix>Cl (G against phi_a, or against e_m for pure fines: the paper's
+/// Fig. 8); the prefix keeps the blocks of several fits in one script apart.
+inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L,
+                                    const std::string& prefix = "") {
   const Parameters<double>& p = L.p;
   std::string s;
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
-    s += "$L" + std::to_string(l) + " << EOD\n";
+    s += "$" + prefix + "L" + std::to_string(l) + " << EOD\n";
     for (std::size_t i = 0; i < d.rows.size(); ++i) {
       if (L.level_of[i] != static_cast<int>(l)) continue;
       const Measurement& m = d.rows[i];
@@ -174,7 +176,7 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
            g(L.structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised_G(d, L, i) / 1e6, 8) + "\n";
     }
     s += "EOD\n";
-    s += "$C" + std::to_string(l) + " << EOD\n";
+    s += "$" + prefix + "C" + std::to_string(l) + " << EOD\n";
     const int steps = 200;
     for (int k = 0; k <= steps; ++k) {
       if (L.structure) {
@@ -231,21 +233,29 @@ inline std::string panel_measured_against_predicted(const PlotLayout& L) {
 }
 
 /// Panel (b): G against phi_a with each level's curve (or against e_m for pure fines), the
-/// ordinate clipped above the data (the curves rise to the pole at phi_tilde).
+/// ordinate clipped above the data (the curves rise to the pole at phi_tilde); `prefix` names
+/// the data blocks (plot_data_blocks), `title` replaces the panel's own when not empty, and
+/// `x_step` > 0 sets the abscissa's tick step (else gnuplot's own).
 inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
-                                           const PlotLayout& L) {
+                                           const PlotLayout& L, const std::string& prefix = "",
+                                           const std::string& title = "", double x_step = 0.0) {
   double top = 0.0;
   for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised_G(d, L, i));
   std::string s =
       "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) +
-      "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
+      "]\nset xtics " + (x_step > 0.0 ? g(x_step, 3) : std::string("auto")) +
+      "\nset ytics auto\nset mxtics default\nset mytics default\n";
   if (L.structure) {
-    s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(L.e_ref, 3) + "'\n";
+    s += title.empty()
+             ? "set title '(b) G against coarse fraction, normalised to e_m = " + g(L.e_ref, 3) +
+                   "'\n"
+             : "set title " + io::gnuplot_string(title) + " noenhanced\n";
     s += "set xlabel 'coarse volume fraction φ_a'\n";
     s += "set ylabel 'G (e_m/" + g(L.e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
     s += "set xrange [0:" + g(std::max(L.phi_end, 0.05), 3) + "]\n";
   } else {
-    s += "set title '(b) G against matrix void ratio (pure fines)'\n";
+    s += title.empty() ? std::string("set title '(b) G against matrix void ratio (pure fines)'\n")
+                       : "set title " + io::gnuplot_string(title) + " noenhanced\n";
     s += "set xlabel 'matrix void ratio e_m'\n";
     s += "set ylabel 'G (σ_{level}/σ_3)^{n}  (MPa)'\n";
     s += "set xrange [" + g(L.e_lo, 3) + ":" + g(L.e_hi, 3) + "]\n";
@@ -260,9 +270,9 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     const std::string c = level_color(l);
     const std::string li = std::to_string(l);
-    s += ", \\\n     $C" + li;
+    s += ", \\\n     $" + prefix + "C" + li;
     s += " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
-    s += ", \\\n     $L" + li;
+    s += ", \\\n     $" + prefix + "L" + li;
     s += " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '";
     s += g(L.levels[l] / 1e3, 4) + " kPa'";
   }

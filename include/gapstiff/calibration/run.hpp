@@ -4,9 +4,13 @@
 /// FitOptions, the outputs checked before any work (picture formats; no output is the input or
 /// another output), the data read, the fit or the model comparison, the text report, and every
 /// output (JSON, residuals, picture and its script) staged in one io::OutputSet to commit all or
-/// none.
+/// none. With a group column (ReadOptions::group_by) every group is fitted or compared on its own:
+/// a summary, a report per group, one JSON document with an entry per group, one residual CSV,
+/// and one faceted picture of the fits (a panel per group); the comparisons draw a picture per
+/// group (FILE-GROUP.svg beside FILE.svg).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +23,9 @@
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit.hpp"
 #include "gapstiff/calibration/fit_options.hpp"
+#include "gapstiff/calibration/group_plot.hpp"
+#include "gapstiff/calibration/group_report.hpp"
+#include "gapstiff/calibration/groups.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/calibration/plot.hpp"
 #include "gapstiff/calibration/report.hpp"
@@ -126,6 +133,44 @@ bool stage_picture(io::OutputSet& outputs, const std::string& plot, Script&& scr
   return true;
 }
 
+/// The picture of group `name` beside `plot` (fit.svg -> fit-NAME.svg; in the name, characters
+/// other than letters, digits, '.', '-' and '_' become '_'), made unique among `taken`.
+inline std::string group_picture_path(const std::string& plot, const std::string& name,
+                                      std::vector<std::string>& taken) {
+  const auto dot = plot.find_last_of('.');
+  std::string slug;
+  for (const char c : name) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '-' || c == '_';
+    slug += keep ? c : '_';
+  }
+  if (slug.empty()) slug = "group";
+  std::string path = plot.substr(0, dot) + "-" + slug + plot.substr(dot);
+  for (int k = 2; std::find(taken.begin(), taken.end(), path) != taken.end(); ++k) {
+    path = plot.substr(0, dot) + "-" + slug + "-" + std::to_string(k) + plot.substr(dot);
+  }
+  taken.push_back(path);
+  return path;
+}
+
+/// The groups' pictures, one per drawn group: their paths, after the outputs' checks against the
+/// input and the other outputs. `drawn` says which groups have a picture.
+inline std::vector<std::string> group_pictures(const RunRequest& r,
+                                               const std::vector<std::string>& names,
+                                               const std::vector<bool>& drawn) {
+  std::vector<std::string> taken;
+  std::vector<std::string> paths(names.size());
+  std::vector<io::NamedPath> outputs{{"--json", r.json}, {"--residuals", r.residuals}};
+  for (std::size_t g = 0; g < names.size(); ++g) {
+    if (!drawn[g]) continue;
+    paths[g] = group_picture_path(r.plot, names[g], taken);
+    outputs.push_back({"--plot (group " + names[g] + ")", paths[g]});
+    outputs.push_back({"--plot (group " + names[g] + ", its script)", paths[g] + ".gp"});
+  }
+  io::refuse_overlapping_files({{"the input", r.input}}, outputs);
+  return paths;
+}
+
 /// The model comparison's run.
 inline RunOutcome run_comparison(const RunRequest& r, const Dataset& data) {
   CompareOptions co = r.compare_options;
@@ -187,6 +232,104 @@ inline RunOutcome run_fit(const RunRequest& r, const Dataset& data) {
   return out;
 }
 
+/// Every group's model comparison: the void-ratio ranking, then each group's comparison (its
+/// report, a picture per group, one JSON document with an entry per group).
+inline RunOutcome run_group_comparisons(const RunRequest& r, const Dataset& data) {
+  const std::string& by = r.read.group_by;
+  CompareOptions co = r.compare_options;
+  if (const auto given = given_phi_tilde(data, r.fit)) co.phi_tilde = given->value;
+  const std::vector<GroupComparison> groups = compare_groups(data, co);
+  RunOutcome out;
+  out.report = "gapstiff-calibrate --compare: " + r.input + ", " + std::to_string(groups.size()) +
+               " groups by '" + by + "', each compared on its own\n\n" +
+               void_ratio_ranking(groups, by);
+  for (const GroupComparison& g : groups) {
+    out.report += "\n" + std::string(78, '=') + "\n" + by + " " + g.name + ": " +
+                  comparison_report(r.input, g.data, g.scores, co);
+  }
+  std::vector<std::string> lines;
+  if (!r.plot.empty()) {
+    std::vector<std::string> names;
+    for (const GroupComparison& g : groups) names.push_back(g.name);
+    const std::vector<std::string> paths =
+        group_pictures(r, names, std::vector<bool>(groups.size(), true));
+    const bool gnuplot = io::gnuplot_available();
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+      const GroupComparison& g = groups[k];
+      const std::string title =
+          detail::file_name(r.input) + " - " + by + " " + g.name + ": the best three models by AIC";
+      out.outputs.add(paths[k] + ".gp",
+                      comparison_gnuplot_script(g.data, g.scores, paths[k], title));
+      if (gnuplot)
+        out.outputs.add(paths[k], render_comparison_plot(g.data, g.scores, paths[k], title));
+      lines.push_back("picture of " + g.name + ": " + (gnuplot ? paths[k] : paths[k] + ".gp"));
+    }
+    if (!gnuplot)
+      out.notes.push_back("warning: gnuplot not found; wrote the .gp scripts instead of pictures");
+  }
+  if (!r.json.empty()) {
+    nlohmann::json entries = nlohmann::json::array();
+    for (const GroupComparison& g : groups) {
+      nlohmann::json j = comparison_json(r.input, g.data, g.scores, co);
+      j["group"] = g.name;
+      entries.push_back(std::move(j));
+    }
+    const nlohmann::json doc = {{"input", r.input}, {"group_by", by}, {"groups", entries}};
+    out.outputs.add(r.json, doc.dump(2) + "\n");
+    lines.push_back("json: " + r.json);
+  }
+  if (!lines.empty()) out.report += "\nOutputs\n";
+  for (const std::string& l : lines) out.report += "  " + l + "\n";
+  return out;
+}
+
+/// Every group's fit (see the file comment). Throws input_error when no group can be fitted.
+inline RunOutcome run_group_fits(const RunRequest& r, const Dataset& data) {
+  const std::string& by = r.read.group_by;
+  const std::vector<GroupFit> fits = calibrate_groups(data, r.fit);
+  const auto fitted = std::find_if(fits.begin(), fits.end(),
+                                   [](const GroupFit& g) { return g.result.has_value(); });
+  if (fitted == fits.end()) {
+    throw input_error(r.input, "no group by '" + by + "' can be fitted (group '" +
+                                   fits.front().name + "': " + fits.front().failure + ")");
+  }
+  RunOutcome out;
+  out.report = group_text_report(fits, r.input, by, r.preset);
+  std::vector<std::string> lines;
+  if (!r.plot.empty()) {
+    const std::string title = detail::file_name(r.input) + ": each " + by + " fitted on its own";
+    if (stage_picture(
+            out.outputs, r.plot, [&] { return group_gnuplot_script(fits, r.plot, title); },
+            [&] { return render_group_plot(fits, r.plot, title); })) {
+      lines.push_back("picture: " + r.plot + " (a panel per " + by + "; gnuplot script: " + r.plot +
+                      ".gp)");
+    } else {
+      lines.push_back("gnuplot (" + io::gnuplot_program() +
+                      ") not found: the picture was NOT drawn; run `gnuplot " + r.plot + ".gp`");
+      out.notes.push_back("warning: gnuplot not found; wrote " + r.plot +
+                          ".gp (data + script) instead of the picture");
+    }
+  }
+  if (!r.json.empty()) {
+    out.outputs.add(r.json, group_json(fits, r.input, by, r.preset).dump(2) + "\n");
+    lines.push_back("json: " + r.json);
+  }
+  if (!r.residuals.empty()) {
+    std::string csv;
+    for (const GroupFit& g : fits) {
+      if (!g.result) continue;
+      std::string part = residual_csv(g.data, *g.result);
+      if (!csv.empty()) part.erase(0, part.find('\n') + 1);  // one header
+      csv += part;
+    }
+    out.outputs.add(r.residuals, csv);
+    lines.push_back("residuals: " + r.residuals);
+  }
+  if (!lines.empty()) out.report += "\nOutputs\n";
+  for (const std::string& l : lines) out.report += "  " + l + "\n";
+  return out;
+}
+
 }  // namespace detail
 
 /// Runs the request: checks the outputs, reads the data, fits (or compares), reports. Throws
@@ -196,6 +339,9 @@ inline RunOutcome run_fit(const RunRequest& r, const Dataset& data) {
 inline RunOutcome run(const RunRequest& r) {
   check_outputs(r);
   const Dataset data = read_csv(r.input, r.read);
+  if (!r.read.group_by.empty()) {
+    return r.compare ? detail::run_group_comparisons(r, data) : detail::run_group_fits(r, data);
+  }
   return r.compare ? detail::run_comparison(r, data) : detail::run_fit(r, data);
 }
 

@@ -1,0 +1,127 @@
+// Groups: every material of the bundled real data fitted on its own equals an independent
+// least-squares fit of ln G = ln(A sigma_r) - alpha ln e + n ln(sigma / sigma_r), solved here by
+// its normal equations (Cramer's rule on the 3 x 3 system), with the standard errors of
+// s^2 (X'X)^-1; a group whose data cannot identify alpha says so and leaves the others' fits.
+#include <array>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gapstiff/calibration/groups.hpp"
+
+// After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+namespace cal = gapstiff::calibration;
+
+namespace {
+
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+double determinant(const Matrix3& m) {
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+/// The least-squares fit of one group: coefficients (ln(A sigma_r), alpha, n), their standard
+/// errors, and the RMSE of ln G.
+struct PlainFit {
+  std::array<double, 3> b{};
+  std::array<double, 3> se{};
+  double rmse = 0.0;
+};
+
+PlainFit normal_equations(const std::vector<cal::Measurement>& rows, double sigma_r) {
+  Matrix3 xtx{};
+  std::array<double, 3> xty{};
+  for (const cal::Measurement& m : rows) {
+    const std::array<double, 3> x{1.0, -std::log(m.e), std::log(m.sigma3 / sigma_r)};
+    for (int i = 0; i < 3; ++i) {
+      xty[i] += x[i] * std::log(m.G);
+      for (int j = 0; j < 3; ++j) xtx[i][j] += x[i] * x[j];
+    }
+  }
+  const double det = determinant(xtx);
+  PlainFit f;
+  for (int k = 0; k < 3; ++k) {
+    Matrix3 mk = xtx;
+    for (int i = 0; i < 3; ++i) mk[i][k] = xty[i];
+    f.b[k] = determinant(mk) / det;
+  }
+  double rss = 0.0;
+  for (const cal::Measurement& m : rows) {
+    const double r =
+        std::log(m.G) - (f.b[0] - f.b[1] * std::log(m.e) + f.b[2] * std::log(m.sigma3 / sigma_r));
+    rss += r * r;
+  }
+  const auto n = static_cast<double>(rows.size());
+  f.rmse = std::sqrt(rss / n);
+  const double s2 = rss / (n - 3.0);
+  // Diagonal of (X'X)^-1: the cofactor of each diagonal element over the determinant.
+  const int o[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+  for (int k = 0; k < 3; ++k) {
+    const int a = o[k][0];
+    const int c = o[k][1];
+    const double cofactor = xtx[a][a] * xtx[c][c] - xtx[a][c] * xtx[c][a];
+    f.se[k] = std::sqrt(s2 * cofactor / det);
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("each material of the bundled real data is its own least-squares fit", "[groups]") {
+  cal::ReadOptions read;
+  read.group_by = "material";
+  const cal::Dataset data =
+      cal::read_csv(std::string(GAPSTIFF_EXAMPLES_DATA) + "/clean-sands.csv", read);
+  const std::vector<cal::GroupFit> fits = cal::calibrate_groups(data);
+  const std::vector<std::string> expected = {"Hostun", "Jumunjin", "Ottawa",      "Toyoura",
+                                             "Berlin", "Fujian",   "Ottawa-one-e"};
+  REQUIRE(fits.size() == expected.size());
+  std::size_t rows = 0;
+  const double sigma_r = 100e3;
+  for (std::size_t g = 0; g < fits.size(); ++g) {
+    const cal::GroupFit& f = fits[g];
+    INFO(f.name);
+    CHECK(f.name == expected[g]);
+    rows += f.data.rows.size();
+    for (const cal::Measurement& m : f.data.rows) CHECK(m.group == f.name);
+    if (f.name == "Ottawa-one-e") {
+      CHECK_FALSE(f.result);
+      CHECK_THAT(f.failure, Contains("alpha cannot be identified"));
+      CHECK_THAT(f.failure, Contains("only one matrix void ratio e_m = 0.58"));
+      continue;
+    }
+    REQUIRE(f.result);
+    const PlainFit plain = normal_equations(f.data.rows, sigma_r);
+    const auto& P = f.result->parameters;
+    CHECK_THAT(P[cal::ln_A].value, WithinRel(std::exp(plain.b[0]) / sigma_r, 1e-8));
+    CHECK_THAT(P[cal::alpha_index].value, WithinAbs(plain.b[1], 1e-8));
+    CHECK_THAT(P[cal::n_index].value, WithinAbs(plain.b[2], 1e-8));
+    CHECK_THAT(f.result->goodness.rmse_ln, WithinRel(plain.rmse, 1e-8));
+    // The intervals: A's by the delta method (se(A) = A se(ln A)), alpha's and n's directly.
+    CHECK_THAT(P[cal::ln_A].se, WithinRel(P[cal::ln_A].value * plain.se[0], 1e-6));
+    CHECK_THAT(P[cal::alpha_index].se, WithinRel(plain.se[1], 1e-6));
+    CHECK_THAT(P[cal::n_index].se, WithinRel(plain.se[2], 1e-6));
+  }
+  CHECK(rows == data.rows.size());
+}
+
+TEST_CASE("groups keep the file's order and their rows' order", "[groups]") {
+  const cal::Dataset d = cal::parse_csv(
+      "group,e,psi_a,sigma_kPa,G_MPa\nb,0.6,0,100,90\na,0.7,0,100,80\nb,0.65,0,50,60\n", "t.csv");
+  const std::vector<cal::Group> groups = cal::split_groups(d);
+  REQUIRE(groups.size() == 2);
+  CHECK(groups[0].name == "b");
+  REQUIRE(groups[0].data.rows.size() == 2);
+  CHECK(groups[0].data.rows[0].line == 2);
+  CHECK(groups[0].data.rows[1].line == 4);
+  CHECK(groups[1].name == "a");
+  CHECK(groups[1].data.source == "t.csv");
+}
