@@ -1,14 +1,20 @@
 // Groups: every material of the bundled real data fitted on its own equals an independent
 // least-squares fit of ln G = ln(A sigma_r) - alpha ln e + n ln(sigma / sigma_r), solved here by
 // its normal equations (Cramer's rule on the 3 x 3 system), with the standard errors of
-// s^2 (X'X)^-1; a group whose data cannot identify alpha says so and leaves the others' fits.
+// s^2 (X'X)^-1; a group whose data cannot identify alpha says so and leaves the others' fits;
+// a transcription error planted in one group is flagged by its line (studentized residual > 3).
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "gapstiff/calibration/groups.hpp"
+#include "gapstiff/calibration/outliers.hpp"
+#include "gapstiff/calibration/plot.hpp"
+#include "gapstiff/calibration/report.hpp"
+#include "gapstiff/io/read_file.hpp"
 
 // After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
 #include <catch2/catch.hpp>
@@ -124,4 +130,57 @@ TEST_CASE("groups keep the file's order and their rows' order", "[groups]") {
   CHECK(groups[0].data.rows[1].line == 4);
   CHECK(groups[1].name == "a");
   CHECK(groups[1].data.source == "t.csv");
+}
+
+TEST_CASE("a planted transcription error is flagged by its line, and only it",
+          "[groups][outliers]") {
+  const std::string path = std::string(GAPSTIFF_EXAMPLES_DATA) + "/clean-sands.csv";
+  const std::string text = gapstiff::io::read_file(path);
+  // A decimal slip in one Ottawa row: 97.21 MPa written as 9.721.
+  const std::string row = "Ottawa,0.653,0,150.0,97.21\n";
+  const std::size_t at = text.find(row);
+  REQUIRE(at != std::string::npos);
+  REQUIRE(text.find(row, at + 1) == std::string::npos);
+  std::string planted = text;
+  planted.replace(at, row.size(), "Ottawa,0.653,0,150.0,9.721\n");
+  const auto planted_line = static_cast<std::size_t>(std::count(
+                                text.begin(), text.begin() + static_cast<long>(at), '\n')) +
+                            1;
+
+  cal::ReadOptions read;
+  read.group_by = "material";
+  const auto ottawa = [&](const std::string& csv) {
+    for (cal::GroupFit& g : cal::calibrate_groups(cal::parse_csv(csv, "t.csv", read))) {
+      if (g.name == "Ottawa") return g;
+    }
+    FAIL("no Ottawa group");
+    return cal::GroupFit{};
+  };
+  const cal::GroupFit clean = ottawa(text);
+  REQUIRE(clean.result);
+  CHECK(cal::outlier_rows(*clean.result).empty());
+  CHECK(cal::outlier_lines(*clean.result) == "-");
+
+  const cal::GroupFit dirty = ottawa(planted);
+  REQUIRE(dirty.result);
+  const std::vector<std::size_t> flagged = cal::outlier_rows(*dirty.result);
+  REQUIRE(flagged.size() == 1);
+  const cal::RowResult& r = dirty.result->rows[flagged.front()];
+  CHECK(r.line == planted_line);
+  CHECK(r.studentized < -cal::outlier_threshold);
+  CHECK(cal::outlier_lines(*dirty.result) == std::to_string(planted_line));
+  // The report and the JSON list it.
+  const std::string report =
+      cal::text_report(dirty.data, *dirty.result, cal::ReportContext{"t.csv", nullptr, "Ottawa"});
+  CHECK_THAT(report, Contains("Outliers (|studentized residual| > 3): 1 row(s)"));
+  CHECK_THAT(report, Contains("  line " + std::to_string(planted_line) + ": G = 9.721 MPa"));
+  const nlohmann::json j =
+      cal::json_report(dirty.data, *dirty.result, cal::ReportContext{"t.csv", nullptr, "Ottawa"});
+  REQUIRE(j["outliers"]["rows"].size() == 1);
+  CHECK(j["outliers"]["rows"][0]["line"] == planted_line);
+  // The picture circles it: one outlier block with its measured G.
+  const std::string script = cal::gnuplot_script(dirty.data, *dirty.result, "fit.svg", "t");
+  CHECK_THAT(script, Contains("$O << EOD\n"));
+  CHECK_THAT(script, Contains(" 9.721 "));
+  CHECK_THAT(script, Contains("title 'outlier (|t| > 3)'"));
 }

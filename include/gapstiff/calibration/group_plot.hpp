@@ -3,7 +3,7 @@
 /// against predicted G for every group (log-log, the 1:1 line and +-10 % bands, a colour per
 /// group), then one panel per fitted group with its data and fitted curves (plot.hpp's panel (b):
 /// G against the matrix void ratio per stress level for a clean material, against phi_a for a
-/// mixture). A self-contained gnuplot script, rendered by gnuplot like the single fit's picture.
+/// mixture); outliers circled in red. A self-contained gnuplot script, rendered by gnuplot like the single fit's picture.
 #pragma once
 
 #include <algorithm>
@@ -76,6 +76,9 @@ inline std::string group_gnuplot_script(const std::vector<GroupFit>& fits, PlotF
            (l == 0 ? "title " + io::gnuplot_string(drawn[k]->name) + " noenhanced"
                    : std::string("notitle"));
     }
+  }
+  for (std::size_t k = 0; k < drawn.size(); ++k) {
+    s += detail::outlier_clause(layouts[k], "g" + std::to_string(k), "1:2", false);
   }
   s += "\n";
   // One panel per group, its title on two lines, about four ticks along e_m.

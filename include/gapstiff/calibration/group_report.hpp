@@ -16,6 +16,7 @@
 #include "gapstiff/calibration/compare_report.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
 #include "gapstiff/calibration/groups.hpp"
+#include "gapstiff/calibration/outliers.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/calibration/report.hpp"
 #include "gapstiff/io/format.hpp"
@@ -54,8 +55,8 @@ inline std::string estimate_cell(const Estimate& e, double scale) {
 /// its reason instead of the constants).
 inline std::string group_summary(const std::vector<GroupFit>& fits, const std::string& group_by) {
   const std::vector<std::string> head = {
-      group_by,       "N",        "e",        "sigma3 (kPa)", "A (MPa/kPa) [95 %]",
-      "alpha [95 %]", "n [95 %]", "RMSE ln G"};
+      group_by,       "N",        "e",         "sigma3 (kPa)", "A (MPa/kPa) [95 %]",
+      "alpha [95 %]", "n [95 %]", "RMSE ln G", "flagged lines"};
   std::vector<std::vector<std::string>> lines;
   for (const GroupFit& g : fits) {
     std::vector<std::string> l = {
@@ -70,6 +71,7 @@ inline std::string group_summary(const std::vector<GroupFit>& fits, const std::s
       l.push_back(detail::estimate_cell(P[alpha_index], 1.0));
       l.push_back(detail::estimate_cell(P[n_index], 1.0));
       l.push_back(io::format_fixed(g.result->goodness.rmse_ln, 4));
+      l.push_back(outlier_lines(*g.result));
     } else {
       l.push_back("not fitted: " + g.failure);
     }
@@ -104,6 +106,8 @@ inline std::string group_text_report(const std::vector<GroupFit>& fits, const st
                     " groups by '" + group_by + "' (" + std::to_string(fitted) +
                     " fitted), each fitted on its own\n\n";
   out += group_summary(fits, group_by);
+  out += "  (flagged: |studentized residual| > " + io::format_significant(outlier_threshold, 2) +
+         ", the lines in the file)\n";
   for (const GroupFit& g : fits) {
     out += "\n" + std::string(78, '=') + "\n";
     if (g.result) {

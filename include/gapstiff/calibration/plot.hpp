@@ -2,7 +2,8 @@
 /// The two pictures a geotechnical reader expects of a calibration (the paper's Figs 12 and 15):
 /// (a) measured against predicted G with the 1:1 line and +-10 % bands (log-log), and
 /// (b) G against the coarse volume fraction phi_a with the fitted curve of each stress level
-/// (for pure fines only: G against the matrix void ratio, the paper's Fig. 8).
+/// (for pure fines only: G against the matrix void ratio, the paper's Fig. 8). Rows flagged as
+/// outliers (outliers.hpp) are circled in red in both panels.
 /// In (b) every measurement is normalised to a common matrix void ratio e_ref (the median e_m of
 /// the pure fines) and to its stress level: G* = G (e_m / e_ref)^alpha (sigma_level / sigma3_m)^n,
 /// so points and curves compare like with like; the curve is
@@ -23,6 +24,7 @@
 
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/outliers.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/format.hpp"
@@ -107,6 +109,7 @@ struct PlotLayout {
   double phi_end = 0.0;             ///< panel (b)'s phi_a range
   double lo = 1e300, hi = 0.0;      ///< panel (a)'s range, MPa
   double e_lo = 1e300, e_hi = 0.0;  ///< panel (b)'s e_m range (pure fines)
+  std::vector<std::size_t> outliers;  ///< rows flagged as outliers
 };
 
 inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
@@ -143,6 +146,7 @@ inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
   }
   L.e_lo = 0.97 * L.e_lo;
   L.e_hi = 1.03 * L.e_hi;
+  L.outliers = outlier_rows(r);
   return L;
 }
 
@@ -194,7 +198,26 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
     }
     s += "EOD\n";
   }
+  if (!L.outliers.empty()) {
+    s += "$" + prefix + "O << EOD\n";
+    for (const std::size_t i : L.outliers) {
+      const Measurement& m = d.rows[i];
+      s += g(r.rows[i].G_model / 1e6, 8) + " " + g(m.G / 1e6, 8) + " " +
+           g(L.structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised_G(d, L, i) / 1e6, 8) + "\n";
+    }
+    s += "EOD\n";
+  }
   return s;
+}
+
+/// The plot clause that circles the outliers of block $<prefix>O, columns `using`; empty when
+/// there are none.
+inline std::string outlier_clause(const PlotLayout& L, const std::string& prefix,
+                                  const std::string& using_columns, bool titled) {
+  if (L.outliers.empty()) return {};
+  return ", \\\n     $" + prefix + "O u " + using_columns +
+         " w p pt 6 ps 2.6 lw 2 lc rgb '#E41A1C' " +
+         (titled ? "title 'outlier (|t| > 3)'" : std::string("notitle"));
 }
 
 /// 1-2-5 tick labels of a log axis from lo to hi (denser for a short range).
@@ -229,7 +252,7 @@ inline std::string panel_measured_against_predicted(const PlotLayout& L) {
     s += ", \\\n     $L" + std::to_string(l) + " u 1:2 w p pt 7 ps 1.5 lc rgb '" + level_color(l) +
          "' title '" + g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  return s + "\n";
+  return s + outlier_clause(L, "", "1:2", true) + "\n";
 }
 
 /// Panel (b): G against phi_a with each level's curve (or against e_m for pure fines), the
@@ -276,7 +299,7 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
     s += " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '";
     s += g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  return s + "\n";
+  return s + outlier_clause(L, prefix, "3:4", true) + "\n";
 }
 
 }  // namespace detail

@@ -15,6 +15,7 @@
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit_options.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/outliers.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/io/columns.hpp"
 #include "gapstiff/io/csv.hpp"
@@ -154,6 +155,17 @@ inline std::string text_report(const Dataset& data, const FitResult& r, const Re
          ", R^2 of G = " + num(g.r2_G, 5) +
          ", max |relative error| = " + num(100.0 * g.max_relative_error, 3) + " % (line " +
          std::to_string(data.rows[g.max_relative_row].line) + ")\n";
+  const std::vector<std::size_t> flagged = outlier_rows(r);
+  out += "\nOutliers (|studentized residual| > " + num(outlier_threshold, 2) + "): " +
+         (flagged.empty() ? std::string("none") : std::to_string(flagged.size()) + " row(s)") +
+         "\n";
+  for (const std::size_t i : flagged) {
+    const RowResult& rr = r.rows[i];
+    out += "  line " + std::to_string(rr.line) + ": G = " + num(data.rows[i].G / 1e6, 4) +
+           " MPa, model " + num(rr.G_model / 1e6, 4) + " MPa, ln G residual " +
+           io::format_fixed(rr.residual_ln, 3) + ", studentized " +
+           io::format_fixed(rr.studentized, 2) + "\n";
+  }
   out += "\nSolver (Ceres, DENSE_QR, closed-form start)\n";
   for (const auto& s : r.stages) {
     out += "  " + pad(s.name, 10) + " " + lpad(std::to_string(s.iterations), 3) + " iterations, " +
@@ -258,9 +270,17 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
                     {"G_model_Pa", rr.G_model},
                     {"residual_ln", rr.residual_ln},
                     {"relative_error", rr.relative_error},
+                    {"studentized", fin(rr.studentized)},
                     {"used_in", rr.used_in}});
   }
   j["residuals"] = rows;
+  json outliers = json::array();
+  for (const std::size_t i : outlier_rows(r)) {
+    outliers.push_back({{"line", r.rows[i].line},
+                        {"studentized", r.rows[i].studentized},
+                        {"residual_ln", r.rows[i].residual_ln}});
+  }
+  j["outliers"] = {{"threshold", outlier_threshold}, {"rows", outliers}};
   return j;
 }
 
