@@ -184,3 +184,25 @@ TEST_CASE("a planted transcription error is flagged by its line, and only it",
   CHECK_THAT(script, Contains(" 9.721 "));
   CHECK_THAT(script, Contains("title 'outlier (|t| > 3)'"));
 }
+
+TEST_CASE("the Sources row of the report keeps its columns for a long file name", "[report]") {
+  const cal::Dataset d = cal::parse_csv(
+      "e,psi_a,sigma_kPa,G_MPa\n0.6,0,50,80\n0.7,0,100,95\n0.65,0,200,150\n0.62,0,400,230\n",
+      "t.csv");
+  const cal::FitResult r = cal::calibrate(d);
+  REQUIRE(r.converged);
+  const std::string name = "ottawa-sand-bender-elements-laboratory-series-2024-final-v2.csv";
+  const std::string report = cal::text_report(d, r, cal::ReportContext{"/lab/" + name, nullptr});
+  const std::size_t head = report.find("\n  Sources");
+  const std::size_t row = report.find("\n  this fit (" + name + ")");
+  REQUIRE(head != std::string::npos);
+  REQUIRE(row != std::string::npos);
+  const std::string head_line = report.substr(head + 1, report.find('\n', head + 1) - head - 1);
+  const std::string row_line = report.substr(row + 1, report.find('\n', row + 1) - row - 1);
+  // The eta column starts at the same place in both lines, after the whole name and a space.
+  const std::size_t eta = head_line.find("eta");
+  CHECK(eta > 2 + name.size() + std::string("this fit ()").size());
+  CHECK(row_line.find_first_not_of(' ', row_line.find(')') + 1) == eta);
+  // No density warning: no row has a coarse fraction.
+  CHECK(report.find("particle densities not given") == std::string::npos);
+}

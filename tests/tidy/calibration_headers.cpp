@@ -6,6 +6,7 @@
 #include <gapstiff/calibration/calibration.hpp>
 #include <gapstiff/calibration/run.hpp>
 #include <string>
+#include <vector>
 
 int main() try {
   namespace cal = gapstiff::calibration;
@@ -32,6 +33,16 @@ int main() try {
   sum += cal::LogResidual(read.rows.front()).gradient(cal::Theta{4.9, 3.9, 0.37, 2.8, 0.74})(0, 0);
   const cal::Theta start{0.0, 0.0, 0.0, 0.0, P.parameters.phi_tilde};
   sum += cal::linear_least_squares(read.rows, start, cal::Mask{true, true, true, true, false}).rss;
+  cal::ReadOptions by_group;
+  by_group.group_by = "group";
+  const cal::Dataset groups = cal::parse_csv(cal::to_csv(d, {"instantiated"}), "d.csv", by_group);
+  const std::vector<cal::GroupFit> fits = cal::calibrate_groups(groups, o);
+  sum +=
+      static_cast<double>(cal::group_text_report(fits, "d.csv", "group", &P).size() +
+                          cal::group_json(fits, "d.csv", "group", &P).dump().size() +
+                          cal::group_gnuplot_script(fits, "fit.svg", "t").size() +
+                          cal::void_ratio_ranking(cal::compare_groups(groups, co), "group").size() +
+                          cal::outlier_rows(fit).size());
   cal::RunRequest r;
   r.input = "d.csv";
   cal::use_preset(r, P);

@@ -101,7 +101,9 @@ inline std::string group_summary(const std::vector<GroupFit>& fits, const std::s
 inline std::string group_text_report(const std::vector<GroupFit>& fits, const std::string& input,
                                      const std::string& group_by, const Preset* preset) {
   std::size_t fitted = 0;
-  for (const GroupFit& g : fits) fitted += g.result ? 1 : 0;
+  for (const GroupFit& g : fits) {
+    if (g.result) ++fitted;
+  }
   std::string out = "gapstiff-calibrate: " + input + ", " + std::to_string(fits.size()) +
                     " groups by '" + group_by + "' (" + std::to_string(fitted) +
                     " fitted), each fitted on its own\n\n";
