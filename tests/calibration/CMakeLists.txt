@@ -4,11 +4,12 @@ set_property(DIRECTORY PROPERTY LABELS calibration)
 find_package(nlohmann_json 3 REQUIRED)
 
 gapstiff_add_catch_test(calibration_reader_tests
-  SOURCES test_reader.cpp
+  SOURCES test_reader.cpp test_lab_columns.cpp
   LIBS gapstiff::calibration
   PROPERTIES LABELS calibration)
 gapstiff_add_catch_test(calibration_fit_tests
-  SOURCES test_fit.cpp test_compare.cpp test_residual_statistics.cpp test_fit_file.cpp test_prediction.cpp
+  SOURCES test_fit.cpp test_compare.cpp test_groups.cpp test_residual_statistics.cpp
+          test_fit_file.cpp test_prediction.cpp
   LIBS gapstiff::calibration nlohmann_json::nlohmann_json
   PROPERTIES LABELS calibration)
 target_compile_definitions(calibration_fit_tests PRIVATE
@@ -55,6 +56,18 @@ if(TARGET gapstiff_calibrate)
   # Success: report, JSON, residuals, picture and its script.
   gapstiff_cli_case(bundled-dem-spherical RC 0 ARGS "${_bundled}/dem-spherical.csv|${_outs}"
                     PRESENT "${_all_outs}")
+  # Real data, a fit per material: report, JSON, residuals, one faceted picture; a comparison per
+  # material; a group column that is not there.
+  gapstiff_cli_case(groups-clean-sands RC 0
+                    ARGS "${_bundled}/clean-sands.csv|--group-by|material|${_outs}"
+                    PRESENT "${_all_outs}")
+  gapstiff_cli_case(groups-compare RC 0
+                    ARGS "${_bundled}/clean-sands.csv|--group-by|material|--compare|--json|out.json"
+                    PRESENT "out.json")
+  gapstiff_cli_case(groups-missing-column RC 2
+                    ARGS "${_bundled}/dem-spherical.csv|--group-by|material|${_outs}"
+                    REGEX "the group column 'material' is not in the header" ONE_LINE
+                    ABSENT "${_all_outs}")
   gapstiff_cli_case(bundled-png RC 0 ARGS "${_bundled}/gonzalez-hurtado-newson.csv|--plot|fit.png|--stage|joint|--loss|huber"
                     PRESENT "fit.png|fit.png.gp")
   # A gapstiff-dem-series CSV: only the selected columns are read (the DEM kernel's own data).

@@ -2,7 +2,8 @@
 /// The two pictures a geotechnical reader expects of a calibration (the paper's Figs 12 and 15):
 /// (a) measured against predicted G with the 1:1 line and +-10 % bands (log-log), and
 /// (b) G against the coarse volume fraction phi_a with the fitted curve of each stress level
-/// (for pure fines only: G against the matrix void ratio, the paper's Fig. 8).
+/// (for pure fines only: G against the matrix void ratio, the paper's Fig. 8). Rows flagged as
+/// outliers (outliers.hpp) are circled in red in both panels.
 /// In (b) every measurement is normalised to a common matrix void ratio e_ref (the median e_m of
 /// the pure fines) and to its stress level: G* = G (e_m / e_ref)^alpha (sigma_level / sigma3_m)^n,
 /// so points and curves compare like with like; the curve is
@@ -23,6 +24,7 @@
 
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit_result.hpp"
+#include "gapstiff/calibration/outliers.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/format.hpp"
@@ -93,6 +95,7 @@ struct PlotLayout {
   double phi_end = 0.0;             ///< panel (b)'s phi_a range
   double lo = 1e300, hi = 0.0;      ///< panel (a)'s range, MPa
   double e_lo = 1e300, e_hi = 0.0;  ///< panel (b)'s e_m range (pure fines)
+  std::vector<std::size_t> outliers;  ///< rows flagged as outliers
 };
 
 /// The layout of the picture of fit `r` of data `d`; throws std::invalid_argument when the fit is
@@ -132,6 +135,7 @@ inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
   }
   L.e_lo = 0.97 * L.e_lo;
   L.e_hi = 1.03 * L.e_hi;
+  L.outliers = outlier_rows(r);
   return L;
 }
 
@@ -179,12 +183,14 @@ inline const char* level_color(std::size_t l) {
   return colors[l % 8];
 }
 
-/// The data blocks: per stress level, $Ll (G_model G_measured phi_a G_normalised, MPa) and the
-/// fitted curve $Cl (G against phi_a, or against e_m for pure fines: the paper's Fig. 8).
-inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L) {
+/// The data blocks: per stress level, $<prefix>Ll (G_model G_measured phi_a G_normalised, MPa)
+/// and the fitted curve $<prefix>Cl (G against phi_a, or against e_m for pure fines: the paper's
+/// Fig. 8); the prefix keeps the blocks of several fits in one script apart.
+inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L,
+                                    const std::string& prefix = "") {
   std::string s;
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
-    s += "$L" + std::to_string(l) + " << EOD\n";
+    s += "$" + prefix + "L" + std::to_string(l) + " << EOD\n";
     for (std::size_t i = 0; i < d.rows.size(); ++i) {
       if (L.level_of[i] != static_cast<int>(l)) continue;
       const Measurement& m = d.rows[i];
@@ -192,11 +198,30 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
            g(L.structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised_G(d, L, i) / 1e6, 8) + "\n";
     }
     s += "EOD\n";
-    s += "$C" + std::to_string(l) + " << EOD\n";
+    s += "$" + prefix + "C" + std::to_string(l) + " << EOD\n";
     for (const CurvePoint& c : level_curve(L, l)) s += g(c.x, 8) + " " + g(c.G / 1e6, 8) + "\n";
     s += "EOD\n";
   }
+  if (!L.outliers.empty()) {
+    s += "$" + prefix + "O << EOD\n";
+    for (const std::size_t i : L.outliers) {
+      const Measurement& m = d.rows[i];
+      s += g(r.rows[i].G_model / 1e6, 8) + " " + g(m.G / 1e6, 8) + " " +
+           g(L.structure ? m.phi_a() : m.e_m(), 8) + " " + g(normalised_G(d, L, i) / 1e6, 8) + "\n";
+    }
+    s += "EOD\n";
+  }
   return s;
+}
+
+/// The plot clause that circles the outliers of block $<prefix>O, columns `using`; empty when
+/// there are none.
+inline std::string outlier_clause(const PlotLayout& L, const std::string& prefix,
+                                  const std::string& using_columns, bool titled) {
+  if (L.outliers.empty()) return {};
+  return ", \\\n     $" + prefix + "O u " + using_columns +
+         " w p pt 6 ps 2.6 lw 2 lc rgb '#E41A1C' " +
+         (titled ? "title 'outlier (|t| > 3)'" : std::string("notitle"));
 }
 
 /// 1-2-5 tick labels of a log axis from lo to hi (denser for a short range).
@@ -231,25 +256,33 @@ inline std::string panel_measured_against_predicted(const PlotLayout& L) {
     s += ", \\\n     $L" + std::to_string(l) + " u 1:2 w p pt 7 ps 1.5 lc rgb '" + level_color(l) +
          "' title '" + g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  return s + "\n";
+  return s + outlier_clause(L, "", "1:2", true) + "\n";
 }
 
 /// Panel (b): G against phi_a with each level's curve (or against e_m for pure fines), the
-/// ordinate clipped above the data (the curves rise to the pole at phi_tilde).
+/// ordinate clipped above the data (the curves rise to the pole at phi_tilde); `prefix` names
+/// the data blocks (plot_data_blocks), `title` replaces the panel's own when not empty, and
+/// `x_step` > 0 sets the abscissa's tick step (else gnuplot's own).
 inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
-                                           const PlotLayout& L) {
+                                           const PlotLayout& L, const std::string& prefix = "",
+                                           const std::string& title = "", double x_step = 0.0) {
   double top = 0.0;
   for (std::size_t i = 0; i < d.rows.size(); ++i) top = std::max(top, normalised_G(d, L, i));
   std::string s =
       "unset logscale\nset size nosquare\nset autoscale\nset yrange [0:" + g(1.35 * top / 1e6, 3) +
-      "]\nset xtics auto\nset ytics auto\nset mxtics default\nset mytics default\n";
+      "]\nset xtics " + (x_step > 0.0 ? g(x_step, 3) : std::string("auto")) +
+      "\nset ytics auto\nset mxtics default\nset mytics default\n";
   if (L.structure) {
-    s += "set title '(b) G against coarse fraction, normalised to e_m = " + g(L.e_ref, 3) + "'\n";
+    s += title.empty()
+             ? "set title '(b) G against coarse fraction, normalised to e_m = " + g(L.e_ref, 3) +
+                   "'\n"
+             : "set title " + io::gnuplot_string(title) + " noenhanced\n";
     s += "set xlabel 'coarse volume fraction φ_a'\n";
     s += "set ylabel 'G (e_m/" + g(L.e_ref, 3) + ")^{α} (σ_{level}/σ_3)^{n}  (MPa)'\n";
     s += "set xrange [0:" + g(std::max(L.phi_end, 0.05), 3) + "]\n";
   } else {
-    s += "set title '(b) G against matrix void ratio (pure fines)'\n";
+    s += title.empty() ? std::string("set title '(b) G against matrix void ratio (pure fines)'\n")
+                       : "set title " + io::gnuplot_string(title) + " noenhanced\n";
     s += "set xlabel 'matrix void ratio e_m'\n";
     s += "set ylabel 'G (σ_{level}/σ_3)^{n}  (MPa)'\n";
     s += "set xrange [" + g(L.e_lo, 3) + ":" + g(L.e_hi, 3) + "]\n";
@@ -264,13 +297,13 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     const std::string c = level_color(l);
     const std::string li = std::to_string(l);
-    s += ", \\\n     $C" + li;
+    s += ", \\\n     $" + prefix + "C" + li;
     s += " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
-    s += ", \\\n     $L" + li;
+    s += ", \\\n     $" + prefix + "L" + li;
     s += " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '";
     s += g(L.levels[l] / 1e3, 4) + " kPa'";
   }
-  return s + "\n";
+  return s + outlier_clause(L, prefix, "3:4", true) + "\n";
 }
 
 }  // namespace detail
