@@ -128,7 +128,9 @@ if(TARGET gapstiff_calibrate)
   gapstiff_cli_case(bad-option RC 2 ARGS "${_bundled}/dem-natural.csv|--stage|sideways|--json|out.json"
                     ABSENT "out.json")
   # An output that cannot be written: exit 1 and none of the other outputs either.
-  gapstiff_cli_case(unwritable-output RC 1
+  # An output whose folder does not exist is refused before any work, by its option (exit 2).
+  gapstiff_cli_case(unwritable-output RC 2
                     ARGS "${_bundled}/dem-natural.csv|--json|out.json|--plot|fit.svg|--residuals|/nonexistent/dir/res.csv"
-                    REGEX "cannot create" ABSENT "out.json|fit.svg|fit.svg.gp")
+                    REGEX "--residuals: error: '/nonexistent/dir/res.csv': the folder '/nonexistent/dir' does not exist"
+                    ABSENT "out.json|fit.svg|fit.svg.gp")
 endif()

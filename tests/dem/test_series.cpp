@@ -224,7 +224,7 @@ TEST_CASE(
   }
   // the wrong header, a short row, a number that is not one
   const std::string header = series_header();
-  CHECK_THROWS_WITH(read_series_csv("# a\ncase,e,G_MPa\n", "old.csv"),
+  CHECK_THROWS_WITH(read_series_csv("# a\ncase,e,G_MPa\nS1-psi0.0,0.62,70.4\n", "old.csv"),
                     Catch::StartsWith("old.csv:2:1: error: the header is not the series table's"));
   const std::string row = series_row(t.rows[0]);
   CHECK_THROWS_WITH(read_series_csv(header + "\n" + row + "\nS1,1\n", "short.csv"),

@@ -206,7 +206,7 @@ if(TARGET gapstiff-dem-probe AND TARGET gapstiff-dem-series)
   gapstiff_check_program(dem_series:refuses-truncated-part ${series}
     "COPY=${PROJECT_SOURCE_DIR}/examples/data/dem-quick.csv>good.csv|${pdata}/parts-truncated/S1-psi0.0.csv>parts/S1-psi0.0.csv"
     "ARGS=--out|good.csv|--parts|parts|--cases|S1-psi0.0|--merge" RC=2 ONE_LINE=ON
-    UNCHANGED=good.csv "STDERR_REGEX=S1-psi0.0.csv:5:1: error: [0-9]+ fields. the header has 46")
+    UNCHANGED=good.csv "STDERR_REGEX=S1-psi0.0.csv:5:[0-9]+: error: expected 46 fields \\(as in the header\\), found [0-9]+")
   # SIGINT (the lock removed) or SIGKILL (the lock left, its owner gone) 2 s into a series run
   # that prepares its matrix: the same command again completes instead of waiting forever.
   find_program(GAPSTIFF_TIMEOUT_PROGRAM timeout)

@@ -5,7 +5,7 @@
 //                           [--rev-plot FILE.svg] [--from-csv FILE]
 //
 // Prints Markdown tables (method, setting, median time, error). Times are medians over repeats
-// on this machine; errors are against a reference in the same run (quad precision for the
+// on the machine that runs it; errors are against a reference in the same run (quad precision for the
 // model, the generating constants for the calibration, a tight static probe for the DEM).
 #include <CLI/CLI.hpp>
 #include <algorithm>

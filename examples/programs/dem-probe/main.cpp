@@ -9,11 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
-<<<<<<< HEAD
-#include <nlohmann/json.hpp>
 #include <optional>
-=======
->>>>>>> python
 
 #include "../common/cli_options.hpp"
 #include "gapstiff/dem/lammps_io.hpp"
@@ -29,123 +25,7 @@ using gapstiff::io::CountRange;
 using gapstiff::io::RealRange;
 
 namespace {
-<<<<<<< HEAD
 const char* const program = "gapstiff-dem-probe";
-
-/// What the report prints: the packing and its probe.
-struct Outcome {
-  std::size_t n = 0;
-  PackingProbe probe;
-  double seconds = 0;
-  std::vector<std::string> notes;
-};
-
-void print_table(const Outcome& o, const std::string& input, const std::string& probe) {
-  const StateResult& st = o.probe.state;
-  std::printf("gapstiff-dem-probe: %s\n", input.c_str());
-  std::printf("  %-28s %zu (%zu fines, %zu coarse)\n", "N bodies", o.n, st.volumes.n_fines,
-              st.volumes.n_coarse);
-  std::printf("  %-28s %.6f\n", "void ratio e", st.e);
-  std::printf("  %-28s %.6f\n", "coarse volume fraction", st.phi_a);
-  std::printf("  %-28s %.6g Pa\n", "mean stress p", st.p);
-  std::printf("  %-28s %.6g Pa\n", "lateral stress sigma3", st.sigma3);
-  std::printf("  %-28s %zu\n", "contacts", st.contacts.n_contacts);
-  std::printf("  %-28s %.4f\n", "Z (all bodies)", st.contacts.cn_total);
-  std::printf("  %-28s %zu (Z without them %.4f)\n", "rattlers (<2 contacts)",
-              o.probe.rattlers.removed, o.probe.rattlers.coordination_kept());
-  std::printf("  %-28s %.3g\n", "unbalanced force ratio", st.unbalanced);
-  if (o.probe.settle_steps)
-    std::printf("  %-28s %llu steps (%s)\n", "re-equilibration",
-                static_cast<unsigned long long>(o.probe.settle_steps),
-                o.probe.settled ? "converged" : "NOT converged");
-  if (st.dynamic_result) {
-    std::printf("  %-28s %s, eps_a = %.3g\n", "probe", probe.c_str(), o.probe.probe_strain);
-    std::printf("  %-28s %.6g Pa\n", "G (triaxial)", st.G_dynamic());
-    std::printf("  %-28s %s\n", "K, 6x6 tensor", "from --probe static only");
-  }
-  if (st.static_result) {
-    const StaticProbeResult& s = *st.static_result;
-    std::printf("  %-28s static (contact network, %s), %zu of %zu bodies active\n", "probe",
-                s.solver.c_str(), s.bodies_active, s.bodies);
-    if (s.solver_iterations > 0)
-      std::printf("  %-28s %d iterations, estimated energy-norm error %.2g\n", "solver",
-                  s.solver_iterations, s.solver_error_estimate);
-    std::printf("  %-28s %zu rattlers, %zu floating clusters (%zu bodies)\n", "removed",
-                s.rattlers_removed, s.clusters_removed, s.cluster_bodies_removed);
-    std::printf("  %-28s %.6g Pa (z axial; x %.6g, y %.6g)\n", "G (triaxial)", s.G_triaxial,
-                s.G_triaxial_axis[0], s.G_triaxial_axis[1]);
-    std::printf("  %-28s G %.6g Pa, K %.6g Pa\n", "isotropic projection", s.G_iso, s.K_iso);
-    std::printf("  %-28s %.4f (|C - C_iso| / |C|)\n", "anisotropy", s.anisotropy);
-    std::printf("  %-28s %.2e (regularisation effect %.1e)\n", "symmetry error", s.symmetry_error,
-                s.regularisation_effect);
-    std::printf("  6x6 tensor C, Pa (Voigt 11 22 33 23 13 12, engineering shear strains):\n");
-    for (int i = 0; i < 6; ++i) {
-      std::printf("   ");
-      for (int j = 0; j < 6; ++j) std::printf(" %12.5g", s.C(i, j));
-      std::printf("\n");
-    }
-    std::printf("  %-28s %.3g s (assemble %.3g s, solve %.3g s)\n", "probe time", s.seconds_total,
-                s.seconds_assemble, s.seconds_solve);
-  }
-  for (const auto& n : o.notes) std::printf("  note: %s\n", n.c_str());
-}
-
-nlohmann::json report_json(const Outcome& o, const std::string& input, const std::string& probe) {
-  const StateResult& st = o.probe.state;
-  nlohmann::json j;
-  j["input"] = input;
-  j["N"] = o.n;
-  j["n_fines"] = st.volumes.n_fines;
-  j["n_coarse"] = st.volumes.n_coarse;
-  j["e"] = st.e;
-  j["phi_a"] = st.phi_a;
-  j["p_Pa"] = st.p;
-  j["sigma3_Pa"] = st.sigma3;
-  j["contacts"] = st.contacts.n_contacts;
-  j["Z"] = st.contacts.cn_total;
-  j["rattlers"] = o.probe.rattlers.removed;
-  j["Z_without_rattlers"] = o.probe.rattlers.coordination_kept();
-  j["unbalanced"] = st.unbalanced;
-  j["settle_steps"] = o.probe.settle_steps;
-  j["settled"] = o.probe.settled;
-  if (st.static_result) {
-    const StaticProbeResult& s = *st.static_result;
-    j["probe"] = probe;
-    j["G_triaxial_Pa"] = s.G_triaxial;
-    j["G_triaxial_axes_Pa"] = {s.G_triaxial_axis[0], s.G_triaxial_axis[1], s.G_triaxial_axis[2]};
-    j["G_iso_Pa"] = s.G_iso;
-    j["K_Pa"] = s.K_iso;
-    nlohmann::json rows = nlohmann::json::array();
-    for (int i = 0; i < 6; ++i) {
-      nlohmann::json row = nlohmann::json::array();
-      for (int k = 0; k < 6; ++k) row.push_back(s.C(i, k));
-      rows.push_back(row);
-    }
-    j["C_6x6_Pa"] = rows;  // Voigt 11 22 33 23 13 12, engineering shear strains
-    j["anisotropy"] = s.anisotropy;
-    j["symmetry_error"] = s.symmetry_error;
-    j["regularisation_effect"] = s.regularisation_effect;
-    j["bodies_active"] = s.bodies_active;
-    j["rattlers_removed"] = s.rattlers_removed;
-    j["clusters_removed"] = s.clusters_removed;
-    j["solver"] = s.solver;
-    j["solver_iterations"] = s.solver_iterations;          // 0: a direct solve
-    j["solver_error_estimate"] = s.solver_error_estimate;  // pcg; 0: a direct solve
-    j["probe_seconds"] = s.seconds_total;
-  } else if (st.dynamic_result) {
-    j["probe"] = probe;
-    j["G_triaxial_Pa"] = st.G_dynamic();
-    j["probe_strain"] = o.probe.probe_strain;
-    j["K_Pa"] = nullptr;  // static probe only
-    j["C_6x6_Pa"] = nullptr;
-  }
-  j["notes"] = o.notes;
-  j["seconds"] = o.seconds;
-  return j;
-}
-=======
-constexpr int exit_bad_input = 2;
->>>>>>> python
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -270,5 +150,5 @@ int main(int argc, char** argv) {
   }
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << (json ? probe_json(o).dump(2) + "\n" : probe_table(o));
-  return 0;
+  return cli::exit_done;
 }

@@ -47,11 +47,11 @@ inline std::string group_gnuplot_script(const std::vector<GroupFit>& fits, PlotF
   s += "set encoding utf8\nset border lw 1.2\nset tics out nomirror\nset grid lc rgb '#dddddd' lw "
        "1\n";
   s += "set key top left reverse Left samplen 1 spacing 1.0 box lc rgb '#bbbbbb' opaque\n";
-  std::vector<detail::PlotLayout> layouts;
+  std::vector<PlotLayout> layouts;
   double lo = 1e300;
   double hi = 0.0;
   for (std::size_t k = 0; k < drawn.size(); ++k) {
-    layouts.push_back(detail::plot_layout(drawn[k]->data, *drawn[k]->result));
+    layouts.push_back(plot_layout(drawn[k]->data, *drawn[k]->result));
     lo = std::min(lo, layouts.back().lo);
     hi = std::max(hi, layouts.back().hi);
     s += detail::plot_data_blocks(drawn[k]->data, *drawn[k]->result, layouts.back(),

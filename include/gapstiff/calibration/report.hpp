@@ -303,16 +303,9 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
                     {"G_model_Pa", rr.G_model},
                     {"residual_ln", rr.residual_ln},
                     {"relative_error", rr.relative_error},
-<<<<<<< HEAD
                     {"used_in", rr.used_in},
                     {"leverage", rr.leverage},
                     {"studentized", fin(rr.studentized)}});
-  }
-  j["residuals"] = rows;
-  j["checksum"] = fit_checksum(j);
-=======
-                    {"studentized", fin(rr.studentized)},
-                    {"used_in", rr.used_in}});
   }
   j["residuals"] = rows;
   json outliers = json::array();
@@ -322,7 +315,7 @@ inline nlohmann::json json_report(const Dataset& data, const FitResult& r,
                         {"residual_ln", r.rows[i].residual_ln}});
   }
   j["outliers"] = {{"threshold", outlier_threshold}, {"rows", outliers}};
->>>>>>> realdata
+  j["checksum"] = fit_checksum(j);
   return j;
 }
 

@@ -30,7 +30,8 @@ inline void refuse_unmeasurable_scene(const Simulation& sim, const std::string& 
   const std::size_t n = sim.bodies.size();
   if (n == 0) throw input_error(source, "no bodies");
   std::size_t fines = 0;
-  for (std::size_t i = 0; i < n; ++i) fines += sim.bodies.phase[i] == Phase::fine ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i)
+    fines += sim.bodies.phase[i] == Phase::fine ? std::size_t{1} : std::size_t{0};
   if (fines == 0) {
     throw input_error(source, "no fines: all " + std::to_string(n) +
                                   " bodies are coarse; the matrix void ratio and phi_a (Eqs. "
