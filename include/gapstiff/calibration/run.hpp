@@ -268,10 +268,10 @@ inline RunOutcome run_group_comparisons(const RunRequest& r, const Dataset& data
       const GroupComparison& g = groups[k];
       const std::string title =
           detail::file_name(r.input) + " - " + by + " " + g.name + ": the best three models by AIC";
-      const bool drawn = io::stage_picture(out.outputs, paths[k], [&](const std::string& to) {
-                           return comparison_gnuplot_script(g.data, g.scores,
-                                                            plot_format(paths[k]), to, title);
-                         }).drawn;
+      const bool drawn =
+          io::stage_picture(out.outputs, paths[k], [&](const std::string& to) {
+            return comparison_gnuplot_script(g.data, g.scores, plot_format(paths[k]), to, title);
+          }).drawn;
       all_drawn = all_drawn && drawn;
       lines.push_back("picture of " + g.name + ": " + (drawn ? paths[k] : paths[k] + ".gp"));
     }
