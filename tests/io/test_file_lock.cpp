@@ -7,23 +7,18 @@
 #include <catch2/catch.hpp>
 #include <string>
 
+#include "child_signals.hpp"
 #include "gapstiff/io/file_lock.hpp"
 #include "temp_dir.hpp"
 
 using gapstiff::io::FileLock;
 using gapstiff::io::LockOwner;
+using gapstiff_test::program_signals;
 using gapstiff_test::TempDir;
 using gapstiff_test::write_bytes;
 
 namespace {
 
-/// In a child process: the default action for SIGINT and SIGTERM (Catch2 installs handlers of
-/// its own), then the cleanup handler, as in a program.
-void program_signals() {
-  ::signal(SIGINT, SIG_DFL);
-  ::signal(SIGTERM, SIG_DFL);
-  gapstiff::io::remove_registered_files_on_signals();
-}
 /// The pid of a process that has ended (a child reaped at once).
 pid_t ended_pid() {
   const pid_t pid = ::fork();

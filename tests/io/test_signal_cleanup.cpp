@@ -9,24 +9,18 @@
 #include <filesystem>
 #include <string>
 
+#include "child_signals.hpp"
 #include "gapstiff/io/atomic_file.hpp"
 #include "gapstiff/io/output_set.hpp"
 #include "gapstiff/io/signal_cleanup.hpp"
 #include "temp_dir.hpp"
 
+using gapstiff_test::program_signals;
 using gapstiff_test::read_bytes;
 using gapstiff_test::TempDir;
 using gapstiff_test::write_bytes;
 
 namespace {
-
-/// In a child process: the default action for SIGINT and SIGTERM (Catch2 installs handlers of
-/// its own), then the cleanup handler, as in a program.
-void program_signals() {
-  ::signal(SIGINT, SIG_DFL);
-  ::signal(SIGTERM, SIG_DFL);
-  gapstiff::io::remove_registered_files_on_signals();
-}
 
 /// Runs `body` in a child process and returns the signal that ended it (0: it exited).
 template <class Body>
