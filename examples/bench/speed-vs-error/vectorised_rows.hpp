@@ -18,8 +18,8 @@ namespace speed_vs_error {
 struct DemRowSettings {
   std::size_t fines = 500;  ///< packing of the probe rows
   // The defaults keep the whole default run to a few minutes on 2 cores (each 500-fine packing
-  // takes about a minute to prepare there; a 16000-step dynamic probe over a minute): for the
-  // issue's study add --dem-steps 1000 4000 16000 --dem-rev 500 1000 2000 5000 20000.
+  // takes about a minute to prepare there; a 16000-step dynamic probe over a minute): for a
+  // full study add --dem-steps 1000 4000 16000 --dem-rev 500 1000 2000 5000 20000.
   std::vector<std::uint64_t> probe_steps{1000, 4000};  ///< dynamic probe to eps_a = 1e-5
   std::vector<std::size_t> rev_fines{500};             ///< REV sizes (fines)
   int rev_seeds = 2;

@@ -230,7 +230,7 @@ struct FitFile {
                       "): its uncertainty is not in the intervals";
       if (e.status == EstimateStatus::fixed_unidentifiable ||
           e.status == EstimateStatus::at_bound) {
-        s = "WARNING: " + s;
+        s.insert(0, "WARNING: ");
       }
       out.push_back(std::move(s));
     }
@@ -295,8 +295,10 @@ inline void check_schema(const FitReader& r) {
           "run gapstiff-calibrate --json again to write one of version " +
           std::to_string(fit_schema_version));
     }
-    r.refuse("not a gapstiff fit file (no \"schema\": \"" + std::string(fit_schema_name) +
-             "\"; gapstiff-calibrate --json writes one)");
+    std::string why = R"(not a gapstiff fit file (no "schema": ")";
+    why += fit_schema_name;
+    why += R"("; gapstiff-calibrate --json writes one))";
+    r.refuse(why);
   }
   if (!schema->is_string() || schema->get<std::string>() != fit_schema_name) {
     r.refuse("not a gapstiff fit file (schema " + schema->dump() + ", expected \"" +
@@ -326,7 +328,14 @@ inline std::array<Estimate, parameter_count> read_estimates(const FitReader& r) 
     Estimate& e = out[k];
     const std::string status = r.text(p, path + ".status", "status");
     const std::optional<EstimateStatus> s = estimate_status_of(status);
-    if (!s) r.refuse("field '" + path + ".status': unknown status \"" + status + "\"");
+    if (!s) {
+      std::string why = "field '";
+      why += path;
+      why += ".status': unknown status \"";
+      why += status;
+      why += '"';
+      r.refuse(why);
+    }
     e.status = *s;
     e.note = r.text(p, path + ".note", "note");
     e.value = r.number(p, path + ".value", "value", true);
@@ -340,7 +349,12 @@ inline std::array<Estimate, parameter_count> read_estimates(const FitReader& r) 
     e.lower = iv[0].is_null() ? std::numeric_limits<double>::quiet_NaN() : iv[0].get<double>();
     e.upper = iv[1].is_null() ? std::numeric_limits<double>::quiet_NaN() : iv[1].get<double>();
     if (e.status != EstimateStatus::not_applicable && !std::isfinite(e.value)) {
-      r.refuse("field '" + path + ".value': a " + status + " constant needs a finite value");
+      std::string why = "field '";
+      why += path;
+      why += ".value': a ";
+      why += status;
+      why += " constant needs a finite value";
+      r.refuse(why);
     }
   }
   return out;
@@ -355,8 +369,7 @@ inline ThetaMatrix read_covariance(const FitReader& r) {
     names_ok = names[k].is_string() && names[k].get<std::string>() == theta_names[k];
   }
   if (!names_ok) {
-    r.refuse(
-        "field 'covariance.names': expected [\"ln_A\", \"alpha\", \"n\", \"eta\", \"phi_tilde\"]");
+    r.refuse(R"(field 'covariance.names': expected ["ln_A", "alpha", "n", "eta", "phi_tilde"])");
   }
   const nlohmann::json& m = r.at(cov, "covariance.matrix", "matrix");
   ThetaMatrix V;

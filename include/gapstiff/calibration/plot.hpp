@@ -297,9 +297,13 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     const std::string c = level_color(l);
     const std::string li = std::to_string(l);
-    s += ", \\\n     $" + prefix + "C" + li;
+    s += ", \\\n     $";
+    s += prefix;
+    s += "C" + li;
     s += " u 1:2 w l lw 2 lc rgb '" + c + "' notitle";
-    s += ", \\\n     $" + prefix + "L" + li;
+    s += ", \\\n     $";
+    s += prefix;
+    s += "L" + li;
     s += " u 3:4 w p pt 7 ps 1.5 lc rgb '" + c + "' title '";
     s += g(L.levels[l] / 1e3, 4) + " kPa'";
   }

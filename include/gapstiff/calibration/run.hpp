@@ -260,6 +260,7 @@ inline RunOutcome run_group_comparisons(const RunRequest& r, const Dataset& data
   std::vector<std::string> lines;
   if (!r.plot.empty()) {
     std::vector<std::string> names;
+    names.reserve(groups.size());
     for (const GroupComparison& g : groups) names.push_back(g.name);
     const std::vector<std::string> paths =
         group_pictures(r, names, std::vector<bool>(groups.size(), true));
@@ -276,7 +277,8 @@ inline RunOutcome run_group_comparisons(const RunRequest& r, const Dataset& data
       lines.push_back("picture of " + g.name + ": " + (drawn ? paths[k] : paths[k] + ".gp"));
     }
     if (!all_drawn)
-      out.notes.push_back("warning: gnuplot not found; wrote the .gp scripts instead of pictures");
+      out.notes.emplace_back(
+          "warning: gnuplot not found; wrote the .gp scripts instead of pictures");
   }
   if (!r.json.empty()) {
     nlohmann::json entries = nlohmann::json::array();

@@ -308,8 +308,8 @@ inline void read_atoms(DataLines& in, const DataHeader& h, const std::string& st
         a.x[k] += static_cast<double>(in.integer(w[7 + static_cast<std::size_t>(k)])) *
                   (h.hi[k] - h.lo[k]) * u.length;
     }
-    for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(a.x[k]))
+    for (const double x : a.x) {
+      if (!std::isfinite(x))
         in.refuse("the position is not finite once unwrapped by its image flags");
     }
     if (a.type < 1 || a.type > h.types)

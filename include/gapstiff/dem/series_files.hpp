@@ -152,8 +152,18 @@ class MatrixCache {
         return std::nullopt;  // made by the previous owner just before it released the lock
       }
       const auto owner = io::FileLock::owner_of(lock);
-      log("matrix " + matrix + ": waiting for another shard (" + lock +
-          (owner ? ", pid " + std::to_string(owner->pid) + " on " + owner->host : "") + ")");
+      std::string waiting = "matrix ";
+      waiting += matrix;
+      waiting += ": waiting for another shard (";
+      waiting += lock;
+      if (owner) {
+        waiting += ", pid ";
+        waiting += std::to_string(owner->pid);
+        waiting += " on ";
+        waiting += owner->host;
+      }
+      waiting += ')';
+      log(waiting);
       std::this_thread::sleep_for(std::chrono::seconds(5));
     }
   }
