@@ -51,6 +51,8 @@ set(_package "${GAPSTIFF_PYTHON_DIR}/gapstiff")
 # NO_EXTRAS: no link-time optimisation (GCC's LTO link step compiles without the vector flags
 # below: the array kernel ran at half speed).
 pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp errors.cpp)
+# The hypoelastic update over arrays of Gauss points (gapstiff.hypoelastic_update).
+target_sources(gapstiff_python PRIVATE elasticity.cpp)
 target_link_libraries(gapstiff_python PRIVATE gapstiff::core)
 set_target_properties(gapstiff_python PROPERTIES
   OUTPUT_NAME _gapstiff

@@ -26,6 +26,11 @@ if(TARGET gapstiff_python_dem AND TARGET gapstiff-dem-probe)
        "GAPSTIFF_DEM_PACKING=${PROJECT_SOURCE_DIR}/tests/dem/data/lammps-written-160.data.gz"
        "OMP_NUM_THREADS=1")
 endif()
+# The hypoelastic update against the UMAT, called through its C ABI (umat_caller.py).
+if(TARGET gapstiff_umat)
+  list(APPEND _files elasticity)
+  list(APPEND _environment "GAPSTIFF_UMAT_LIBRARY=$<TARGET_FILE:gapstiff_umat>")
+endif()
 foreach(_file IN LISTS _files)
   add_test(NAME python:${_file}
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider

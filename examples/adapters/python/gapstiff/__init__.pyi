@@ -266,6 +266,52 @@ def matrix_sustained_limit(e_max_a: _Values, *, out: _Out = None) -> _Result:
 def densest_packing_fraction(e_min_a: _Values, *, out: _Out = None) -> _Result:
     """phi_tilde, Eq. (14b)."""
 
+class HypoelasticUpdate:
+    """The result of hypoelastic_update: per point, arrays shaped like the input's points."""
+
+    @property
+    def stress(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def e(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def tangent(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def secant(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def G(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def G_theta(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def p_mean(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def phi_a(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def iterations(self) -> numpy.typing.NDArray[numpy.int32]: ...
+    @property
+    def refused(self) -> numpy.typing.NDArray[numpy.bool_]: ...
+    @property
+    def reasons(self) -> Dict[int, str]: ...
+    @property
+    def quantities(self) -> Dict[int, str]: ...
+
+def hypoelastic_update(
+    stress: numpy.typing.ArrayLike,
+    e: _Values,
+    dstrain: numpy.typing.ArrayLike,
+    *,
+    psi_a: Optional[float] = None,
+    preset: _PresetLike = None,
+    parameters: Optional[Parameters] = None,
+    rho_f: Optional[float] = None,
+    rho_a: Optional[float] = None,
+    mixture: Optional[Mixture] = None,
+    nu: float = 0.2,
+    rule: str = "midpoint",
+) -> HypoelasticUpdate:
+    """One hypoelastic increment at every Gauss point (gapstiff/elasticity.hpp, the UMAT's call):
+    G of Eq. (12) + Eq. (17) at sigma3 = p', e by Eq. (4), the consistent tangent and a refusal
+    per point."""
+
 class Calibration:
     """A fit of the model's constants (Eqs. 10-17); report and to_dict() are gapstiff-calibrate's
     text and --json."""
