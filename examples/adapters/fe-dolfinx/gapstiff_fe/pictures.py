@@ -1,0 +1,105 @@
+"""The pictures of the analyses (matplotlib, Agg): the footing's G0 and displacement fields, its
+load-settlement curves and the Newton residuals per increment; the column's first modes."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.tri as mtri  # noqa: E402
+import numpy as np  # noqa: E402
+from dolfinx import fem  # noqa: E402
+
+
+def _triangulation(model):
+    """The mesh's vertices and triangles (its P1 geometry)."""
+    V1 = fem.FunctionSpace(model.mesh, ("Lagrange", 1))
+    xy = V1.tabulate_dof_coordinates()[:, :2]
+    cells = V1.dofmap.list.array.reshape(-1, 3)
+    return V1, mtri.Triangulation(xy[:, 0], xy[:, 1], cells)
+
+
+def _vertex_values(model, V1, u):
+    """u at the mesh's vertices (|u|, u_x, u_y)."""
+    Vv = fem.VectorFunctionSpace(model.mesh, ("Lagrange", 1))
+    w = fem.Function(Vv)
+    w.interpolate(u)
+    uv = w.x.array.reshape(-1, 2)
+    return np.hypot(uv[:, 0], uv[:, 1]), uv
+
+
+def footing_picture(path, model, G0, displacement, linear, histories, pressure):
+    """Four panels: G0 at every quadrature point (cell means), |u| under the full pressure with
+    the displaced mesh (exaggerated), load against settlement (the law with both tangents and
+    the linear G0 solution), the Newton residuals per increment (consistent against secant)."""
+    V1, tri = _triangulation(model)
+    fig, ax = plt.subplots(2, 2, figsize=(12, 9))
+    a = ax[0, 0]
+    cell_G = np.asarray(G0).reshape(len(model.rule.cells), -1).mean(axis=1)
+    pc = a.tripcolor(tri, facecolors=cell_G / 1e6, cmap="viridis")
+    fig.colorbar(pc, ax=a, label="G0 (MPa)")
+    a.set_title("G0 at the quadrature points (geostatic state, Eq. 17 at p')")
+    a.set_aspect("equal")
+    a.set_xlabel("x (m)")
+    a.set_ylabel("y (m)")
+
+    a = ax[0, 1]
+    magnitude, uv = _vertex_values(model, V1, displacement)
+    scale = 0.1 * model.geometry.depth / max(magnitude.max(), 1e-30)
+    moved = mtri.Triangulation(tri.x + scale * uv[:, 0], tri.y + scale * uv[:, 1], tri.triangles)
+    pc = a.tripcolor(moved, magnitude * 1e3, shading="gouraud", cmap="magma")
+    a.triplot(moved, lw=0.2, color="w", alpha=0.4)
+    fig.colorbar(pc, ax=a, label="|u| (mm)")
+    a.set_title(f"|u| at q = {pressure / 1e3:g} kPa (displacements x {scale:.0f})")
+    a.set_aspect("equal")
+    a.set_xlabel("x (m)")
+
+    a = ax[1, 0]
+    styles = {"consistent": dict(marker="o", ls="-"), "secant": dict(marker="x", ls="--")}
+    for h in histories:
+        a.plot(np.array(h.settlement) * 1e3, np.array(h.load) / 1e3, label=f"law, {h.tangent}",
+               **styles[h.tangent])
+    q = np.linspace(0.0, pressure, 5)
+    a.plot(q / pressure * linear * 1e3, q / 1e3, ":", color="k", label="linear, G0")
+    a.set_xlabel("settlement at the centre (mm)")
+    a.set_ylabel("footing pressure q (kPa)")
+    a.set_title("load-settlement")
+    a.legend()
+    a.grid(alpha=0.3)
+
+    a = ax[1, 1]
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(h.increments) for h in histories)))
+    for h in histories:
+        for k, inc in enumerate(h.increments):
+            a.semilogy(range(len(inc.residuals)), inc.residuals, color=colours[k],
+                       label=f"{h.tangent}, increment {k + 1}", **styles[h.tangent])
+    a.set_xlabel("Newton iteration")
+    a.set_ylabel("|R| / |F_q|")
+    a.set_title("Newton residuals per increment: consistent (o) against secant (x)")
+    a.legend(fontsize=7, ncol=2)
+    a.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def column_picture(path, uniform, geostatic, height):
+    """The first modes of the column with uniform G and with the geostatic G0 against their
+    closed forms (column.power_law_mode)."""
+    from .column import power_law_mode
+
+    fig, ax = plt.subplots(1, 2, figsize=(10, 5))
+    z = np.linspace(0, height, 200)
+    for a, r, title in ((ax[0], uniform, "uniform G"),
+                        (ax[1], geostatic, f"geostatic G0 ~ z^{geostatic.exponent:g}")):
+        a.plot(r.mode, r.depth, "o", ms=3, label=f"FE, f1 = {r.frequency:.4f} Hz")
+        a.plot(power_law_mode(z, height, r.exponent), z, "-",
+               label=f"closed form, f1 = {r.closed_form:.4f} Hz")
+        a.set_title(f"soil column, {title}")
+        a.invert_yaxis()
+        a.set_xlabel("first mode (1 at the top)")
+        a.set_ylabel("depth z (m)")
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
