@@ -126,14 +126,26 @@ def cut_and_retry(soil, pressure):
 
 
 def main(argv=None):
+    try:
+        return run(argv)
+    except OSError as ex:  # an --out that cannot be written
+        print(f"run.py: {ex}", file=sys.stderr)
+        return 2
+    except RuntimeError as ex:  # the analysis failed (a load step cut below its minimum)
+        print(f"run.py: {ex}", file=sys.stderr)
+        return 1
+
+
+def run(argv):
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--out", default="fe-dolfinx", help="folder for the pictures")
     parser.add_argument("--pressure", type=positive, default=100e3,
                         help="footing pressure, Pa (default 100e3)")
     parser.add_argument("--steps", type=positive_int, default=4,
                         help="load steps of the incremental analysis (default 4)")
-    parser.add_argument("--cells-per-metre", type=positive, default=2.0,
-                        help="mesh density of the incremental analysis (default 2)")
+    parser.add_argument("--cells-per-metre", type=positive_int, default=2,
+                        help="mesh density of the incremental analysis (default 2; an integer, "
+                             "so that the footing's edge is a mesh line)")
     parser.add_argument("--quick", action="store_true",
                         help="a small setting (the tests'): the column on 5 to 20 cells, the "
                              "settlement on a 5 m x 5 m half-domain, the incremental analysis on "
@@ -145,7 +157,7 @@ def main(argv=None):
     soil = Soil()
     print(f"soil: {soil}")
     if args.quick:
-        args.cells_per_metre, args.steps = 1.0, 2
+        args.cells_per_metre, args.steps = 1, 2
     geometry = footing.Geometry(cells_per_metre=args.cells_per_metre)
 
     uniform, geostatic = column_table(soil, 10.0, (5, 10, 20) if args.quick else (5, 10, 20, 40))

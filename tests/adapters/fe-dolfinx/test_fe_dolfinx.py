@@ -95,10 +95,9 @@ def footing_runs():
 def test_geostatic_state_is_in_equilibrium():
     a = incremental.IncrementalFooting(SOIL, footing.Model(footing.Geometry(cells_per_metre=1.0)),
                                        100e3)
-    a.model.rule.assign(a.sigma, a.stress)
-    a.q.value = 0.0
-    b = a._residual_vector()
-    assert b.norm() / a.reference < 1e-12
+    assert a.residual_norm(0.0) < 1e-12
+    # and not under the footing's pressure: the norm is that of the load vector
+    assert a.residual_norm(1.0) == pytest.approx(1.0, rel=1e-9)
 
 
 def test_newton_is_quadratic_with_the_consistent_tangent(footing_runs):
@@ -174,3 +173,9 @@ def test_script_writes_its_tables_and_pictures(tmp_path, capsys):
         run.main(["--steps", "0"])
     assert exit_.value.code == 2
     assert "--steps: 0 is not an integer > 0" in capsys.readouterr().err
+    # an --out that cannot be made: one line, exit 2, nothing written
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert run.main(["--quick", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("run.py: ") and "sub" in err[0]

@@ -121,6 +121,16 @@ class IncrementalFooting:
         fem.petsc.set_bc(b, self.model.bcs)
         return b
 
+    def residual_norm(self, load_factor):
+        """|R| / |F_q| of the committed state under `load_factor` times the pressure (the
+        geostatic state at 0 is in equilibrium with the weight and the surcharge)."""
+        self.model.rule.assign(self.sigma, self.stress)
+        self.q.value = load_factor * self.pressure
+        b = self._residual_vector()
+        norm = b.norm() / self.reference
+        b.destroy()
+        return norm
+
     def _try(self, start, end):
         """Newton from the committed state to load factor `end`; the updated points on success,
         None when cut (the attempt says why)."""
@@ -142,7 +152,8 @@ class IncrementalFooting:
                 b.destroy()
                 attempt.converged = True
                 return attempt, (r, deps)
-            if len(attempt.residuals) > self.max_iterations:
+            if len(attempt.residuals) > self.max_iterations or not np.isfinite(
+                    attempt.residuals[-1]):
                 b.destroy()
                 break
             rule.assign(self.D, (r.tangent if self.tangent == "consistent" else r.secant)

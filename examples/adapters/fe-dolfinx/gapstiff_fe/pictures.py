@@ -6,8 +6,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.tri as mtri  # noqa: E402
+import os  # noqa: E402
+
 import numpy as np  # noqa: E402
 from dolfinx import fem  # noqa: E402
+
+
+def _save(fig, path):
+    """Writes the picture whole or not at all (a temporary file renamed over `path`)."""
+    temporary = path.with_name(path.name + ".part")
+    try:
+        fig.savefig(temporary, dpi=90, format="png")
+        os.replace(temporary, path)
+    finally:
+        plt.close(fig)
+        if temporary.exists():
+            temporary.unlink()
 
 
 def _triangulation(model):
@@ -78,8 +92,7 @@ def footing_picture(path, model, G0, displacement, linear, histories, pressure):
     a.legend(fontsize=7, ncol=2)
     a.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def column_picture(path, uniform, geostatic, height):
@@ -101,5 +114,4 @@ def column_picture(path, uniform, geostatic, height):
         a.legend(fontsize=8)
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(fig, path)
