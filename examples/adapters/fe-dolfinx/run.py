@@ -110,8 +110,9 @@ def newton_table(histories):
 
 
 def cut_and_retry(soil, pressure):
-    """A surface footing (no surcharge) loaded in one step: the first Newton iterate takes points
-    beside the footing's edge through p' = 0; the law refuses them, the increment is cut and
+    """A surface footing (no surcharge) loaded in one step: the first Newton iterate pulls points
+    of the top row beside the footing's edge through p' = 0 and compresses those under it more
+    than the midpoint rule solves at their p'; the law refuses them, the increment is cut and
     retried."""
     model = footing.Model(footing.Geometry(cells_per_metre=1.0, embedment=0.0))
     h = incremental.IncrementalFooting(soil, model, pressure, steps=1).run()

@@ -142,8 +142,9 @@ def test_quadrature_point_follows_the_umat(footing_runs):
 
 
 def test_a_refused_increment_is_cut_and_retried():
-    """A surface footing loaded in one step: the first iterate takes points beside the edge
-    through p' = 0, the law refuses them, the step is halved and the analysis completes with the
+    """A surface footing loaded in one step: the first iterate pulls top-row points beside the
+    edge through p' = 0 (and compresses those under it beyond what the midpoint rule solves at
+    p' = 2 kPa), the law refuses them, the step is halved and the analysis completes with the
     result of two half steps."""
     geometry = footing.Geometry(cells_per_metre=1.0, embedment=0.0)
     h = incremental.IncrementalFooting(SOIL, footing.Model(geometry), 120e3, steps=1).run()
