@@ -183,7 +183,7 @@ def run(argv):
           f"{linear.settlement * 1e3:.4f} mm")
     pictures.footing_picture(out / "footing.png", final_model, linear.G, final,
                              linear.settlement, histories, args.pressure)
-    cut_and_retry(soil, 120e3)
+    cut_and_retry(soil, 100e3)
     print(f"\npictures: {out / 'column.png'}, {out / 'footing.png'}")
     return 0
 

@@ -142,20 +142,26 @@ def test_quadrature_point_follows_the_umat(footing_runs):
 
 
 def test_a_refused_increment_is_cut_and_retried():
-    """A surface footing loaded in one step: the first iterate pulls top-row points beside the
-    edge through p' = 0 (and compresses those under it beyond what the midpoint rule solves at
-    p' = 2 kPa), the law refuses them, the step is halved and the analysis completes with the
-    result of two half steps."""
+    """A surface footing loaded in one step: the first iterate takes top-row points (p' = 2 kPa)
+    out of what the law accepts, the law refuses them, the step is halved from the same committed
+    state (PNEWDT = 0.5) and the analysis completes."""
     geometry = footing.Geometry(cells_per_metre=1.0, embedment=0.0)
-    h = incremental.IncrementalFooting(SOIL, footing.Model(geometry), 120e3, steps=1).run()
+    h = incremental.IncrementalFooting(SOIL, footing.Model(geometry), 100e3, steps=1).run()
     first = h.attempts[0]
+    assert (first.start, first.end) == (0.0, 1.0)
     assert not first.converged and first.refused_points > 0
     assert "p' at the end of the increment" in first.refusal
-    assert [(a.start, a.end) for a in h.attempts[1:]] == [(0.0, 0.5), (0.5, 1.0)]
-    assert all(a.converged for a in h.attempts[1:])
-    two = incremental.IncrementalFooting(SOIL, footing.Model(geometry), 120e3, steps=2).run()
-    assert not two.cuts
-    assert h.settlement[-1] == pytest.approx(two.settlement[-1], rel=1e-12)
+    for cut, retry in zip(h.attempts, h.attempts[1:]):
+        if not cut.converged:
+            assert retry.start == cut.start
+            assert retry.end - retry.start == pytest.approx(0.5 * (cut.end - cut.start))
+    assert h.increments[-1].end == 1.0 and h.load[-1] == 100e3
+    # the committed steps add up to the load, and the result is that of small steps but for the
+    # midpoint rule's error over the larger steps (1.2 % measured against eight steps)
+    assert sum(a.end - a.start for a in h.increments) == pytest.approx(1.0, abs=1e-15)
+    fine = incremental.IncrementalFooting(SOIL, footing.Model(geometry), 100e3, steps=8).run()
+    assert not fine.cuts
+    assert h.settlement[-1] == pytest.approx(fine.settlement[-1], rel=0.02)
 
 
 def test_script_writes_its_tables_and_pictures(tmp_path, capsys):

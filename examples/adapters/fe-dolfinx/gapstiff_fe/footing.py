@@ -82,13 +82,19 @@ class Model:
         self.centre = int(centre[0]) * 2 + 1
         self.depth_of_points = g.depth - self.rule.coordinates()[:, 1]
 
-    def pressure_form(self, v, q):
-        """The work of the footing pressure q (a Constant, Pa, downwards) on v."""
-        return -q * v[1] * self.ds_footing
+        # the load vectors per unit load (downwards), with the boundary rows zeroed: the pressure
+        # on the footing, the surcharge on the whole top, the weight (forms without Constants,
+        # which FFCx would compile anew for each instance)
+        v = ufl.TestFunction(self.V)
+        self.unit_pressure = self._load_vector(-v[1] * self.ds_footing)
+        self.unit_surcharge = self._load_vector(-v[1] * self.ds_top)
+        self.unit_weight = self._load_vector(-v[1] * ufl.dx(domain=self.mesh))
 
-    def surcharge_form(self, v, s):
-        """The work of the surcharge s (a Constant, Pa, downwards on the whole top) on v."""
-        return -s * v[1] * self.ds_top
+    def _load_vector(self, form):
+        b = fem.petsc.assemble_vector(fem.form(form))
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        fem.petsc.set_bc(b, self.bcs)
+        return b
 
     def settlement(self, u):
         return -float(u.x.array[self.centre])
@@ -120,12 +126,10 @@ def linear_settlement(geometry, shear_modulus, k_over_g, pressure):
     u, v = ufl.TrialFunction(model.V), ufl.TestFunction(model.V)
     D = isotropic_tangent(G, k_over_g)
     a = fem.form(ufl.inner(ufl.dot(D, voigt_strain(u)), voigt_strain(v)) * model.rule.dx)
-    q = fem.Constant(model.mesh, PETSc.ScalarType(pressure))
-    L = fem.form(model.pressure_form(v, q))
     A = fem.petsc.assemble_matrix(a, bcs=model.bcs)
     A.assemble()
-    b = fem.petsc.assemble_vector(L)
-    fem.petsc.set_bc(b, model.bcs)
+    b = model.unit_pressure.copy()
+    b.scale(pressure)
     displacement = fem.Function(model.V)
     solve_lu(A, b, displacement.vector)
     displacement.x.scatter_forward()

@@ -87,21 +87,17 @@ class IncrementalFooting:
         self.e = np.full(rule.size, soil.e0)
         self.strain_increment = rule.expression(voigt_strain(self.du))
         v, w = ufl.TestFunction(m.V), ufl.TrialFunction(m.V)
-        self.q = fem.Constant(m.mesh, PETSc.ScalarType(0.0))
-        weight = fem.Constant(m.mesh, PETSc.ScalarType((0.0, -soil.unit_weight)))
-        s = fem.Constant(m.mesh, PETSc.ScalarType(surcharge))
         D = ufl.as_matrix([[self.D[4 * i + j] for j in range(4)] for i in range(4)])
-        self.residual = fem.form(ufl.inner(self.sigma, voigt_strain(v)) * rule.dx -
-                                 ufl.inner(weight, v) * ufl.dx - m.surcharge_form(v, s) -
-                                 m.pressure_form(v, self.q))
+        self.internal_force = fem.form(ufl.inner(self.sigma, voigt_strain(v)) * rule.dx)
         self.jacobian = fem.form(
             ufl.inner(ufl.dot(D, voigt_strain(w)), voigt_strain(v)) * rule.dx)
+        # the weight and the surcharge, which the geostatic stress carries
+        self.dead_load = m.unit_weight.copy()
+        self.dead_load.scale(soil.unit_weight)
+        self.dead_load.axpy(surcharge, m.unit_surcharge)
+        self.load_factor = 0.0
         # the norm of the full footing load's vector, the residuals' scale
-        self.q.value = pressure
-        b = fem.petsc.assemble_vector(fem.form(-m.pressure_form(v, self.q)))
-        fem.petsc.set_bc(b, m.bcs)
-        self.reference = b.norm()
-        b.destroy()
+        self.reference = pressure * m.unit_pressure.norm()
         self.tracked = tracked_point if tracked_point is not None else self._shallow_point()
 
     def _shallow_point(self):
@@ -116,16 +112,19 @@ class IncrementalFooting:
         return self.soil.update(self.stress, self.e, deps), deps
 
     def _residual_vector(self):
-        b = fem.petsc.assemble_vector(self.residual)
+        """R = internal force - weight and surcharge - the footing's pressure, boundary rows 0."""
+        b = fem.petsc.assemble_vector(self.internal_force)
         b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
         fem.petsc.set_bc(b, self.model.bcs)
+        b.axpy(-1.0, self.dead_load)
+        b.axpy(-self.load_factor * self.pressure, self.model.unit_pressure)
         return b
 
     def residual_norm(self, load_factor):
         """|R| / |F_q| of the committed state under `load_factor` times the pressure (the
         geostatic state at 0 is in equilibrium with the weight and the surcharge)."""
         self.model.rule.assign(self.sigma, self.stress)
-        self.q.value = load_factor * self.pressure
+        self.load_factor = load_factor
         b = self._residual_vector()
         norm = b.norm() / self.reference
         b.destroy()
@@ -136,7 +135,7 @@ class IncrementalFooting:
         None when cut (the attempt says why)."""
         attempt = Attempt(start, end)
         self.du.x.array[:] = 0.0
-        self.q.value = end * self.pressure
+        self.load_factor = end
         rule = self.model.rule
         for _ in range(self.max_iterations + 1):
             r, deps = self._update()

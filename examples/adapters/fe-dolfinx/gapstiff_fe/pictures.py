@@ -9,7 +9,6 @@ import matplotlib.tri as mtri  # noqa: E402
 import os  # noqa: E402
 
 import numpy as np  # noqa: E402
-from dolfinx import fem  # noqa: E402
 
 
 def _save(fig, path):
@@ -25,27 +24,18 @@ def _save(fig, path):
 
 
 def _triangulation(model):
-    """The mesh's vertices and triangles (its P1 geometry)."""
-    V1 = fem.FunctionSpace(model.mesh, ("Lagrange", 1))
-    xy = V1.tabulate_dof_coordinates()[:, :2]
-    cells = V1.dofmap.list.array.reshape(-1, 3)
-    return V1, mtri.Triangulation(xy[:, 0], xy[:, 1], cells)
-
-
-def _vertex_values(model, V1, u):
-    """u at the mesh's vertices (|u|, u_x, u_y)."""
-    Vv = fem.VectorFunctionSpace(model.mesh, ("Lagrange", 1))
-    w = fem.Function(Vv)
-    w.interpolate(u)
-    uv = w.x.array.reshape(-1, 2)
-    return np.hypot(uv[:, 0], uv[:, 1]), uv
+    """The mesh's triangles on the vertex nodes of the P2 space (basix numbers a triangle's
+    three vertices first), with every node's coordinates (the edge nodes stay unused)."""
+    xy = model.V.tabulate_dof_coordinates()[:, :2]
+    cells = model.V.dofmap.list.array.reshape(len(model.rule.cells), -1)[:, :3]
+    return mtri.Triangulation(xy[:, 0], xy[:, 1], cells)
 
 
 def footing_picture(path, model, G0, displacement, linear, histories, pressure):
     """Four panels: G0 at every quadrature point (cell means), |u| under the full pressure with
     the displaced mesh (exaggerated), load against settlement (the law with both tangents and
     the linear G0 solution), the Newton residuals per increment (consistent against secant)."""
-    V1, tri = _triangulation(model)
+    tri = _triangulation(model)
     fig, ax = plt.subplots(2, 2, figsize=(12, 9))
     a = ax[0, 0]
     cell_G = np.asarray(G0).reshape(len(model.rule.cells), -1).mean(axis=1)
@@ -57,7 +47,8 @@ def footing_picture(path, model, G0, displacement, linear, histories, pressure):
     a.set_ylabel("y (m)")
 
     a = ax[0, 1]
-    magnitude, uv = _vertex_values(model, V1, displacement)
+    uv = displacement.x.array.reshape(-1, 2)
+    magnitude = np.hypot(uv[:, 0], uv[:, 1])
     scale = 0.1 * model.geometry.depth / max(magnitude.max(), 1e-30)
     moved = mtri.Triangulation(tri.x + scale * uv[:, 0], tri.y + scale * uv[:, 1], tri.triangles)
     pc = a.tripcolor(moved, magnitude * 1e3, shading="gouraud", cmap="magma")
