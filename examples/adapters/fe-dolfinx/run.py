@@ -88,20 +88,19 @@ def residual_text(residuals):
 def newton_table(histories):
     by = {h.tangent: h for h in histories}
     c, s = by["consistent"], by["secant"]
-    print("\n## Newton iterations per increment: |R| / |F_q| (consistent against secant)\n")
-    print("| increment | q (kPa) | consistent: iterations | consistent: residuals | order | "
-          "secant: iterations | secant: residuals | rate |")
+    print("\n## Newton iterations per load step: |R| / |F_q| (consistent against secant)\n")
+    print("| step | q (kPa) | consistent: solves | consistent: residuals | order | "
+          "secant: solves | secant: residuals | rate |")
     print("|---:|---:|---:|---|---:|---:|---|---:|")
     for k, (a, b) in enumerate(zip(c.increments, s.increments)):
         orders = incremental.convergence_orders(a.residuals)
         rates = incremental.contraction_rates(b.residuals)
-        shown = b.residuals if len(b.residuals) <= 7 else b.residuals[:6] + [b.residuals[-1]]
-        secant = residual_text(shown[:6]) + (" ... " + f"{shown[-1]:.1e}"
-                                             if len(b.residuals) > 7 else "")
+        r = b.residuals
+        secant = residual_text(r) if len(r) <= 7 else f"{residual_text(r[:6])} ... {r[-1]:.1e}"
+        order = np.median(orders) if orders else float("nan")
+        rate = np.median(rates) if rates else float("nan")
         print(f"| {k + 1} | {a.end * c.pressure / 1e3:g} | {a.solves} | "
-              f"{residual_text(a.residuals)} | {np.median(orders) if orders else float('nan'):.2f} | "
-              f"{b.solves} | {secant} | "
-              f"{np.median(rates) if rates else float('nan'):.2f} |")
+              f"{residual_text(a.residuals)} | {order:.2f} | {b.solves} | {secant} | {rate:.2f} |")
     for h in histories:
         for a in h.cuts:
             print(f"\n{h.tangent}: increment to q = {a.end * h.pressure / 1e3:g} kPa cut "
@@ -117,7 +116,7 @@ def cut_and_retry(soil, pressure):
     model = footing.Model(footing.Geometry(cells_per_metre=1.0, embedment=0.0))
     h = incremental.IncrementalFooting(soil, model, pressure, steps=1).run()
     print(f"\n## A surface footing loaded to {pressure / 1e3:g} kPa in one step\n")
-    print("| attempt | load factor | Newton iterations | outcome |")
+    print("| attempt | load factor | solves | outcome |")
     print("|---:|---|---:|---|")
     for k, a in enumerate(h.attempts):
         outcome = ("converged" if a.converged else

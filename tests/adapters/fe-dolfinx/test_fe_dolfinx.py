@@ -171,7 +171,7 @@ def test_script_writes_its_tables_and_pictures(tmp_path, capsys):
     spec.loader.exec_module(run)
     assert run.main(["--quick", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    for title in ("## Soil column", "## Strip footing", "## Newton iterations",
+    for title in ("## Soil column", "## Strip footing", "## Newton iterations per load step",
                   "## A surface footing"):
         assert title in out
     for picture in ("column.png", "footing.png"):
