@@ -23,12 +23,16 @@ if(TARGET gapstiff_calibrate)
   set(_all_outs "out.json|res.csv|fit.svg|fit.svg.gp")
   # gapstiff_cli_case(<name> RC <code> ARGS <a|b|c> [REGEX <re>] [ONE_LINE] [ABSENT ..] [PRESENT ..] [GNUPLOT ..])
   function(gapstiff_cli_case name)
-    cmake_parse_arguments(C "ONE_LINE" "RC;ARGS;REGEX;ABSENT;PRESENT;GNUPLOT" "" ${ARGN})
+    cmake_parse_arguments(C "ONE_LINE;QUIET" "RC;ARGS;REGEX;STDOUT;ABSENT;PRESENT;GNUPLOT" ""
+                          ${ARGN})
     set(defs -DEXE=$<TARGET_FILE:gapstiff_calibrate> "-DARGS=${C_ARGS}" -DRC=${C_RC}
              "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${name}" "-DABSENT=${C_ABSENT}"
-             "-DPRESENT=${C_PRESENT}" -DONE_LINE=${C_ONE_LINE})
+             "-DPRESENT=${C_PRESENT}" -DONE_LINE=${C_ONE_LINE} -DQUIET=${C_QUIET})
     if(C_REGEX)
       list(APPEND defs "-DSTDERR_REGEX=${C_REGEX}")
+    endif()
+    if(C_STDOUT)
+      list(APPEND defs "-DSTDOUT_REGEX=${C_STDOUT}")
     endif()
     if(C_GNUPLOT)
       list(APPEND defs "-DGNUPLOT=${C_GNUPLOT}")
@@ -114,9 +118,14 @@ if(TARGET gapstiff_calibrate)
     gapstiff_cli_case(bad-${name} RC 2 ARGS "${file}|${_outs}" REGEX "${regex}" ONE_LINE
                       ABSENT "${_all_outs}")
   endforeach()
-  gapstiff_cli_case(bad-no-convergence RC 2
+  gapstiff_cli_case(bad-no-convergence RC 1
                     ARGS "${_bundled}/dem-natural.csv|--stage|joint|--fit-phi-tilde|--loss|cauchy|--max-iterations|1|${_outs}"
                     REGEX "did not converge \\(NO_CONVERGENCE" ONE_LINE ABSENT "${_all_outs}")
+  # Ceres's own refusals (glog) never reach stderr: a rank-deficient Jacobian is said in the
+  # report, once.
+  gapstiff_cli_case(rank-deficient-quiet RC 0 QUIET
+                    ARGS "${_data}/constant-G.csv|--stage|joint|--fit-phi-tilde"
+                    STDOUT "NO INTERVALS: the covariance of the joint")
   gapstiff_cli_case(bad-fix RC 2 ARGS "${_bundled}/dem-natural.csv|--fix|beta=1|${_outs}"
                     REGEX "unknown parameter 'beta'" ONE_LINE ABSENT "${_all_outs}")
   gapstiff_cli_case(bad-fix-value RC 2 ARGS "${_bundled}/dem-natural.csv|--fix|n=1.5|${_outs}"

@@ -1,5 +1,6 @@
 # Runs one gapstiff-calibrate case and checks its exit code, its stderr, and which output files
 # exist afterwards. Variables (-D): EXE, ARGS ('|'-separated), RC, STDERR_REGEX, ONE_LINE (bool),
+# QUIET (bool: nothing at all on stderr), STDOUT_REGEX,
 # ABSENT and PRESENT ('|'-separated file names relative to WORKDIR), WORKDIR, GNUPLOT (optional:
 # value of GAPSTIFF_GNUPLOT).
 string(REPLACE "|" ";" args "${ARGS}")
@@ -17,6 +18,12 @@ if(NOT "${rc}" STREQUAL "${RC}")
 endif()
 if(DEFINED STDERR_REGEX AND NOT err MATCHES "${STDERR_REGEX}")
   message(FATAL_ERROR "stderr does not match '${STDERR_REGEX}':\n${err}")
+endif()
+if(QUIET AND NOT err STREQUAL "")
+  message(FATAL_ERROR "expected nothing on stderr, got:\n${err}")
+endif()
+if(DEFINED STDOUT_REGEX AND NOT out MATCHES "${STDOUT_REGEX}")
+  message(FATAL_ERROR "stdout does not match '${STDOUT_REGEX}':\n${out}")
 endif()
 if(ONE_LINE)
   string(REGEX MATCHALL "\n" newlines "${err}")

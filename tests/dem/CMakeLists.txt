@@ -1,11 +1,13 @@
 set_property(DIRECTORY PROPERTY LABELS dem)
 # DEM tests run one OpenMP thread each (CTest runs two tests at once on two cores; more threads
-# oversubscribe the machine and slow everything by an order of magnitude).
+# oversubscribe the machine and slow everything by an order of magnitude). The thread-sanitizer
+# preset runs them one at a time with two threads, so that every parallel loop runs parallel.
+set(GAPSTIFF_TEST_OMP_THREADS 1 CACHE STRING "OpenMP threads of each DEM test")
 gapstiff_add_catch_test(dem_tests
   SOURCES test_contact_law.cpp test_contact.cpp test_neighbors.cpp test_clump.cpp
           test_packing.cpp test_series.cpp test_linalg.cpp
   LIBS gapstiff::dem
-  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${GAPSTIFF_TEST_OMP_THREADS})
 # the bundled series CSV, whose header and rows the column table must reproduce
 target_compile_definitions(dem_tests PRIVATE
   GAPSTIFF_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/examples/data")
@@ -15,6 +17,6 @@ find_package(Threads REQUIRED)
 gapstiff_add_catch_test(dem_static_probe_tests
   SOURCES test_static_probe.cpp
   LIBS gapstiff::dem Threads::Threads
-  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${GAPSTIFF_TEST_OMP_THREADS})
 
 include(lammps.cmake)

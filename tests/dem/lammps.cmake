@@ -4,7 +4,7 @@ target_compile_definitions(lammps_io_tests PRIVATE
   GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # the cancellation hook on the packing LAMMPS wrote
 gapstiff_add_catch_test(dem_cancel_tests SOURCES test_cancel.cpp LIBS gapstiff::dem
-  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${GAPSTIFF_TEST_OMP_THREADS})
 target_compile_definitions(dem_cancel_tests PRIVATE
   GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

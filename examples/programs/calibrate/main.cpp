@@ -2,8 +2,8 @@
 // shear moduli and prints a report in the layout of the paper's Table 2; or, with --compare,
 // ranks the paper's model among the alternatives; with --group-by, for each group on its own. Option parsing over calibration/run.hpp.
 //
-// Exit status (common/cli_options.hpp): 0 success; 2 bad input (file, options, data that cannot
-// support the fit, or a fit that did not converge); 4 an output could not be written. On any
+// Exit status (common/cli_options.hpp): 0 success; 1 a fit that did not converge; 2 bad input
+// (file, options, data that cannot support the fit); 4 an output could not be written. On any
 // failure no output file is written (every output is built first, then committed together).
 
 #include <CLI/CLI.hpp>
@@ -21,8 +21,9 @@ namespace cal = gapstiff::calibration;
 
 namespace {
 
-constexpr int exit_bad_input = 2;
-constexpr int exit_output_failed = gapstiff::cli::exit_write_failed;
+using gapstiff::cli::exit_bad_input;
+using gapstiff::cli::exit_run_failed;
+using gapstiff::cli::exit_write_failed;
 
 int fail(const std::string& msg, int code) {
   std::cerr << "gapstiff-calibrate: " << msg << "\n";
@@ -142,10 +143,12 @@ int main(int argc, char** argv) {
       std::cerr << "gapstiff-calibrate: " << note << "\n";
     return 0;
   } catch (const gapstiff::output_error& e) {
-    return fail(e.what(), exit_output_failed);
+    return fail(e.what(), exit_write_failed);
   } catch (const gapstiff::invalid_state& e) {
     return fail(request.input + ": error: " + e.what(), exit_bad_input);
-  } catch (const std::exception& e) {  // input_error, run_error (a fit that did not converge)
+  } catch (const gapstiff::run_error& e) {  // a fit that did not converge
+    return fail(e.what(), exit_run_failed);
+  } catch (const std::exception& e) {  // input_error
     return fail(e.what(), exit_bad_input);
   }
 }

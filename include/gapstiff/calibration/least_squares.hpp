@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <Eigen/SVD>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -123,25 +124,50 @@ SolveReport solve_least_squares(const std::vector<Residual>& residuals,
 }
 
 /// The covariance of theta at `theta` (rows and columns of the held entries zero), unscaled:
-/// (J'J)^-1 of the free entries, by a dense SVD; false where it cannot be computed (a
-/// rank-deficient or ill-conditioned Jacobian).
+/// (J'J)^-1 of the free entries from a dense SVD of the Jacobian J (with the robust loss applied,
+/// as in Ceres's covariance); false where it cannot be computed: an evaluation that fails, or a
+/// Jacobian whose reciprocal condition number sigma_min^2 / sigma_max^2 is below 1e-14
+/// (rank-deficient or ill-conditioned). Computed here rather than by ceres::Covariance, which
+/// writes its refusals to stderr through glog.
 template <std::size_t N, class Residual>
 bool least_squares_covariance(
     const std::vector<Residual>& residuals, std::array<double, N> theta,
     const std::array<bool, N>& free, const Box<N>& box, LossKind loss, double loss_scale,
     Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N)>& covariance) {
+  constexpr double min_reciprocal_condition = 1e-14;
+  covariance.setZero();
+  std::vector<Eigen::Index> free_entries;
+  for (std::size_t k = 0; k < N; ++k) {
+    if (free[k]) free_entries.push_back(static_cast<Eigen::Index>(k));
+  }
+  if (free_entries.empty()) return true;
   LeastSquaresProblem p = make_problem<N>(residuals, theta.data(), free, box, loss, loss_scale);
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  ceres::Covariance c(co);
-  const std::vector<std::pair<const double*, const double*>> blocks{{theta.data(), theta.data()}};
-  if (!c.Compute(blocks, p.problem.get())) return false;
-  std::array<double, N * N> C{};
-  c.GetCovarianceBlock(theta.data(), theta.data(), C.data());
-  for (std::size_t i = 0; i < N; ++i) {
-    for (std::size_t j = 0; j < N; ++j) {
-      covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = C[i * N + j];
+  ceres::CRSMatrix crs;
+  if (!p.problem->Evaluate(ceres::Problem::EvaluateOptions{}, nullptr, nullptr, nullptr, &crs)) {
+    return false;
+  }
+  const auto k = static_cast<Eigen::Index>(free_entries.size());
+  if (crs.num_cols != k || crs.num_rows < k) return false;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, k);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int at = crs.rows[static_cast<std::size_t>(row)];
+         at < crs.rows[static_cast<std::size_t>(row) + 1]; ++at) {
+      J(row, crs.cols[static_cast<std::size_t>(at)]) = crs.values[static_cast<std::size_t>(at)];
+    }
+  }
+  if (!J.allFinite()) return false;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  if (!(s(k - 1) > 0.0) || s(k - 1) * s(k - 1) < min_reciprocal_condition * s(0) * s(0)) {
+    return false;
+  }
+  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd free_covariance =
+      V * s.array().square().inverse().matrix().asDiagonal() * V.transpose();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      covariance(free_entries[static_cast<std::size_t>(i)],
+                 free_entries[static_cast<std::size_t>(j)]) = free_covariance(i, j);
     }
   }
   return true;
