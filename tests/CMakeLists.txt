@@ -17,7 +17,16 @@ endfunction()
 
 # Folders mirror include/gapstiff (core, io, calibration, dem) and examples/ (adapters, programs);
 # each folder's tests carry its name as a CTest label: `ctest -L dem`.
+# A component built without (GAPSTIFF_BUILD_CALIBRATION, _DEM, _EXAMPLES off) has no tests; the
+# strict-warning header checks (tidy) are compile checks, which the sanitizer builds leave out.
+option(GAPSTIFF_HEADER_CHECKS "Build the strict-warning header checks of tests/tidy" ON)
 foreach(component core io calibration dem adapters programs package tidy)
+  if((component STREQUAL "calibration" AND NOT TARGET gapstiff::calibration)
+     OR (component STREQUAL "dem" AND NOT TARGET gapstiff::dem)
+     OR (component STREQUAL "programs" AND NOT GAPSTIFF_BUILD_EXAMPLES)
+     OR (component STREQUAL "tidy" AND NOT GAPSTIFF_HEADER_CHECKS))
+    continue()
+  endif()
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

@@ -385,7 +385,7 @@ TEST_CASE("Large blocks are 2 MiB-aligned, kept for reuse up to the limit, and r
   release_large_blocks();
   auto& cache = large_pages_detail::BlockCache::instance();
   REQUIRE(cache.kept_bytes() == 0);
-  const std::size_t n = (std::size_t{6} << 20) / sizeof(M6);  // 6 MiB of blocks
+  constexpr std::size_t n = (std::size_t{6} << 20) / sizeof(M6);  // 6 MiB of blocks
   const M6* first = nullptr;
   {
     linalg::BlockVector v(n, M6::Constant(1.0));
@@ -407,7 +407,7 @@ TEST_CASE("Large blocks are 2 MiB-aligned, kept for reuse up to the limit, and r
   CHECK(cache.kept_bytes() <= large_block_cache_limit);
   CHECK(cache.kept_bytes() > 0);
   // two threads allocating and freeing at once (for the sanitizer builds)
-  auto churn = [n] {
+  auto churn = [] {
     for (int k = 0; k < 20; ++k) {
       linalg::BlockVector v(n / 2 + static_cast<std::size_t>(k) * 1000);
       v.front() = M6::Identity();

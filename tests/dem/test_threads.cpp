@@ -1,0 +1,127 @@
+// The DEM step's OpenMP loops: two threads step a gas of spheres and two-sphere clumps exactly as
+// one thread does. Each loop writes one pair or one body per iteration (the pairs' forces, then
+// the gather, the leapfrog and the clump offsets), so the bodies' and the contacts' state is
+// bit-identical whatever the thread count; only the stress sums are reduced in another order.
+// The thread-sanitizer preset runs this test with two threads to check the loops for races.
+#include <algorithm>
+#include <array>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "gapstiff/dem/clump.hpp"
+#include "gapstiff/dem/contact_law.hpp"
+#include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/simulation.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+using namespace gapstiff::dem;
+
+namespace {
+
+/// 40 two-sphere clumps and 40 spheres at random, apart, with random velocities (up to 5 m/s) and
+/// spins, in a periodic cell compressed at a constant strain rate; friction on (tangential
+/// history).
+Simulation clump_gas() {
+  Simulation sim;
+  const double r = 0.75e-3, L = 12e-3;
+  sim.cell.length = {L, L, L};
+  sim.local_damping = 0.05;
+  sim.material.friction = 0.5;
+  sim.neighbors.skin = 0.2 * r;
+  sim.servo.strain_rate = {-0.5, -0.5, -0.5};
+  enable_clumps(sim.bodies, sim.spheres);
+  const ClumpShape pair = make_clump_shape({-0.5 * r, 0.5 * r}, {0, 0}, {0, 0}, {r, r}, 32);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(0, L), V(-5.0, 5.0);
+  std::vector<std::array<double, 3>> centres;
+  while (centres.size() < 80) {
+    const std::array<double, 3> c{U(rng), U(rng), U(rng)};
+    bool apart = true;
+    for (const auto& o : centres) {
+      double d2 = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        double d = c[k] - o[k];
+        d -= std::round(d / L) * L;
+        d2 += d * d;
+      }
+      apart = apart && d2 > 9.0 * r * r;  // clump extent 1.5 r from its centre
+    }
+    if (!apart) continue;
+    const auto id = centres.size() % 2 == 0
+                        ? add_clump(sim.bodies, sim.spheres, Phase::coarse, pair, c[0], c[1], c[2],
+                                    2650)
+                        : add_sphere(sim.bodies, sim.spheres, Phase::fine, c[0], c[1], c[2], r, 2650);
+    centres.push_back(c);
+    sim.bodies.vx[id] = V(rng);
+    sim.bodies.vy[id] = V(rng);
+    sim.bodies.vz[id] = V(rng);
+    sim.bodies.wx[id] = 2e3 * V(rng);
+    sim.bodies.wy[id] = 2e3 * V(rng);
+    sim.bodies.wz[id] = 2e3 * V(rng);
+  }
+  const double m = 1.0 / sim.bodies.inv_mass[1];
+  const HertzMindlin hm(sim.material);
+  sim.dt = hm.impact_duration(0.5 * m, 0.5 * r, 3.0) / 100.0;
+  return sim;
+}
+
+/// Runs `steps` steps on `threads` OpenMP threads and returns the counted contacts that touched.
+std::size_t run(Simulation& sim, int threads, int steps) {
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+  std::size_t touching = 0;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    for (const Contact& c : sim.neighbors.pairs) touching += c.delta > 0.0 ? 1 : 0;
+  }
+  return touching;
+}
+
+}  // namespace
+
+TEST_CASE("Two OpenMP threads step spheres and clumps exactly as one thread does", "[threads]") {
+#ifndef _OPENMP
+  WARN("built without OpenMP: one thread only, nothing to compare");
+  return;
+#else
+  const int saved = omp_get_max_threads();
+  Simulation one = clump_gas();
+  Simulation two = one;
+  const std::size_t touching = run(one, 1, 3000);
+  REQUIRE(run(two, 2, 3000) == touching);
+  omp_set_num_threads(saved);
+  CHECK(touching > 1000);  // contact-steps: the bodies collided, with friction and spin
+
+  const Bodies& a = one.bodies;
+  const Bodies& b = two.bodies;
+  for (const auto member : {&Bodies::x, &Bodies::y, &Bodies::z, &Bodies::vx, &Bodies::vy,
+                            &Bodies::vz, &Bodies::wx, &Bodies::wy, &Bodies::wz, &Bodies::qw,
+                            &Bodies::qx, &Bodies::qy, &Bodies::qz, &Bodies::fx, &Bodies::tx}) {
+    CHECK(a.*member == b.*member);  // bit for bit
+  }
+  CHECK(one.spheres.ox == two.spheres.ox);
+  REQUIRE(one.neighbors.pairs.size() == two.neighbors.pairs.size());
+  bool same_contacts = true;
+  for (std::size_t p = 0; p < one.neighbors.pairs.size(); ++p) {
+    const Contact& c = one.neighbors.pairs[p];
+    const Contact& d = two.neighbors.pairs[p];
+    same_contacts = same_contacts && c.key() == d.key() && c.delta == d.delta &&
+                    c.ft[0] == d.ft[0] && c.ft[1] == d.ft[1] && c.ft[2] == d.ft[2];
+  }
+  CHECK(same_contacts);
+  double scale = 0;
+  for (const double s : one.stress) scale = std::max(scale, std::abs(s));
+  for (std::size_t k = 0; k < 9; ++k) {
+    CHECK(std::abs(one.stress[k] - two.stress[k]) <= 1e-12 * scale);
+  }
+#endif
+}
