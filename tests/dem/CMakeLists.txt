@@ -17,4 +17,12 @@ gapstiff_add_catch_test(dem_static_probe_tests
   LIBS gapstiff::dem Threads::Threads
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 
+# the streamed force loop against the reference loop (on the packing LAMMPS wrote)
+gapstiff_add_catch_test(dem_streamed_forces_tests
+  SOURCES test_streamed_forces.cpp
+  LIBS gapstiff::dem
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+target_compile_definitions(dem_streamed_forces_tests PRIVATE
+  GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
 include(lammps.cmake)

@@ -161,6 +161,9 @@ class ContactLaw {
     return kn * delta * (2.0 / 3.0);
   }
   [[nodiscard]] double friction() const noexcept { return friction_; }
+  /// The coefficients 2M / (1 - nu) and 4M / (2 - nu) of sqrt(R* delta) in kn and kt.
+  [[nodiscard]] double normal_per_root() const noexcept { return kn_per_root_; }
+  [[nodiscard]] double tangential_per_root() const noexcept { return kt_per_root_; }
 
   /// The force update of one sphere pair over a step h: the normal and overlap from the
   /// positions, Fn and the stiffnesses (Eq. 6), the tangential force rotated into the new tangent

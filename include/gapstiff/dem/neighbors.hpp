@@ -12,6 +12,12 @@
 /// among themselves), so a few 6 mm spheres do not force 6 mm cells on 1.5 mm fines.
 /// Bodies are wrapped into the cell only at rebuilds; between rebuilds each pair's integer image
 /// shift stays valid.
+///
+/// At each rebuild the bodies are ranked along a space-filling (Morton) curve through the cell
+/// (`body_rank`) and the pairs stored in the order of their bodies' ranks, so a loop over the
+/// pairs touches bodies that are close in space one after another (a packing numbered at random
+/// would otherwise send every pair to two random places in memory). The bodies themselves keep
+/// their indices.
 #pragma once
 
 #include <algorithm>
@@ -53,18 +59,20 @@ inline std::array<double, 3> sphere_position(const Bodies& B, const Spheres& S, 
 class NeighborList {
  public:
   double skin = 0.0;                        ///< Verlet skin, m
-  std::vector<Contact> pairs;               ///< sorted by (a, b)
+  std::vector<Contact> pairs;               ///< in the order of their bodies' ranks
   std::vector<std::uint32_t> body_offset;   ///< CSR: entries of body i in [off[i], off[i+1])
   std::vector<std::uint32_t> body_entries;  ///< 2 * pair + side (0: body of a, 1: body of b)
+  std::vector<std::uint32_t> body_rank;     ///< body -> its place along the Morton curve
   std::uint64_t builds = 0;
-  bool dirty = false;  ///< set to force a rebuild at the next step (radii changed)
+  std::uint64_t revision = 0;  ///< +1 at every build (never reset: tells the pairs have changed)
+  bool dirty = false;          ///< set to force a rebuild at the next step (radii changed)
 
   /// Bytes held by the list, its CSR index and its build scratch (vector capacities).
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(pairs) + b(body_offset) + b(body_entries) + b(px_) + b(py_) + b(pz_) + b(rx_) +
-           b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) + b(cidx_) + b(large_) + b(fill_) +
-           b(history_);
+    return b(pairs) + b(body_offset) + b(body_entries) + b(body_rank) + b(rank_key_) + b(px_) +
+           b(py_) + b(pz_) + b(rx_) + b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) + b(cidx_) +
+           b(large_) + b(fill_) + b(history_);
   }
 
   /// Largest pair cut-off r_a + r_b + skin seen at the last build (for the rebuild criterion).
@@ -77,6 +85,7 @@ class NeighborList {
     record_positions(B, S, px_, py_, pz_);
     if (S.size() == 0) {
       pairs.clear();
+      order_along_curve(cell, B, S);
       finish(cell, B, S);
       return;
     }
@@ -86,6 +95,7 @@ class NeighborList {
     set_history_aside();
     search_pairs(cell, S, grid, r_small);
     restore_history();
+    order_along_curve(cell, B, S);
     finish(cell, B, S);
   }
 
@@ -214,7 +224,7 @@ class NeighborList {
     return g;
   }
 
-  /// Sets the tangential history aside (pairs is sorted by key, so is history_) and empties the
+  /// Sets the tangential history aside (sorted by key) and empties the
   /// list for the search, keeping room for 1/8 more pairs than last time: a list that grows a
   /// little does not double its capacity (reserving on the cleared list reallocates without
   /// copying).
@@ -227,6 +237,8 @@ class NeighborList {
         std::count_if(pairs.begin(), pairs.end(), has_history)));  // exact: no doubling
     for (const auto& c : pairs)
       if (has_history(c)) history_.push_back({c.key(), {c.ft[0], c.ft[1], c.ft[2]}, c.sliding});
+    std::sort(history_.begin(), history_.end(),
+              [](const TangentialHistory& x, const TangentialHistory& y) { return x.key < y.key; });
     const std::size_t room = pairs.size() + pairs.size() / 8 + 16;
     pairs.clear();
     if (pairs.capacity() < room) pairs.reserve(room);
@@ -338,6 +350,46 @@ class NeighborList {
       std::vector<Contact>(pairs.begin(), pairs.end()).swap(pairs);
   }
 
+  /// Ranks the bodies along a Morton curve through the cell (their centres, wrapped, on a 2^10
+  /// grid per axis; ties by index) and stores the pairs in the order of their bodies' ranks (the
+  /// lower, then the higher; ties by key).
+  void order_along_curve(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
+    const std::size_t nb = B.size();
+    auto spread = [](std::uint64_t v) {  // the 10 bits of v to every third bit
+      v &= 0x3ffu;
+      v = (v | (v << 16)) & 0x30000ffULL;
+      v = (v | (v << 8)) & 0x300f00fULL;
+      v = (v | (v << 4)) & 0x30c30c3ULL;
+      v = (v | (v << 2)) & 0x9249249ULL;
+      return v;
+    };
+    auto quantised = [&cell](double p, std::size_t k) {
+      const double q = std::floor(p / cell.length[k] * 1024.0);
+      return static_cast<std::uint64_t>(std::min(std::max(q, 0.0), 1023.0));
+    };
+    rank_key_.resize(nb);
+    for (std::size_t i = 0; i < nb; ++i) {
+      const std::uint64_t code = spread(quantised(B.x[i], 0)) |
+                                 (spread(quantised(B.y[i], 1)) << 1) |
+                                 (spread(quantised(B.z[i], 2)) << 2);
+      rank_key_[i] = (code << 32) | i;
+    }
+    std::sort(rank_key_.begin(), rank_key_.end());
+    body_rank.resize(nb);
+    for (std::size_t r = 0; r < nb; ++r)
+      body_rank[rank_key_[r] & 0xffffffffULL] = static_cast<std::uint32_t>(r);
+    const std::uint32_t* sb = S.body.data();
+    const std::uint32_t* rk = body_rank.data();
+    auto ranks = [sb, rk](const Contact& c) {
+      const std::uint64_t ra = rk[sb[c.a]], rb = rk[sb[c.b]];
+      return ra < rb ? (ra << 32) | rb : (rb << 32) | ra;
+    };
+    std::sort(pairs.begin(), pairs.end(), [&ranks](const Contact& x, const Contact& y) {
+      const std::uint64_t kx = ranks(x), ky = ranks(y);
+      return kx != ky ? kx < ky : x.key() < y.key();
+    });
+  }
+
   /// The body -> contact incidence (CSR) and the positions the rebuild criterion compares with.
   void finish(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
     const std::size_t nb = B.size();
@@ -356,6 +408,7 @@ class NeighborList {
     record_positions(B, S, rx_, ry_, rz_);
     ref_L_ = cell.length;
     ++builds;
+    ++revision;
     dirty = false;
   }
 
@@ -364,6 +417,7 @@ class NeighborList {
   std::vector<double> px_, py_, pz_, rx_, ry_, rz_, tmp_r_;
   std::vector<std::int32_t> head_, next_, cidx_;
   std::vector<std::uint32_t> large_, fill_;
+  std::vector<std::uint64_t> rank_key_;
   struct TangentialHistory {
     std::uint64_t key;
     double ft[3];

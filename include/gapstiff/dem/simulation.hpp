@@ -8,7 +8,10 @@
 /// the orientation is a unit quaternion advanced by the new angular velocity.
 ///
 /// The contact forces come from the one contact law (contact_law.hpp: update_contact in the force
-/// loop, contact_action in the gather); the clump rotations from rotation.hpp.
+/// loop, contact_action in the gather); the clump rotations from rotation.hpp. The step evaluates
+/// them with the streamed loop (streamed_forces.hpp: one pass over the pairs in space-filling-curve
+/// order); compute_forces then gather is the reference loop it is tested against (same law, same
+/// sums, in the pairs' and the bodies' own order).
 ///
 /// Robustness: gapstiff::run_error stops the run at once naming the step, the body and the cause (a
 /// non-finite velocity, a body moving more than 5 % of the smallest radius in one step, an overlap
@@ -31,6 +34,7 @@
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/dem/rotation.hpp"
 #include "gapstiff/dem/servo.hpp"
+#include "gapstiff/dem/streamed_forces.hpp"
 #include "gapstiff/dem/tensor.hpp"
 #include "gapstiff/errors.hpp"
 
@@ -44,6 +48,12 @@ inline double critical_time_step(double m_min, double kn, double kt) {
   const double tt = kt > 0.0 ? 2.0 * std::sqrt(m_min / (7.0 * kt)) : tn;
   return std::min(tn, tt);
 }
+
+/// Which loop a step evaluates the contact forces with.
+enum class ForceLoop : std::uint8_t {
+  streamed,   ///< StreamedForces: one pass, rank-ordered records, AVX2 where the CPU has it
+  reference,  ///< compute_forces() then gather(): the scalar loop the streamed one is tested on
+};
 
 class Simulation {
  public:
@@ -62,6 +72,8 @@ class Simulation {
   std::array<double, 3> axis_stiffness{};  ///< affine C_kk of the last force update, Pa
   double max_kn = 0.0, max_kt = 0.0;       ///< stiffest contact of the last force update
   std::uint64_t contact_updates = 0;       ///< pair force evaluations so far (speed figures)
+  ForceLoop force_loop = ForceLoop::streamed;
+  StreamedForces streamed;  ///< the streamed loop's records (rebuilt with the neighbour list)
 
   [[nodiscard]] double min_mass() const {
     double m = std::numeric_limits<double>::infinity();
@@ -96,8 +108,7 @@ class Simulation {
     if (neighbors.needs_rebuild(cell, bodies, spheres)) {
       neighbors.build(cell, bodies, spheres);
     }
-    compute_forces();
-    gather();
+    forces();
     const std::array<double, 3> sd{stress[0], stress[4], stress[8]};
     cell.strain_rate = servo.rates(sd, axis_stiffness, dt);
     integrate();
@@ -105,8 +116,26 @@ class Simulation {
     time += dt;
   }
 
+  /// Contact forces and torques of every body and the contact state for the current positions, by
+  /// the loop force_loop names; updates stress, axis_stiffness, max_kn, max_kt.
+  void forces() {
+    if (force_loop == ForceLoop::reference) {
+      compute_forces();
+      gather();
+      return;
+    }
+    if (neighbors.body_rank.size() != bodies.size()) neighbors.build(cell, bodies, spheres);
+    const ForceSums f = streamed.compute(cell, bodies, spheres, neighbors, material, dt);
+    stress = f.stress;
+    axis_stiffness = f.axis_stiffness;
+    max_kn = f.max_kn;
+    max_kt = f.max_kt;
+    contact_updates += static_cast<std::uint64_t>(neighbors.pairs.size());
+    check_contacts(f.max_kn, f.max_kt, f.max_overlap);
+  }
+
   /// Contact forces for the current positions (ContactLaw::update_contact per pair); updates
-  /// stress, axis_stiffness, max_kn, max_kt.
+  /// stress, axis_stiffness, max_kn, max_kt. The reference loop (see forces()).
   void compute_forces() {
     const ContactLaw law(material);
     const auto L = cell.length;
@@ -173,6 +202,12 @@ class Simulation {
     max_kn = kmax;
     max_kt = ktmax;
     contact_updates += static_cast<std::uint64_t>(np);
+    check_contacts(kmax, ktmax, ovl);
+  }
+
+  /// Stops the run at an overlap above 10 % of the smaller radius, or (every 64 steps) at a time
+  /// step above the critical one of the stiffest contact kmax, ktmax.
+  void check_contacts(double kmax, double ktmax, double ovl) {
     if (!(ovl <= 0.1)) throw_overlap_blow_up(ovl);
     if (kmax > 0.0 && (step_count % 64 == 0)) {
       const double tc = critical_time_step(cached_min_mass(), kmax, ktmax);
@@ -187,7 +222,7 @@ class Simulation {
   }
 
   /// Net contact force and torque of every body (race-free: one body per iteration), each
-  /// contact's share from contact_action.
+  /// contact's share from contact_action. The reference loop (see forces()).
   void gather() {
     const bool clumps = bodies.clumps;
     const Contact* P = neighbors.pairs.data();

@@ -1,0 +1,473 @@
+/// @file
+/// The step's force loop: the contact law of Eq. (6) (contact_law.hpp) over the neighbour list's
+/// pairs in one pass that streams memory. The pairs are stored in the order of their bodies'
+/// ranks along a space-filling curve (neighbors.hpp); each step the bodies' positions, velocities
+/// and radii are packed in that rank order (one record per body), the pairs are walked in order
+/// with their contact state updated in place, and each pair's force and torque are added to its
+/// two bodies at once; the net forces are unpacked to the bodies at the end.
+///
+/// Threads: each takes a fixed contiguous share of the pairs and adds into its own force array;
+/// the arrays are then summed body by body in thread order. No two threads write the same memory,
+/// and every sum is taken in an order fixed by the pair order and the thread count, so a run is
+/// bit-reproducible for a given build and thread count. On one thread every sum is taken in the
+/// order of Simulation's reference loop (compute_forces, then gather), so the two agree bit for bit
+/// where the compiler contracts neither.
+///
+/// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
+/// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
+/// it gives the same bits as the scalar law.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gapstiff/dem/cell.hpp"
+#include "gapstiff/dem/contact_law.hpp"
+#include "gapstiff/dem/neighbors.hpp"
+#include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/tensor.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define GAPSTIFF_DEM_AVX2 1
+#endif
+
+namespace gapstiff::dem {
+
+/// What a force evaluation gives besides the body forces and the contact state.
+struct ForceSums {
+  Tensor3 stress{};  ///< Love sum over the touching contacts / V, compression positive
+  std::array<double, 3> axis_stiffness{};  ///< affine C_kk, Pa
+  double max_kn = 0.0, max_kt = 0.0;       ///< stiffest contact
+  double max_overlap = 0.0;                ///< largest overlap / the smaller radius
+};
+
+class StreamedForces {
+ public:
+  /// Whether the four-pair AVX2 law is used (the CPU has AVX2 and `allow_vector` is set).
+  [[nodiscard]] bool vectorised() const noexcept { return allow_vector && cpu_has_avx2(); }
+  bool allow_vector = true;  ///< false: the scalar law for every pair
+
+  /// Bytes held by the packed records, the per-thread force arrays and the pair indices.
+  [[nodiscard]] std::size_t memory_bytes() const noexcept {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return b(state_) + b(offsets_) + b(acc_) + b(pair_rank_) + b(sphere_rank_) + b(body_rank_) +
+           b(parts_);
+  }
+
+  /// Contact forces and torques of every body (into B.fx ... B.tz) and the contact state of every
+  /// pair (into NL.pairs) for the current positions and velocities over a step h.
+  ForceSums compute(const PeriodicCell& cell, Bodies& B, const Spheres& S, NeighborList& NL,
+                    const Material& m, double h) {
+    prepare(B, S, NL);
+    const int threads = max_threads();
+    const std::size_t nb = B.size();
+    acc_.resize(static_cast<std::size_t>(threads) * nb * 6);
+    parts_.assign(static_cast<std::size_t>(threads), Partial{});
+    const Context cx{ContactLaw(m), cell.length, cell.strain_rate, h};
+    const bool clumps = B.clumps;
+#pragma omp parallel num_threads(threads)
+    {
+      int t = 0, nt = 1;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+      nt = omp_get_num_threads();
+#endif
+      pack(B, S);
+      // the implicit barrier of pack's loops: every record is written before the pairs are read
+      const std::size_t np = NL.pairs.size();
+      const std::size_t p0 = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+      const std::size_t p1 = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+      double* acc = acc_.data() + static_cast<std::size_t>(t) * nb * 6;
+      std::fill(acc, acc + nb * 6, 0.0);
+      Partial& part = parts_[static_cast<std::size_t>(t)];
+      if (clumps)
+        pair_range<true>(cx, NL.pairs.data(), p0, p1, acc, part);
+      else
+        pair_range<false>(cx, NL.pairs.data(), p0, p1, acc, part);
+#pragma omp barrier
+      unpack(B, nt);
+    }
+    ForceSums out;
+    Partial all;
+    for (const Partial& p : parts_) all.add(p);  // in thread order: reproducible
+    const double iv = 1.0 / cell.volume();
+    for (std::size_t k = 0; k < 9; ++k) out.stress[k] = all.s[k] * iv;
+    for (std::size_t k = 0; k < 3; ++k) out.axis_stiffness[k] = all.c[k] * iv;
+    out.max_kn = all.kmax;
+    out.max_kt = all.ktmax;
+    out.max_overlap = all.ovl;
+    return out;
+  }
+
+ private:
+  /// One body's record, in rank order: centre, velocity, spin, radius (sphere scenes).
+  struct Record {
+    double x, y, z, vx, vy, vz, wx, wy, wz, r;
+  };
+  /// A clump scene's sphere record, in the order of the bodies' ranks: world offset, radius.
+  struct SphereRecord {
+    double ox, oy, oz, r;
+  };
+  /// The ranks of a pair's two bodies (and, with clumps, of its two spheres).
+  struct PairRank {
+    std::uint32_t a, b, sa, sb;
+  };
+  /// One thread's sums (stress as in compute_forces: s_ij -= F_i D_j).
+  struct Partial {
+    double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double c[3] = {0, 0, 0};
+    double kmax = 0.0, ktmax = 0.0, ovl = 0.0;
+    void add(const Partial& o) {
+      for (std::size_t k = 0; k < 9; ++k) s[k] += o.s[k];
+      for (std::size_t k = 0; k < 3; ++k) c[k] += o.c[k];
+      kmax = std::max(kmax, o.kmax);
+      ktmax = std::max(ktmax, o.ktmax);
+      ovl = std::max(ovl, o.ovl);
+    }
+  };
+  struct Context {
+    ContactLaw law;
+    std::array<double, 3> L, ed;
+    double h;
+  };
+
+  static int max_threads() noexcept {
+#ifdef _OPENMP
+    return std::max(1, omp_get_max_threads());
+#else
+    return 1;
+#endif
+  }
+
+  static bool cpu_has_avx2() noexcept {
+#ifdef GAPSTIFF_DEM_AVX2
+    static const bool has = __builtin_cpu_supports("avx2") != 0;
+    return has;
+#else
+    return false;
+#endif
+  }
+
+  /// The rank-ordered indices, when the list (or the scene) is not the one they were made for.
+  void prepare(const Bodies& B, const Spheres& S, const NeighborList& NL) {
+    if (NL.revision == revision_ && NL.pairs.data() == pairs_at_ &&
+        NL.pairs.size() == pair_rank_.size() && B.size() == body_rank_.size() &&
+        S.size() == sphere_count_ && B.clumps == clumps_)
+      return;
+    const std::size_t nb = B.size(), ns = S.size();
+    body_rank_.assign(NL.body_rank.begin(), NL.body_rank.end());
+    sphere_rank_.assign(B.clumps ? ns : 0, 0);
+    if (B.clumps) {
+      std::vector<std::uint32_t> body_of_rank(nb);
+      for (std::size_t i = 0; i < nb; ++i)
+        body_of_rank[body_rank_[i]] = static_cast<std::uint32_t>(i);
+      std::uint32_t next = 0;
+      for (std::size_t r = 0; r < nb; ++r) {
+        const std::uint32_t i = body_of_rank[r];
+        for (std::uint32_t s = B.sphere_begin[i]; s < B.sphere_begin[i] + B.sphere_count[i]; ++s)
+          sphere_rank_[s] = next++;
+      }
+    }
+    pair_rank_.resize(NL.pairs.size());
+    for (std::size_t p = 0; p < NL.pairs.size(); ++p) {
+      const Contact& c = NL.pairs[p];
+      PairRank& q = pair_rank_[p];
+      q.a = NL.body_rank[S.body[c.a]];
+      q.b = NL.body_rank[S.body[c.b]];
+      q.sa = B.clumps ? sphere_rank_[c.a] : q.a;
+      q.sb = B.clumps ? sphere_rank_[c.b] : q.b;
+    }
+    state_.resize(nb);
+    offsets_.resize(B.clumps ? ns : 0);
+    revision_ = NL.revision;
+    pairs_at_ = NL.pairs.data();
+    sphere_count_ = ns;
+    clumps_ = B.clumps;
+  }
+
+  /// The bodies' (and, with clumps, the spheres') records in rank order (inside a parallel
+  /// region: each thread a share of the bodies).
+  void pack(const Bodies& B, const Spheres& S) {
+    const auto nb = static_cast<std::int64_t>(B.size());
+    Record* st = state_.data();
+    const std::uint32_t* rank = body_rank_.data();
+    const bool clumps = B.clumps;
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < nb; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Record& q = st[rank[i]];
+      q.x = B.x[i];
+      q.y = B.y[i];
+      q.z = B.z[i];
+      q.vx = B.vx[i];
+      q.vy = B.vy[i];
+      q.vz = B.vz[i];
+      q.wx = B.wx[i];
+      q.wy = B.wy[i];
+      q.wz = B.wz[i];
+      q.r = clumps ? 0.0 : S.radius[i];
+    }
+    if (!clumps) return;
+    const auto ns = static_cast<std::int64_t>(S.size());
+    SphereRecord* so = offsets_.data();
+#pragma omp for schedule(static)
+    for (std::int64_t ss = 0; ss < ns; ++ss) {
+      const auto s = static_cast<std::size_t>(ss);
+      SphereRecord& q = so[sphere_rank_[s]];
+      q.ox = S.ox[s];
+      q.oy = S.oy[s];
+      q.oz = S.oz[s];
+      q.r = S.radius[s];
+    }
+  }
+  /// Sums the threads' force arrays into the bodies (inside a parallel region).
+  void unpack(Bodies& B, int nt) {
+    const auto nb = static_cast<std::int64_t>(B.size());
+    const std::size_t stride = B.size() * 6;
+    const double* acc = acc_.data();
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < nb; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const double* a = acc + 6 * static_cast<std::size_t>(body_rank_[i]);
+      double f[6] = {a[0], a[1], a[2], a[3], a[4], a[5]};
+      for (int t = 1; t < nt; ++t) {
+        const double* o = a + static_cast<std::size_t>(t) * stride;
+        for (std::size_t k = 0; k < 6; ++k) f[k] += o[k];
+      }
+      B.fx[i] = f[0];
+      B.fy[i] = f[1];
+      B.fz[i] = f[2];
+      B.tx[i] = f[3];
+      B.ty[i] = f[4];
+      B.tz[i] = f[5];
+    }
+  }
+
+  /// What the law needs of one pair, read from the records.
+  template <bool Clumps>
+  [[gnu::always_inline]] PairKinematics kinematics(const Context& cx, const Contact& c,
+                                                   const PairRank& q, double (&oa)[3],
+                                                   double (&ob)[3]) const noexcept {
+    const Record& A = state_[q.a];
+    const Record& Bq = state_[q.b];
+    PairKinematics k;
+    k.branch = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
+    if constexpr (Clumps) {
+      const SphereRecord& sa = offsets_[q.sa];
+      const SphereRecord& sb = offsets_[q.sb];
+      oa[0] = sa.ox, oa[1] = sa.oy, oa[2] = sa.oz;
+      ob[0] = sb.ox, ob[1] = sb.oy, ob[2] = sb.oz;
+      k.offset_a = oa;
+      k.offset_b = ob;
+      k.radius_a = sa.r;
+      k.radius_b = sb.r;
+    } else {
+      k.radius_a = A.r;
+      k.radius_b = Bq.r;
+    }
+    k.velocity_a = {A.vx, A.vy, A.vz};
+    k.spin_a = {A.wx, A.wy, A.wz};
+    k.velocity_b = {Bq.vx, Bq.vy, Bq.vz};
+    k.spin_b = {Bq.wx, Bq.wy, Bq.wz};
+    k.strain_rate = cx.ed;
+    return k;
+  }
+
+  /// A touching pair's share: the stress, stiffness and overlap sums in the order of
+  /// compute_forces, then the force and torque on both bodies as gather takes them.
+  template <bool Clumps>
+  [[gnu::always_inline]] static void add_pair(const Contact& c, const PairKinematics& k, double kn,
+                                              double kt, const PairRank& q, double* acc,
+                                              Partial& part) noexcept {
+    const Vector3& D = k.branch;
+    const Vector3 F = {-c.fn * c.n[0] + c.ft[0], -c.fn * c.n[1] + c.ft[1],
+                       -c.fn * c.n[2] + c.ft[2]};
+    double* s = part.s;
+    s[0] -= F[0] * D[0];
+    s[1] -= F[0] * D[1];
+    s[2] -= F[0] * D[2];
+    s[3] -= F[1] * D[0];
+    s[4] -= F[1] * D[1];
+    s[5] -= F[1] * D[2];
+    s[6] -= F[2] * D[0];
+    s[7] -= F[2] * D[1];
+    s[8] -= F[2] * D[2];
+    part.c[0] += kn * c.n[0] * c.n[0] * D[0] * D[0];
+    part.c[1] += kn * c.n[1] * c.n[1] * D[1] * D[1];
+    part.c[2] += kn * c.n[2] * c.n[2] * D[2] * D[2];
+    part.kmax = std::max(part.kmax, kn);
+    part.ktmax = std::max(part.ktmax, kt);
+    part.ovl = std::max(part.ovl, c.delta / std::min(k.radius_a, k.radius_b));
+    const ContactAction on_a = contact_action(c, false, k.radius_a, k.offset_a);
+    const ContactAction on_b = contact_action(c, true, k.radius_b, k.offset_b);
+    add_action(on_a, acc + 6 * static_cast<std::size_t>(q.a));
+    add_action(on_b, acc + 6 * static_cast<std::size_t>(q.b));
+  }
+  [[gnu::always_inline]] static void add_action(const ContactAction& act, double* o) noexcept {
+    const Vector3& f = act.force;
+    const Vector3& a = act.arm;
+    o[0] += f[0];
+    o[1] += f[1];
+    o[2] += f[2];
+    o[3] += a[1] * f[2] - a[2] * f[1];
+    o[4] += a[2] * f[0] - a[0] * f[2];
+    o[5] += a[0] * f[1] - a[1] * f[0];
+  }
+
+  /// The pairs [p0, p1): the law, the contact state, the sums and the body forces.
+  template <bool Clumps>
+  void pair_range(const Context& cx, Contact* P, std::size_t p0, std::size_t p1, double* acc,
+                  Partial& part) const {
+    std::size_t p = p0;
+#ifdef GAPSTIFF_DEM_AVX2
+    if (vectorised()) p = four_pair_range<Clumps>(cx, P, p0, p1, acc, part);
+#endif
+    for (; p < p1; ++p) {
+      Contact& c = P[p];
+      double oa[3], ob[3];
+      const PairKinematics k = kinematics<Clumps>(cx, c, pair_rank_[p], oa, ob);
+      const PairForce f = cx.law.update_contact(k, cx.h, c);
+      if (f.touching)
+        add_pair<Clumps>(c, k, f.stiffness.kn, f.stiffness.kt, pair_rank_[p], acc, part);
+    }
+  }
+
+#ifdef GAPSTIFF_DEM_AVX2
+  using v4 = double __attribute__((vector_size(32)));
+  using m4 = long long __attribute__((vector_size(32)));
+
+  /// ContactLaw::update_contact for four pairs at once (AVX2), the same operations in the same
+  /// order; then each pair's state, sums and body forces in pair order. Returns where it stopped
+  /// (the last p1 - p0 mod 4 pairs are left to the scalar loop).
+  template <bool Clumps>
+  __attribute__((target("avx2"))) std::size_t four_pair_range(const Context& cx, Contact* P,
+                                                              std::size_t p0, std::size_t p1,
+                                                              double* acc, Partial& part) const {
+    const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
+    const double mu = cx.law.friction(), h = cx.h;
+    std::size_t p = p0;
+    for (; p + 4 <= p1; p += 4) {
+      PairKinematics k[4];
+      double oa[4][3], ob[4][3];
+      v4 D[3], d[3], ra, rb, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
+      for (int j = 0; j < 4; ++j) {
+        const Contact& c = P[p + static_cast<std::size_t>(j)];
+        k[j] = kinematics<Clumps>(cx, c, pair_rank_[p + static_cast<std::size_t>(j)], oa[j], ob[j]);
+        for (std::size_t q = 0; q < 3; ++q) {
+          D[q][j] = k[j].branch[q];
+          va[q][j] = k[j].velocity_a[q];
+          wa[q][j] = k[j].spin_a[q];
+          vb[q][j] = k[j].velocity_b[q];
+          wb[q][j] = k[j].spin_b[q];
+          t[q][j] = c.ft[q];
+          if constexpr (Clumps) {
+            oav[q][j] = oa[j][q];
+            obv[q][j] = ob[j][q];
+          }
+        }
+        ra[j] = k[j].radius_a;
+        rb[j] = k[j].radius_b;
+      }
+      for (std::size_t q = 0; q < 3; ++q) {
+        if constexpr (Clumps)
+          d[q] = D[q] + obv[q] - oav[q];
+        else
+          d[q] = D[q];
+      }
+      const v4 rs = ra + rb;
+      const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const m4 apart = d2 >= rs * rs;
+      const v4 dist = _mm256_sqrt_pd(d2);
+      const v4 delta = rs - dist;
+      const v4 inv = 1.0 / dist;
+      const v4 n[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+      const v4 Rs = ra * rb / rs;
+      const v4 sq = _mm256_sqrt_pd(Rs * delta);
+      const v4 kn = knr * sq, kt = ktr * sq;
+      const v4 fn = kn * delta * (2.0 / 3.0);
+      const v4 la = ra - 0.5 * delta, lb = -(rb - 0.5 * delta);
+      v4 arm_a[3], arm_b[3];
+      for (std::size_t q = 0; q < 3; ++q) {
+        if constexpr (Clumps) {
+          arm_a[q] = oav[q] + la * n[q];
+          arm_b[q] = obv[q] + lb * n[q];
+        } else {
+          arm_a[q] = la * n[q];
+          arm_b[q] = lb * n[q];
+        }
+      }
+      v4 vr[3];
+      {
+        const v4 pa[3] = {va[0] + wa[1] * arm_a[2] - wa[2] * arm_a[1],
+                          va[1] + wa[2] * arm_a[0] - wa[0] * arm_a[2],
+                          va[2] + wa[0] * arm_a[1] - wa[1] * arm_a[0]};
+        const v4 pb[3] = {vb[0] + wb[1] * arm_b[2] - wb[2] * arm_b[1],
+                          vb[1] + wb[2] * arm_b[0] - wb[0] * arm_b[2],
+                          vb[2] + wb[0] * arm_b[1] - wb[1] * arm_b[0]};
+        for (std::size_t q = 0; q < 3; ++q) vr[q] = pb[q] - pa[q] + cx.ed[q] * D[q];
+      }
+      const v4 vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];
+      {  // the tangential force into the new tangent plane, its magnitude kept
+        const v4 t2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+        const v4 tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+        v4 u[3];
+        for (std::size_t q = 0; q < 3; ++q) u[q] = t[q] - tn * n[q];
+        const v4 u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        const v4 s = _mm256_sqrt_pd(t2 / u2);
+        const v4 zero = {0.0, 0.0, 0.0, 0.0};
+        const m4 turn = t2 > zero, scale = u2 > zero;
+        for (std::size_t q = 0; q < 3; ++q) t[q] = turn ? (scale ? u[q] * s : u[q]) : t[q];
+      }
+      for (std::size_t q = 0; q < 3; ++q) t[q] += kt * (vr[q] - vn * n[q]) * h;
+      const v4 cap = mu * fn;
+      const v4 f2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+      const m4 sliding = f2 > cap * cap;
+      {
+        const v4 zero = {0.0, 0.0, 0.0, 0.0};
+        const v4 s = f2 > zero ? cap / _mm256_sqrt_pd(f2) : zero;
+        for (std::size_t q = 0; q < 3; ++q) t[q] = sliding ? t[q] * s : t[q];
+      }
+      for (int j = 0; j < 4; ++j) {
+        const std::size_t pj = p + static_cast<std::size_t>(j);
+        Contact& c = P[pj];
+        if (apart[j]) {
+          c.delta = delta[j];
+          c.fn = 0.0;
+          c.sliding = 0;
+          c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
+          continue;
+        }
+        c.delta = delta[j];
+        c.fn = fn[j];
+        c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
+        for (std::size_t q = 0; q < 3; ++q) {
+          c.n[q] = n[q][j];
+          c.ft[q] = t[q][j];
+        }
+        add_pair<Clumps>(c, k[j], kn[j], kt[j], pair_rank_[pj], acc, part);
+      }
+    }
+    return p;
+  }
+#endif
+
+  std::vector<Record> state_;
+  std::vector<SphereRecord> offsets_;
+  std::vector<double> acc_;
+  std::vector<PairRank> pair_rank_;
+  std::vector<std::uint32_t> body_rank_, sphere_rank_;
+  std::vector<Partial> parts_;
+  std::uint64_t revision_ = 0;
+  const Contact* pairs_at_ = nullptr;
+  std::size_t sphere_count_ = 0;
+  bool clumps_ = false;
+};
+
+}  // namespace gapstiff::dem
