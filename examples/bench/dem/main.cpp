@@ -41,6 +41,7 @@ std::size_t memory_bytes(const Simulation& s) {
   b += bytes(S.radius) + bytes(S.body);
   for (auto* v : {&S.lx, &S.ly, &S.lz, &S.ox, &S.oy, &S.oz}) b += bytes(*v);
   b += s.neighbors.memory_bytes();  // the list, its CSR index, the build scratch and history
+  b += s.streamed.memory_bytes();   // the force loop's records and per-thread force arrays
   return b;
 }
 

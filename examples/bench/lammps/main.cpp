@@ -1,22 +1,33 @@
 // gapstiff-dem-lammps-bench: the same packing, the same fixed number of steps in gapstiff and in
 // LAMMPS (1 core each, then 2: OpenMP threads for gapstiff, MPI ranks for LAMMPS), printing
 // contact updates per second (touching contacts x steps / wall time of the stepping loop), their
-// ratio, and the mean stress each code computes at the start and at the end.
+// ratio, and the mean stress each code computes at the start and at the end. gapstiff runs twice
+// per core count: with the step's streamed force loop and with the reference loop it is tested
+// against (compute_forces then gather), so the table gives both ratios from one run; the machine's
+// load average is printed with it. With --coarse the packing becomes a mixture first (coarse
+// spheres, or natural aggregates with --clumps: LAMMPS is then skipped, it has no clumps here).
 // Both start from the data file (no tangential history in either); the cell is held fixed (all
 // axes strain rate 0). Damping differs (gapstiff: local non-viscous; LAMMPS: fix viscous), so the
 // end stresses agree only as far as the packing is in equilibrium.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numeric>
 #include <optional>
+#include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "gapstiff/dem/aggregates.hpp"
+#include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/lammps_io.hpp"
 #include "gapstiff/dem/measure.hpp"
 #include "gapstiff/dem/protocol.hpp"
@@ -51,11 +62,52 @@ bool tagged(const std::string& out, const std::string& tag, std::vector<double>&
   while (is >> x) v.push_back(x);
   return !v.empty();
 }
-/// gapstiff stepping `base` for `steps` on n OpenMP threads (none without OpenMP).
+/// The sphere packing with its bodies stored in a random order (seeded): a packing whose ids are
+/// random in space, as one numbered by another code.
+Simulation shuffled(const Simulation& s, std::uint64_t seed) {
+  if (s.bodies.clumps) throw std::invalid_argument("--shuffle: clump scenes are not supported");
+  std::vector<std::size_t> order(s.bodies.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  Simulation t = s;
+  t.bodies = Bodies{};
+  t.spheres = Spheres{};
+  const Bodies& B = s.bodies;
+  for (std::size_t b : order) {
+    const auto id = add_sphere(t.bodies, t.spheres, B.phase[b], B.x[b], B.y[b], B.z[b],
+                               s.spheres.radius[b], 1.0 / (B.inv_mass[b] * B.volume[b]));
+    Bodies& T = t.bodies;
+    T.inv_mass[id] = B.inv_mass[b];
+    T.inv_inertia[id] = B.inv_inertia[b];
+    for (auto [to, from] : {std::pair{&T.vx, &B.vx},
+                            {&T.vy, &B.vy},
+                            {&T.vz, &B.vz},
+                            {&T.wx, &B.wx},
+                            {&T.wy, &B.wy},
+                            {&T.wz, &B.wz}})
+      (*to)[id] = (*from)[b];
+  }
+  t.invalidate();
+  return t;
+}
+
+/// The 1-, 5- and 15-minute load averages of the machine.
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(f >> a >> b >> c)) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
+  return buf;
+}
+
+/// gapstiff stepping `base` for `steps` on n OpenMP threads (none without OpenMP) with the force
+/// loop `loop`.
 std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int n, std::size_t nc0,
-                                double p_start) {
+                                double p_start, ForceLoop loop) {
   Row r;
-  r.code = "gapstiff";
+  r.code = loop == ForceLoop::streamed ? "gapstiff" : "reference";
   r.cores = n;
 #ifdef _OPENMP
   omp_set_num_threads(n);
@@ -67,6 +119,7 @@ std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int
 #endif
   Simulation sim = base;
   sim.step_count = 0;
+  sim.force_loop = loop;
   std::size_t nc_sum = 0;
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(steps);
@@ -135,6 +188,9 @@ int main(int argc, char** argv) {
   std::string input, lmp = "lmp", mpirun = "mpirun", work = "lammps-bench";
   std::uint64_t steps = 2000;
   int tile = 1;
+  std::uint64_t shuffle_seed = 0;
+  std::size_t coarse = 0;
+  bool clumps = false;
   std::vector<int> cores{1, 2};
   double M = 10e9, nu = 0.15, mu = 0.30;
   app.add_option("input", input,
@@ -144,6 +200,14 @@ int main(int argc, char** argv) {
   app.add_option("--tile", tile,
                  "tile the periodic packing n x n x n times first (same state, n^3 bodies)")
       ->check(CLI::Range(1, 10));
+  app.add_option(
+      "--shuffle", shuffle_seed,
+      "store the bodies in a random order drawn from this seed (after tiling; 0: as read)");
+  app.add_option("--coarse", coarse,
+                 "insert this many coarse aggregates (6 mm, as the protocol does: fines inside "
+                 "deleted, grown at 10 kPa) before the runs");
+  app.add_flag("--clumps", clumps,
+               "the aggregates are natural ones (clumps of 123 spheres; LAMMPS is skipped)");
   app.add_option("--cores", cores, "core counts to run (OpenMP threads / MPI ranks)");
   app.add_option("--lmp", lmp, "LAMMPS executable");
   app.add_option("--mpirun", mpirun, "MPI launcher for more than one LAMMPS rank");
@@ -165,6 +229,15 @@ int main(int argc, char** argv) {
     // no tangential history in either code: start both from the positions only
     if (scene.checkpoint) base = lammps::parse_data(lammps::data_text(base), input, base.material);
     if (tile > 1) base = tile_periodically(base, tile);
+    if (shuffle_seed != 0) base = shuffled(base, shuffle_seed);
+    if (coarse > 0) {
+      ProtocolSettings ps = protocol_settings_for(base);
+      const ClumpShape shape = clumps ? natural_aggregate(1) : ClumpShape{};
+      set_stage_time_step(base, ps, 5.0 * ps.preparation_stress);
+      insert_aggregates(base, place_aggregates(coarse, base.cell, ps, 1), mu, ps,
+                        clumps ? &shape : nullptr, 1);
+      base.material.friction = mu;
+    }
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-lammps-bench: " << e.what() << "\n";
     return 2;
@@ -177,33 +250,51 @@ int main(int argc, char** argv) {
   base.servo = Servo{};  // all axes strain rate 0: fixed cell
   std::size_t nc0 = 0;
   for (const auto& c : base.neighbors.pairs) nc0 += c.delta > 0;
-  std::printf("packing %s: %zu bodies, %zu contacts, p = %.9g Pa, dt = %.3g s, %llu steps\n",
-              input.c_str(), base.bodies.size(), nc0, p_start, base.dt,
-              static_cast<unsigned long long>(steps));
+  std::printf(
+      "packing %s: %zu bodies (%zu spheres), %zu contacts, p = %.9g Pa, dt = %.3g s, %llu "
+      "steps\n",
+      input.c_str(), base.bodies.size(), base.spheres.size(), nc0, p_start, base.dt,
+      static_cast<unsigned long long>(steps));
+  std::printf("load average at the start: %s; streamed force loop: %s law\n",
+              load_average().c_str(), base.streamed.vectorised() ? "AVX2" : "scalar");
 
   std::vector<Row> rows;
   for (int n : cores)
-    if (auto r = run_gapstiff(base, steps, n, nc0, p_start)) rows.push_back(*r);
-  write_lammps_run(base, work, steps);
-  for (int n : cores)
-    if (auto r = run_lammps(work, lmp, mpirun, steps, n)) rows.push_back(*r);
+    for (ForceLoop loop : {ForceLoop::streamed, ForceLoop::reference})
+      if (auto r = run_gapstiff(base, steps, n, nc0, p_start, loop)) rows.push_back(*r);
+  if (base.bodies.clumps) {
+    std::printf("clumps: LAMMPS skipped\n");
+  } else {
+    write_lammps_run(base, work, steps);
+    for (int n : cores)
+      if (auto r = run_lammps(work, lmp, mpirun, steps, n)) rows.push_back(*r);
+  }
   std::printf("\n%-9s %5s %10s %10s %16s %16s %16s\n", "code", "cores", "loop s", "contacts",
               "contact upd/s", "p start (Pa)", "p end (Pa)");
   for (const auto& r : rows)
     std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g\n", r.code.c_str(), r.cores, r.seconds,
                 r.contacts, r.rate, r.p0, r.p1);
   std::printf("\n");
+  auto find = [&rows](const std::string& code, int n) -> const Row* {
+    for (const auto& r : rows)
+      if (r.code == code && r.cores == n) return &r;
+    return nullptr;
+  };
   for (int n : cores) {
-    const Row *g = nullptr, *l = nullptr;
-    for (const auto& r : rows) {
-      if (r.cores != n) continue;
-      (r.code == "gapstiff" ? g : l) = &r;
-    }
+    const Row *g = find("gapstiff", n), *ref = find("reference", n), *l = find("lammps", n);
+    if (g && ref)
+      std::printf("%d core(s): streamed/reference speed ratio %.3f\n", n, g->rate / ref->rate);
     if (g && l)
       std::printf(
-          "%d core(s): gapstiff/LAMMPS speed ratio %.3f; p start differs by %.2e, p end by %.2e "
-          "(relative)\n",
-          n, g->rate / l->rate, (g->p0 - l->p0) / l->p0, (g->p1 - l->p1) / l->p1);
+          "%d core(s): gapstiff/LAMMPS speed ratio %.3f (reference loop %.3f); p start differs by "
+          "%.2e, p end by %.2e (relative)\n",
+          n, g->rate / l->rate, ref ? ref->rate / l->rate : 0.0, (g->p0 - l->p0) / l->p0,
+          (g->p1 - l->p1) / l->p1);
   }
+  const Row* g1 = find("gapstiff", 1);
+  for (int n : cores)
+    if (const Row* g = find("gapstiff", n); g && g1 && n > 1)
+      std::printf("streamed loop: %d threads / 1 thread %.3f\n", n, g->rate / g1->rate);
+  std::printf("load average at the end: %s\n", load_average().c_str());
   return 0;
 }

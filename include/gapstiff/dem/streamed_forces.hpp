@@ -57,8 +57,8 @@ class StreamedForces {
   /// Bytes held by the packed records, the per-thread force arrays and the pair indices.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(state_) + b(offsets_) + b(acc_) + b(pair_rank_) + b(sphere_rank_) + b(body_rank_) +
-           b(parts_);
+    return b(state_) + b(offsets_) + b(acc_) + b(pair_rank_) + b(pair_sphere_rank_) +
+           b(sphere_rank_) + b(parts_);
   }
 
   /// Contact forces and torques of every body (into B.fx ... B.tz) and the contact state of every
@@ -79,7 +79,7 @@ class StreamedForces {
       t = omp_get_thread_num();
       nt = omp_get_num_threads();
 #endif
-      pack(B, S);
+      pack(B, S, NL.body_rank.data());
       // the implicit barrier of pack's loops: every record is written before the pairs are read
       const std::size_t np = NL.pairs.size();
       const std::size_t p0 = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
@@ -92,7 +92,7 @@ class StreamedForces {
       else
         pair_range<false>(cx, NL.pairs.data(), p0, p1, acc, part);
 #pragma omp barrier
-      unpack(B, nt);
+      unpack(B, nt, NL.body_rank.data());
     }
     ForceSums out;
     Partial all;
@@ -115,9 +115,9 @@ class StreamedForces {
   struct SphereRecord {
     double ox, oy, oz, r;
   };
-  /// The ranks of a pair's two bodies (and, with clumps, of its two spheres).
+  /// The ranks of a pair's two bodies, or of its two spheres.
   struct PairRank {
-    std::uint32_t a, b, sa, sb;
+    std::uint32_t a, b;
   };
   /// One thread's sums (stress as in compute_forces: s_ij -= F_i D_j).
   struct Partial {
@@ -132,6 +132,7 @@ class StreamedForces {
       ovl = std::max(ovl, o.ovl);
     }
   };
+  static constexpr std::size_t prefetch_distance = 8;  ///< pairs ahead whose records are fetched
   struct Context {
     ContactLaw law;
     std::array<double, 3> L, ed;
@@ -158,16 +159,16 @@ class StreamedForces {
   /// The rank-ordered indices, when the list (or the scene) is not the one they were made for.
   void prepare(const Bodies& B, const Spheres& S, const NeighborList& NL) {
     if (NL.revision == revision_ && NL.pairs.data() == pairs_at_ &&
-        NL.pairs.size() == pair_rank_.size() && B.size() == body_rank_.size() &&
+        NL.pairs.size() == pair_rank_.size() && B.size() == state_.size() &&
         S.size() == sphere_count_ && B.clumps == clumps_)
       return;
     const std::size_t nb = B.size(), ns = S.size();
-    body_rank_.assign(NL.body_rank.begin(), NL.body_rank.end());
+    const std::uint32_t* body_rank = NL.body_rank.data();
     sphere_rank_.assign(B.clumps ? ns : 0, 0);
     if (B.clumps) {
       std::vector<std::uint32_t> body_of_rank(nb);
       for (std::size_t i = 0; i < nb; ++i)
-        body_of_rank[body_rank_[i]] = static_cast<std::uint32_t>(i);
+        body_of_rank[body_rank[i]] = static_cast<std::uint32_t>(i);
       std::uint32_t next = 0;
       for (std::size_t r = 0; r < nb; ++r) {
         const std::uint32_t i = body_of_rank[r];
@@ -176,13 +177,11 @@ class StreamedForces {
       }
     }
     pair_rank_.resize(NL.pairs.size());
+    pair_sphere_rank_.resize(B.clumps ? NL.pairs.size() : 0);
     for (std::size_t p = 0; p < NL.pairs.size(); ++p) {
       const Contact& c = NL.pairs[p];
-      PairRank& q = pair_rank_[p];
-      q.a = NL.body_rank[S.body[c.a]];
-      q.b = NL.body_rank[S.body[c.b]];
-      q.sa = B.clumps ? sphere_rank_[c.a] : q.a;
-      q.sb = B.clumps ? sphere_rank_[c.b] : q.b;
+      pair_rank_[p] = {body_rank[S.body[c.a]], body_rank[S.body[c.b]]};
+      if (B.clumps) pair_sphere_rank_[p] = {sphere_rank_[c.a], sphere_rank_[c.b]};
     }
     state_.resize(nb);
     offsets_.resize(B.clumps ? ns : 0);
@@ -194,10 +193,9 @@ class StreamedForces {
 
   /// The bodies' (and, with clumps, the spheres') records in rank order (inside a parallel
   /// region: each thread a share of the bodies).
-  void pack(const Bodies& B, const Spheres& S) {
+  void pack(const Bodies& B, const Spheres& S, const std::uint32_t* rank) {
     const auto nb = static_cast<std::int64_t>(B.size());
     Record* st = state_.data();
-    const std::uint32_t* rank = body_rank_.data();
     const bool clumps = B.clumps;
 #pragma omp for schedule(static)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
@@ -228,14 +226,14 @@ class StreamedForces {
     }
   }
   /// Sums the threads' force arrays into the bodies (inside a parallel region).
-  void unpack(Bodies& B, int nt) {
+  void unpack(Bodies& B, int nt, const std::uint32_t* rank) {
     const auto nb = static_cast<std::int64_t>(B.size());
     const std::size_t stride = B.size() * 6;
     const double* acc = acc_.data();
 #pragma omp for schedule(static)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
-      const double* a = acc + 6 * static_cast<std::size_t>(body_rank_[i]);
+      const double* a = acc + 6 * static_cast<std::size_t>(rank[i]);
       double f[6] = {a[0], a[1], a[2], a[3], a[4], a[5]};
       for (int t = 1; t < nt; ++t) {
         const double* o = a + static_cast<std::size_t>(t) * stride;
@@ -253,15 +251,17 @@ class StreamedForces {
   /// What the law needs of one pair, read from the records.
   template <bool Clumps>
   [[gnu::always_inline]] PairKinematics kinematics(const Context& cx, const Contact& c,
-                                                   const PairRank& q, double (&oa)[3],
+                                                   std::size_t p, double (&oa)[3],
                                                    double (&ob)[3]) const noexcept {
+    const PairRank& q = pair_rank_[p];
     const Record& A = state_[q.a];
     const Record& Bq = state_[q.b];
     PairKinematics k;
     k.branch = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
     if constexpr (Clumps) {
-      const SphereRecord& sa = offsets_[q.sa];
-      const SphereRecord& sb = offsets_[q.sb];
+      const PairRank& qs = pair_sphere_rank_[p];
+      const SphereRecord& sa = offsets_[qs.a];
+      const SphereRecord& sb = offsets_[qs.b];
       oa[0] = sa.ox, oa[1] = sa.oy, oa[2] = sa.oz;
       ob[0] = sb.ox, ob[1] = sb.oy, ob[2] = sb.oz;
       k.offset_a = oa;
@@ -282,11 +282,10 @@ class StreamedForces {
 
   /// A touching pair's share: the stress, stiffness and overlap sums in the order of
   /// compute_forces, then the force and torque on both bodies as gather takes them.
-  template <bool Clumps>
-  [[gnu::always_inline]] static void add_pair(const Contact& c, const PairKinematics& k, double kn,
-                                              double kt, const PairRank& q, double* acc,
+  [[gnu::always_inline]] static void add_pair(const Contact& c, const Vector3& D, double ra,
+                                              double rb, const double* oa, const double* ob,
+                                              double kn, double kt, const PairRank& q, double* acc,
                                               Partial& part) noexcept {
-    const Vector3& D = k.branch;
     const Vector3 F = {-c.fn * c.n[0] + c.ft[0], -c.fn * c.n[1] + c.ft[1],
                        -c.fn * c.n[2] + c.ft[2]};
     double* s = part.s;
@@ -304,9 +303,9 @@ class StreamedForces {
     part.c[2] += kn * c.n[2] * c.n[2] * D[2] * D[2];
     part.kmax = std::max(part.kmax, kn);
     part.ktmax = std::max(part.ktmax, kt);
-    part.ovl = std::max(part.ovl, c.delta / std::min(k.radius_a, k.radius_b));
-    const ContactAction on_a = contact_action(c, false, k.radius_a, k.offset_a);
-    const ContactAction on_b = contact_action(c, true, k.radius_b, k.offset_b);
+    part.ovl = std::max(part.ovl, c.delta / std::min(ra, rb));
+    const ContactAction on_a = contact_action(c, false, ra, oa);
+    const ContactAction on_b = contact_action(c, true, rb, ob);
     add_action(on_a, acc + 6 * static_cast<std::size_t>(q.a));
     add_action(on_b, acc + 6 * static_cast<std::size_t>(q.b));
   }
@@ -332,10 +331,11 @@ class StreamedForces {
     for (; p < p1; ++p) {
       Contact& c = P[p];
       double oa[3], ob[3];
-      const PairKinematics k = kinematics<Clumps>(cx, c, pair_rank_[p], oa, ob);
+      const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
       const PairForce f = cx.law.update_contact(k, cx.h, c);
       if (f.touching)
-        add_pair<Clumps>(c, k, f.stiffness.kn, f.stiffness.kt, pair_rank_[p], acc, part);
+        add_pair(c, k.branch, k.radius_a, k.radius_b, k.offset_a, k.offset_b, f.stiffness.kn,
+                 f.stiffness.kt, pair_rank_[p], acc, part);
     }
   }
 
@@ -354,26 +354,44 @@ class StreamedForces {
     const double mu = cx.law.friction(), h = cx.h;
     std::size_t p = p0;
     for (; p + 4 <= p1; p += 4) {
-      PairKinematics k[4];
       double oa[4][3], ob[4][3];
       v4 D[3], d[3], ra, rb, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
       for (int j = 0; j < 4; ++j) {
-        const Contact& c = P[p + static_cast<std::size_t>(j)];
-        k[j] = kinematics<Clumps>(cx, c, pair_rank_[p + static_cast<std::size_t>(j)], oa[j], ob[j]);
-        for (std::size_t q = 0; q < 3; ++q) {
-          D[q][j] = k[j].branch[q];
-          va[q][j] = k[j].velocity_a[q];
-          wa[q][j] = k[j].spin_a[q];
-          vb[q][j] = k[j].velocity_b[q];
-          wb[q][j] = k[j].spin_b[q];
-          t[q][j] = c.ft[q];
-          if constexpr (Clumps) {
-            oav[q][j] = oa[j][q];
-            obv[q][j] = ob[j][q];
-          }
+        const std::size_t pj = p + static_cast<std::size_t>(j);
+        const Contact& c = P[pj];
+        const PairRank& q = pair_rank_[pj];
+        const Record& A = state_[q.a];
+        const Record& Bq = state_[q.b];
+        if (pj + prefetch_distance < p1) {
+          const PairRank& ahead = pair_rank_[pj + prefetch_distance];
+          __builtin_prefetch(&state_[ahead.b]);
+          __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
         }
-        ra[j] = k[j].radius_a;
-        rb[j] = k[j].radius_b;
+        const Vector3 Dj = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
+        for (std::size_t k = 0; k < 3; ++k) {
+          D[k][j] = Dj[k];
+          t[k][j] = c.ft[k];
+        }
+        va[0][j] = A.vx, va[1][j] = A.vy, va[2][j] = A.vz;
+        wa[0][j] = A.wx, wa[1][j] = A.wy, wa[2][j] = A.wz;
+        vb[0][j] = Bq.vx, vb[1][j] = Bq.vy, vb[2][j] = Bq.vz;
+        wb[0][j] = Bq.wx, wb[1][j] = Bq.wy, wb[2][j] = Bq.wz;
+        if constexpr (Clumps) {
+          const PairRank& qs = pair_sphere_rank_[pj];
+          const SphereRecord& sa = offsets_[qs.a];
+          const SphereRecord& sb = offsets_[qs.b];
+          oa[j][0] = sa.ox, oa[j][1] = sa.oy, oa[j][2] = sa.oz;
+          ob[j][0] = sb.ox, ob[j][1] = sb.oy, ob[j][2] = sb.oz;
+          for (std::size_t k = 0; k < 3; ++k) {
+            oav[k][j] = oa[j][k];
+            obv[k][j] = ob[j][k];
+          }
+          ra[j] = sa.r;
+          rb[j] = sb.r;
+        } else {
+          ra[j] = A.r;
+          rb[j] = Bq.r;
+        }
       }
       for (std::size_t q = 0; q < 3; ++q) {
         if constexpr (Clumps)
@@ -451,7 +469,9 @@ class StreamedForces {
           c.n[q] = n[q][j];
           c.ft[q] = t[q][j];
         }
-        add_pair<Clumps>(c, k[j], kn[j], kt[j], pair_rank_[pj], acc, part);
+        const Vector3 Dj = {D[0][j], D[1][j], D[2][j]};
+        add_pair(c, Dj, ra[j], rb[j], Clumps ? oa[j] : nullptr, Clumps ? ob[j] : nullptr, kn[j],
+                 kt[j], pair_rank_[pj], acc, part);
       }
     }
     return p;
@@ -461,8 +481,8 @@ class StreamedForces {
   std::vector<Record> state_;
   std::vector<SphereRecord> offsets_;
   std::vector<double> acc_;
-  std::vector<PairRank> pair_rank_;
-  std::vector<std::uint32_t> body_rank_, sphere_rank_;
+  std::vector<PairRank> pair_rank_, pair_sphere_rank_;
+  std::vector<std::uint32_t> sphere_rank_;
   std::vector<Partial> parts_;
   std::uint64_t revision_ = 0;
   const Contact* pairs_at_ = nullptr;
