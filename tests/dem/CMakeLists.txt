@@ -18,10 +18,12 @@ gapstiff_add_catch_test(dem_static_probe_tests
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 
 # the streamed force loop against the reference loop (on the packing LAMMPS wrote)
+# (its two-thread cases ask for two threads themselves; passive waiting keeps them from spinning
+# on a busy machine)
 gapstiff_add_catch_test(dem_streamed_forces_tests
   SOURCES test_streamed_forces.cpp
   LIBS gapstiff::dem
-  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 target_compile_definitions(dem_streamed_forces_tests PRIVATE
   GAPSTIFF_LAMMPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

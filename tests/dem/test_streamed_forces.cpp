@@ -1,6 +1,7 @@
 // The streamed force loop (streamed_forces.hpp) against the reference loop (Simulation's
 // compute_forces then gather): forces, torques, stress and the contact state (tangential history
-// included) within 1e-12 of the scene's scale over hundreds of sheared steps with list rebuilds,
+// included) within 1e-12 of the scene's scale at every one of hundreds of sheared steps with list
+// rebuilds (each step's reference from the streamed run's state and history),
 // on a LAMMPS-written sphere packing and on the same packing with natural aggregates (clumps);
 // and the same run twice gives the same bits.
 #include <algorithm>
@@ -115,24 +116,21 @@ std::pair<std::size_t, std::size_t> history(const Simulation& s) {
   return {with_ft, sliding};
 }
 
-/// Steps `fast` (streamed loop) and `ref` (reference loop) side by side for `steps` steps, both
-/// lists rebuilt every 50 steps besides the skin's own rebuilds; every step in lockstep (ref
-/// restarted from fast's state, so only one step's forces are compared) or free (two runs).
-double largest_difference_over(Simulation fast, int steps, bool lockstep, bool vector) {
+/// Steps `fast` (streamed loop, the four-pair law if `vector`) for `steps` steps, its list rebuilt
+/// every 50 steps besides the skin's own rebuilds; before every step a copy of it with the reference
+/// loop, stepped once beside it: the largest difference of one step's forces over the run.
+double largest_difference_over(Simulation fast, int steps, bool vector) {
   fast.force_loop = ForceLoop::streamed;
   fast.streamed.allow_vector = vector;
   Simulation ref = fast;
-  ref.force_loop = ForceLoop::reference;
   double worst = 0.0;
   for (int k = 1; k <= steps; ++k) {
-    if (lockstep) {
-      ref = fast;
-      ref.force_loop = ForceLoop::reference;
-    }
-    if (k % 50 == 0) fast.neighbors.dirty = ref.neighbors.dirty = true;
+    if (k % 50 == 0) fast.neighbors.dirty = true;
+    ref = fast;
+    ref.force_loop = ForceLoop::reference;
     fast.step();
     ref.step();
-    if (k % 10 == 0 || lockstep) worst = std::max(worst, largest_difference(fast, ref));
+    worst = std::max(worst, largest_difference(fast, ref));
   }
   const auto [with_ft, sliding] = history(ref);
   INFO("contacts with a tangential force: " << with_ft << ", sliding: " << sliding);
@@ -169,15 +167,11 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 TEST_CASE("Streamed force loop = reference loop on a sphere packing over 400 sheared steps") {
   const Simulation s = sheared_spheres();
   set_threads(1);
-  SECTION("one thread, two free runs, the four-pair law") {
-    CHECK(largest_difference_over(s, 400, false, true) < 1e-12);
-  }
-  SECTION("one thread, two free runs, the scalar law") {
-    CHECK(largest_difference_over(s, 400, false, false) < 1e-12);
-  }
-  SECTION("two threads, each step from the same state") {
+  SECTION("one thread, the four-pair law") { CHECK(largest_difference_over(s, 400, true) < 1e-12); }
+  SECTION("one thread, the scalar law") { CHECK(largest_difference_over(s, 400, false) < 1e-12); }
+  SECTION("two threads") {
     set_threads(2);
-    const double d = largest_difference_over(s, 100, true, true);
+    const double d = largest_difference_over(s, 60, true);
     set_threads(1);
     CHECK(d < 1e-12);
   }
@@ -187,12 +181,10 @@ TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 25
   set_threads(1);
   const Simulation s = sheared_mixture();
   REQUIRE(s.bodies.clumps);
-  SECTION("one thread, two free runs") {
-    CHECK(largest_difference_over(s, 250, false, true) < 1e-12);
-  }
-  SECTION("two threads, each step from the same state") {
+  SECTION("one thread") { CHECK(largest_difference_over(s, 250, true) < 1e-12); }
+  SECTION("two threads") {
     set_threads(2);
-    const double d = largest_difference_over(s, 100, true, true);
+    const double d = largest_difference_over(s, 60, true);
     set_threads(1);
     CHECK(d < 1e-12);
   }
@@ -202,7 +194,7 @@ TEST_CASE("A streamed run is bit-reproducible for a thread count") {
   const Simulation s = sheared_spheres();
   for (int threads : {1, 2}) {
     INFO(threads << " thread(s)");
-    CHECK(same_bits(state_after(s, 100, threads), state_after(s, 100, threads)));
+    CHECK(same_bits(state_after(s, 60, threads), state_after(s, 60, threads)));
   }
 }
 

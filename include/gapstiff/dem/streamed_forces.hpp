@@ -9,13 +9,14 @@
 /// Threads: each takes a fixed contiguous share of the pairs and adds into its own force array;
 /// the arrays are then summed body by body in thread order. No two threads write the same memory,
 /// and every sum is taken in an order fixed by the pair order and the thread count, so a run is
-/// bit-reproducible for a given build and thread count. On one thread every sum is taken in the
-/// order of Simulation's reference loop (compute_forces, then gather), so the two agree bit for bit
-/// where the compiler contracts neither.
+/// bit-reproducible for a given build and thread count. On one thread every body's force and torque
+/// is summed in the order of Simulation's reference loop (compute_forces, then gather).
 ///
 /// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
-/// it gives the same bits as the scalar law.
+/// it gives the same contact state, forces and torques as the scalar law; its stress and stiffness
+/// sums are taken per lane, then over the lanes (they differ from the scalar sums in the last
+/// bits).
 #pragma once
 
 #include <algorithm>
@@ -304,6 +305,7 @@ class StreamedForces {
     part.kmax = std::max(part.kmax, kn);
     part.ktmax = std::max(part.ktmax, kt);
     part.ovl = std::max(part.ovl, c.delta / std::min(ra, rb));
+    if (!(c.delta > 0.0)) return;  // as gather: no force on the bodies at a zero overlap
     const ContactAction on_a = contact_action(c, false, ra, oa);
     const ContactAction on_b = contact_action(c, true, rb, ob);
     add_action(on_a, acc + 6 * static_cast<std::size_t>(q.a));
@@ -353,6 +355,10 @@ class StreamedForces {
     const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
     const double mu = cx.law.friction(), h = cx.h;
     std::size_t p = p0;
+    v4 stress[9], axis[3], kmax, ktmax, ovl;  // the sums of add_pair, one per lane
+    for (v4& x : stress) x = v4{0.0, 0.0, 0.0, 0.0};
+    for (v4& x : axis) x = v4{0.0, 0.0, 0.0, 0.0};
+    kmax = ktmax = ovl = v4{0.0, 0.0, 0.0, 0.0};
     for (; p + 4 <= p1; p += 4) {
       double oa[4][3], ob[4][3];
       v4 D[3], d[3], ra, rb, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
@@ -448,31 +454,70 @@ class StreamedForces {
       const v4 f2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
       const m4 sliding = f2 > cap * cap;
       {
-        const v4 zero = {0.0, 0.0, 0.0, 0.0};
-        const v4 s = f2 > zero ? cap / _mm256_sqrt_pd(f2) : zero;
+        const v4 nought = {0.0, 0.0, 0.0, 0.0};
+        const v4 s = f2 > nought ? cap / _mm256_sqrt_pd(f2) : nought;
         for (std::size_t q = 0; q < 3; ++q) t[q] = sliding ? t[q] * s : t[q];
       }
+      // the force on a, the torques on both bodies (the arms of contact_action), the sums
+      const v4 zero = {0.0, 0.0, 0.0, 0.0};
+      const m4 touching = ~apart, pushing = touching & (delta > zero);
+      v4 F[3], Fb[3], Ta[3], Tb[3];
+      for (std::size_t q = 0; q < 3; ++q) {
+        F[q] = touching ? (-fn) * n[q] + t[q] : zero;
+        Fb[q] = -1.0 * F[q];
+      }
+      Ta[0] = arm_a[1] * F[2] - arm_a[2] * F[1];
+      Ta[1] = arm_a[2] * F[0] - arm_a[0] * F[2];
+      Ta[2] = arm_a[0] * F[1] - arm_a[1] * F[0];
+      Tb[0] = arm_b[1] * Fb[2] - arm_b[2] * Fb[1];
+      Tb[1] = arm_b[2] * Fb[0] - arm_b[0] * Fb[2];
+      Tb[2] = arm_b[0] * Fb[1] - arm_b[1] * Fb[0];
+      for (std::size_t r = 0; r < 3; ++r)
+        for (std::size_t q = 0; q < 3; ++q) stress[3 * r + q] -= F[r] * D[q];
+      for (std::size_t q = 0; q < 3; ++q) {
+        const v4 cq = kn * n[q] * n[q] * D[q] * D[q];
+        axis[q] += touching ? cq : zero;
+      }
+      const v4 knt = touching ? kn : zero, ktt = touching ? kt : zero;
+      const v4 ov = touching ? delta / (ra < rb ? ra : rb) : zero;
+      kmax = kmax < knt ? knt : kmax;
+      ktmax = ktmax < ktt ? ktt : ktmax;
+      ovl = ovl < ov ? ov : ovl;
       for (int j = 0; j < 4; ++j) {
         const std::size_t pj = p + static_cast<std::size_t>(j);
         Contact& c = P[pj];
+        c.delta = delta[j];
         if (apart[j]) {
-          c.delta = delta[j];
           c.fn = 0.0;
           c.sliding = 0;
           c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
           continue;
         }
-        c.delta = delta[j];
         c.fn = fn[j];
         c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
         for (std::size_t q = 0; q < 3; ++q) {
           c.n[q] = n[q][j];
           c.ft[q] = t[q][j];
         }
-        const Vector3 Dj = {D[0][j], D[1][j], D[2][j]};
-        add_pair(c, Dj, ra[j], rb[j], Clumps ? oa[j] : nullptr, Clumps ? ob[j] : nullptr, kn[j],
-                 kt[j], pair_rank_[pj], acc, part);
+        if (!pushing[j]) continue;
+        double* fa = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].a);
+        double* fb = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].b);
+        for (std::size_t q = 0; q < 3; ++q) {
+          fa[q] += F[q][j];
+          fa[3 + q] += Ta[q][j];
+        }
+        for (std::size_t q = 0; q < 3; ++q) {
+          fb[q] += Fb[q][j];
+          fb[3 + q] += Tb[q][j];
+        }
       }
+    }
+    for (int j = 0; j < 4; ++j) {  // the lanes' sums, in lane order
+      for (std::size_t k = 0; k < 9; ++k) part.s[k] += stress[k][j];
+      for (std::size_t k = 0; k < 3; ++k) part.c[k] += axis[k][j];
+      part.kmax = std::max(part.kmax, kmax[j]);
+      part.ktmax = std::max(part.ktmax, ktmax[j]);
+      part.ovl = std::max(part.ovl, ovl[j]);
     }
     return p;
   }
