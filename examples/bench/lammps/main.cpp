@@ -45,6 +45,7 @@ struct Row {
   std::string code;
   int cores = 1;
   double seconds = 0, contacts = 0, rate = 0, p0 = 0, p1 = 0;
+  double bytes_per_body = 0;  ///< gapstiff: bodies, spheres, the list and the force loop's arrays
   bool ok = false;
 };
 
@@ -125,6 +126,15 @@ std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int
   sim.run(steps);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& c : sim.neighbors.pairs) nc_sum += c.delta > 0;
+  std::size_t bytes = sim.neighbors.memory_bytes() + sim.streamed.memory_bytes();
+  auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  for (auto* v : Bodies::double_arrays_of(sim.bodies)) bytes += held(*v);
+  bytes += held(sim.bodies.phase) + held(sim.bodies.sphere_begin) + held(sim.bodies.sphere_count);
+  for (auto* v : {&sim.spheres.radius, &sim.spheres.lx, &sim.spheres.ly, &sim.spheres.lz,
+                  &sim.spheres.ox, &sim.spheres.oy, &sim.spheres.oz})
+    bytes += held(*v);
+  bytes += held(sim.spheres.body);
+  r.bytes_per_body = static_cast<double>(bytes) / static_cast<double>(sim.bodies.size());
   r.contacts = 0.5 * static_cast<double>(nc0 + nc_sum);
   r.rate = r.contacts * static_cast<double>(steps) / r.seconds;
   r.p0 = p_start;
@@ -139,6 +149,7 @@ void write_lammps_run(const Simulation& base, const std::string& work, std::uint
   std::filesystem::create_directories(work);
   lammps::ExportOptions eo;
   eo.probe = false;
+  eo.relax_steps = 0;  // both codes step the packing as read
   lammps::export_scene(base, work + "/bench", eo);
   std::ofstream f(work + "/bench.in", std::ios::app);
   f << "compute cn all contact/atom\ncompute ncs all reduce sum c_cn\n"
@@ -269,11 +280,11 @@ int main(int argc, char** argv) {
     for (int n : cores)
       if (auto r = run_lammps(work, lmp, mpirun, steps, n)) rows.push_back(*r);
   }
-  std::printf("\n%-9s %5s %10s %10s %16s %16s %16s\n", "code", "cores", "loop s", "contacts",
-              "contact upd/s", "p start (Pa)", "p end (Pa)");
+  std::printf("\n%-9s %5s %10s %10s %16s %16s %16s %12s\n", "code", "cores", "loop s", "contacts",
+              "contact upd/s", "p start (Pa)", "p end (Pa)", "bytes/body");
   for (const auto& r : rows)
-    std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g\n", r.code.c_str(), r.cores, r.seconds,
-                r.contacts, r.rate, r.p0, r.p1);
+    std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g %12.0f\n", r.code.c_str(), r.cores,
+                r.seconds, r.contacts, r.rate, r.p0, r.p1, r.bytes_per_body);
   std::printf("\n");
   auto find = [&rows](const std::string& code, int n) -> const Row* {
     for (const auto& r : rows)
