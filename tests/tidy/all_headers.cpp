@@ -5,6 +5,7 @@
 #include <cmath>
 #include <gapstiff/cancel.hpp>
 #include <gapstiff/gapstiff.hpp>
+#include <gapstiff/io/abaqus_card.hpp>
 #include <gapstiff/io/atomic_file.hpp>
 #include <gapstiff/io/columns.hpp>
 #include <gapstiff/io/csv.hpp>
@@ -20,6 +21,7 @@
 #include <gapstiff/io/same_file.hpp>
 #include <gapstiff/io/signal_cleanup.hpp>
 #include <gapstiff/io/state_table.hpp>
+#include <gapstiff/umat_props.hpp>
 
 namespace {
 template <class T, class S>

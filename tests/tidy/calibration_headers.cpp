@@ -4,6 +4,7 @@
 // code. Built and run as part of the test suite.
 #include <cmath>
 #include <gapstiff/calibration/calibration.hpp>
+#include <gapstiff/calibration/fit_card.hpp>
 #include <gapstiff/calibration/run.hpp>
 #include <string>
 #include <vector>

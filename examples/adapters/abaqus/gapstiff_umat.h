@@ -7,7 +7,9 @@
  * (read neither). The symbol is `umat_` (the Linux Fortran mangling of UMAT);
  * tests/adapters/abaqus calls it from Fortran as `CALL UMAT(...)`.
  *
- * PROPS (1-based, stresses in the model's stress unit, SI Pa unless PROPS(11) says otherwise):
+ * PROPS (1-based, stresses in the model's stress unit, SI Pa unless PROPS(11) says otherwise;
+ * the order is gapstiff/umat_props.hpp's, which the UMAT, its driver and the *USER MATERIAL card
+ * of gapstiff-calibrate --abaqus-props share):
  *    1 A          Hardin coefficient of Eq. (11), dimensionless (Table 2's printed A x 1000)
  *    2 alpha      void-ratio exponent of Eq. (11)
  *    3 n          stress exponent of Eq. (10)

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <gapstiff/gapstiff.hpp>
 #include <gapstiff/io/format.hpp>
+#include <gapstiff/umat_props.hpp>
 #include <string>
 #include <vector>
 
@@ -19,28 +20,12 @@
 namespace gapstiff_umat {
 
 /// The material of the paths: the model's constants, the mixture, nu, the void ratio at the
-/// initial stress and the UMAT's integration rule (0 forward Euler, 1 midpoint, 2 backward Euler).
-struct PathMaterial {
-  gapstiff::Parameters<double> parameters;
-  gapstiff::Mixture mixture;
-  double nu = 0.2;
-  double e0 = 0.55;
-  int rule = 1;
-
-  /// PROPS in the order of gapstiff_umat.h.
+/// initial stress and the UMAT's integration rule (umat_props.hpp).
+struct PathMaterial : gapstiff::UmatMaterial {
+  /// PROPS in the order of gapstiff_umat.h (umat_props.hpp).
   [[nodiscard]] std::vector<double> props() const {
-    return {parameters.A,
-            parameters.alpha,
-            parameters.n,
-            parameters.eta,
-            parameters.phi_tilde,
-            mixture.psi_a,
-            mixture.rho_f,
-            mixture.rho_a,
-            nu,
-            e0,
-            parameters.sigma_r,
-            double(rule)};
+    const auto p = gapstiff::umat_props(*this);
+    return {p.begin(), p.end()};
   }
   /// The closed-form G (Pa) at void ratio e and sigma3 (Pa).
   [[nodiscard]] double closed_form(double e, double sigma3) const {

@@ -7,10 +7,15 @@
 #include <exception>
 #include <gapstiff/elasticity.hpp>
 #include <gapstiff/gapstiff.hpp>
+#include <gapstiff/umat_props.hpp>
 #include <mutex>
 #include <string>
 
 #include "gapstiff_umat.h"
+
+static_assert(GAPSTIFF_UMAT_NPROPS_MIN == gapstiff::umat_props_required &&
+                  GAPSTIFF_UMAT_NPROPS_MAX == gapstiff::umat_props_count,
+              "gapstiff_umat.h documents the PROPS of umat_props.hpp");
 
 namespace {
 
@@ -107,12 +112,12 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
              (ntens > 0 && ntens <= 6) ? DDSDDE : nullptr, ntens, 1.0, 1.0, PNEWDT);
       return;
     }
-    if (nprops < GAPSTIFF_UMAT_NPROPS_MIN || nprops > GAPSTIFF_UMAT_NPROPS_MAX) {
-      refuse(call,
-             "NPROPS = " + std::to_string(nprops) +
-                 "; expected 10 (A, alpha, n, eta, phi_tilde, psi_a, rho_f, rho_a, nu, e0), "
-                 "11 (+ sigma_r) or 12 (+ integration rule)",
-             DDSDDE, ntens, 1.0, 1.0, PNEWDT);
+
+    // --- PROPS ---------------------------------------------------------------------------------
+    // (in the order of umat_props.hpp, which gapstiff_umat.h documents)
+    const gapstiff::UmatPropsReading props = gapstiff::umat_material_of_props(PROPS, nprops);
+    if (!props.problem.empty()) {
+      refuse(call, props.problem, DDSDDE, ntens, 1.0, 1.0, PNEWDT);
       return;
     }
     if (nstatv < GAPSTIFF_UMAT_NSTATV_MIN) {
@@ -120,38 +125,12 @@ extern "C" GAPSTIFF_UMAT_API void umat_(
              ntens, 1.0, 1.0, PNEWDT);
       return;
     }
-
-    // --- PROPS ---------------------------------------------------------------------------------
-    gapstiff::Parameters<double> par{
-        PROPS[0], PROPS[1], PROPS[2],
-        PROPS[3], PROPS[4], nprops >= 11 ? PROPS[10] : gapstiff::units::reference_stress};
-    gapstiff::Mixture mix;
-    mix.psi_a = PROPS[5];
-    mix.rho_f = PROPS[6];
-    mix.rho_a = PROPS[7];
-    const double nu = PROPS[8];
-    const double e0 = PROPS[9];
-    gapstiff::Integration rule = gapstiff::Integration::midpoint;
-    if (nprops >= 12) {
-      const double code = PROPS[11];
-      if (code == 0.0) {
-        rule = gapstiff::Integration::forward_euler;
-      } else if (code == 1.0) {
-        rule = gapstiff::Integration::midpoint;
-      } else if (code == 2.0) {
-        rule = gapstiff::Integration::backward_euler;
-      } else {
-        refuse(call,
-               "PROPS(12) (integration rule) = " + num(code) +
-                   "; expected 0 (forward Euler), 1 (midpoint) or 2 (backward Euler)",
-               DDSDDE, ntens, 1.0, 1.0, PNEWDT);
-        return;
-      }
-    }
-    gapstiff::Diagnostic d = gapstiff::first_failure(
-        gapstiff::check_parameters(par), gapstiff::check_mixture(mix),
-        gapstiff::check_range("nu (PROPS(9))", nu, -1.0L, false, 0.5L, false, "(-1, 0.5)"),
-        gapstiff::check_positive("e0 (PROPS(10))", e0));
+    const gapstiff::Parameters<double>& par = props.material.parameters;
+    const gapstiff::Mixture& mix = props.material.mixture;
+    const double nu = props.material.nu;
+    const double e0 = props.material.e0;
+    const gapstiff::Integration rule = props.material.rule;
+    gapstiff::Diagnostic d = gapstiff::check_umat_material(props.material);
     if (!d.ok()) {
       refuse(call, "invalid PROPS: " + d.message(), DDSDDE, ntens, 1.0, 1.0, PNEWDT);
       return;

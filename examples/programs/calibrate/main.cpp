@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../common/cli_options.hpp"
@@ -44,6 +45,25 @@ void refuse_unused(const CLI::App& app, bool compare) {
     throw gapstiff::input_error("--nu-m",
                                 "is used by --compare only (the Mori-Tanaka and "
                                 "self-consistent models)");
+  }
+}
+
+/// The card's material options: each needed by --abaqus-props and used by it only.
+void check_card_options(const CLI::App& app) {
+  const bool card = app.count("--abaqus-props") > 0;
+  for (const char* option : {"--psi-a", "--nu", "--e0", "--rule"}) {
+    if (!card && app.count(option) > 0) {
+      throw gapstiff::input_error(option, "is used by --abaqus-props only (the card's material)");
+    }
+  }
+  const std::pair<const char*, const char*> needed[] = {{"--psi-a", "the coarse mass fraction"},
+                                                        {"--nu", "Poisson's ratio"},
+                                                        {"--e0", "the void ratio at zero strain"}};
+  for (const auto& [option, what] : needed) {
+    if (card && app.count(option) == 0) {
+      throw gapstiff::input_error(
+          option, std::string("is needed by --abaqus-props (") + what + " of the card's material)");
+    }
   }
 }
 
@@ -104,6 +124,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--fit-phi-tilde", request.fit.fit_phi_tilde,
                "estimate phi_tilde too (only if the data identify it)");
+  app.add_option("--abaqus-props", request.abaqus_props,
+                 "write the fit's Abaqus *USER MATERIAL card for libgapstiff_umat (its 12 PROPS, "
+                 "a comment per constant) to FILE; needs --psi-a, --nu, --e0");
+  using gapstiff::io::RealRange;
+  app.add_option("--psi-a", request.card.psi_a,
+                 "coarse mass fraction of the card's material (--abaqus-props)")
+      ->check(gapstiff::cli::real(RealRange{0.0, 1.0, false, true}));
+  app.add_option("--nu", request.card.nu, "Poisson's ratio of the card's material (--abaqus-props)")
+      ->check(gapstiff::cli::real(RealRange::open(-1.0, 0.5)));
+  app.add_option("--e0", request.card.e0,
+                 "void ratio at zero strain of the card's material (--abaqus-props)")
+      ->check(gapstiff::cli::real(RealRange::positive()));
+  std::string rule = "midpoint";
+  app.add_option("--rule", rule,
+                 "the card's integration rule: forward-euler, midpoint (default) or backward-euler "
+                 "(--abaqus-props)")
+      ->check(CLI::IsMember({"forward-euler", "midpoint", "backward-euler"}));
   app.add_option("--max-iterations", request.fit.max_iterations,
                  "Ceres iteration limit per stage or model (default 200)")
       ->check(gapstiff::cli::count({0, 1000000}));
@@ -113,6 +150,11 @@ int main(int argc, char** argv) {
 
   try {
     refuse_unused(app, request.compare);
+    check_card_options(app);
+    request.card.rule = rule == "forward-euler"    ? gapstiff::Integration::forward_euler
+                        : rule == "backward-euler" ? gapstiff::Integration::backward_euler
+                                                   : gapstiff::Integration::midpoint;
+    request.card.rule_source = app.count("--rule") > 0 ? "--rule" : "--rule (its default)";
     request.fit.stage = stage == "joint" ? cal::Stage::joint : cal::Stage::two_stage;
     request.fit.loss = loss == "huber"    ? cal::LossKind::huber
                        : loss == "cauchy" ? cal::LossKind::cauchy

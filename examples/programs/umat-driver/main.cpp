@@ -3,10 +3,13 @@
 // 200 kPa; an oedometric path; a small stress cycle: stress_paths.hpp), prints the secant G next
 // to the closed-form shear_modulus at each state, and plots both with gnuplot (paths_report.hpp).
 // The constants and densities are a Table 2 preset's (--preset) or a fit file's (--fit, of
-// gapstiff-calibrate --json).
+// gapstiff-calibrate --json); or the whole material is an Abaqus *USER MATERIAL card's (--props,
+// of gapstiff-calibrate --abaqus-props).
 #include <CLI/CLI.hpp>
 #include <gapstiff/calibration/fit_file.hpp>
 #include <gapstiff/gapstiff.hpp>
+#include <gapstiff/io/abaqus_card.hpp>
+#include <gapstiff/umat_props.hpp>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
   std::string rule_name = "midpoint";
   std::string out = "gapstiff-umat-paths";
   std::string fit_file;
+  std::string props_file;
   bool no_plot = false;
   app.add_option("--preset", preset_key,
                  "Table 2 preset: dem-spherical, dem-natural, "
@@ -33,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--fit", fit_file,
                  "fit file of gapstiff-calibrate --json: its constants and densities in place of "
                  "the preset's");
+  app.add_option("--props", props_file,
+                 "Abaqus *USER MATERIAL card (of gapstiff-calibrate --abaqus-props): its PROPS "
+                 "in place of the preset and the options of the material");
   using gapstiff::io::RealRange;
   app.add_option("--psi-a", psi_a, "coarse mass fraction")
       ->capture_default_str()
@@ -63,11 +70,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (rule_name == "forward-euler") {
-    s.rule = 0;
+    s.rule = gapstiff::Integration::forward_euler;
   } else if (rule_name == "midpoint") {
-    s.rule = 1;
+    s.rule = gapstiff::Integration::midpoint;
   } else if (rule_name == "backward-euler") {
-    s.rule = 2;
+    s.rule = gapstiff::Integration::backward_euler;
   } else {
     std::cerr << "gapstiff-umat-driver: unknown rule '" << rule_name << "'\n";
     return 2;
@@ -89,6 +96,29 @@ int main(int argc, char** argv) {
       s.mixture.rho_a = fit.rho_a.value_or(preset->rho_a);
       for (const std::string& n : fit.notes()) std::cerr << "gapstiff-umat-driver: " << n << '\n';
       source = "fit " + fit_file;
+    } catch (const std::exception& ex) {
+      std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
+      return 2;
+    }
+  }
+  if (!props_file.empty()) {
+    try {
+      for (const char* option : {"--fit", "--preset", "--psi-a", "--e0", "--nu", "--rule"}) {
+        if (app.count(option) > 0) {
+          throw gapstiff::input_error(option, "give either --props FILE or " + std::string(option) +
+                                                  ", not both (the card holds the whole material)");
+        }
+      }
+      const gapstiff::io::UserMaterialCard card = gapstiff::io::read_user_material_card(props_file);
+      const gapstiff::UmatPropsReading read = gapstiff::umat_material_of_props(
+          card.constants.data(), static_cast<int>(card.constants.size()));
+      if (!read.problem.empty()) throw gapstiff::input_error(props_file, read.problem);
+      const gapstiff::Diagnostic d = gapstiff::check_umat_material(read.material);
+      if (!d.ok()) throw gapstiff::input_error(props_file, "invalid PROPS: " + d.message());
+      static_cast<gapstiff::UmatMaterial&>(s) = read.material;
+      psi_a = s.mixture.psi_a;
+      rule_name = gapstiff::to_string(s.rule);
+      source = "card " + props_file;
     } catch (const std::exception& ex) {
       std::cerr << "gapstiff-umat-driver: " << ex.what() << '\n';
       return 2;

@@ -58,10 +58,11 @@ inline void print_table(std::ostream& os, const RunLabel& label, const StressPat
      << ", eps_s = " << paths.residue_eps_s << "\n";
 }
 
-/// The data file: four gnuplot index blocks (isotropic, oedometric, the end of each triaxial
+/// The data file (12 significant digits): four gnuplot index blocks (isotropic, oedometric, the end of each triaxial
 /// probe, the closed cycle's strain path).
 inline std::string paths_data(const StressPaths& paths) {
   std::ostringstream dat;
+  dat.precision(12);  // the states and moduli to compare with gapstiff-evaluate's
   dat << "# gapstiff-umat-driver: path strain p'[kPa] sigma3[kPa] e phi_a G_secant[MPa] "
          "G_closed[MPa]\n";
   auto line = [&](const PathRow& r) {

@@ -23,6 +23,7 @@
 #include "gapstiff/calibration/compare_report.hpp"
 #include "gapstiff/calibration/dataset.hpp"
 #include "gapstiff/calibration/fit.hpp"
+#include "gapstiff/calibration/fit_card.hpp"
 #include "gapstiff/calibration/fit_options.hpp"
 #include "gapstiff/calibration/group_plot.hpp"
 #include "gapstiff/calibration/group_report.hpp"
@@ -33,6 +34,7 @@
 #include "gapstiff/diagnostic.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/homogenized.hpp"
+#include "gapstiff/io/abaqus_card.hpp"
 #include "gapstiff/io/csv.hpp"
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gnuplot.hpp"
@@ -51,9 +53,11 @@ struct RunRequest {
   const Preset* preset = nullptr;  ///< the Table 2 row shown beside the fit, if any
   bool compare = false;            ///< rank every model (compare.hpp) instead of the fit
   CompareOptions compare_options{};
-  std::string json{};       ///< output paths; empty: not asked for
-  std::string residuals{};  ///< (not with compare)
-  std::string plot{};       ///< FILE.svg or FILE.png; its gnuplot script goes to FILE.gp
+  std::string json{};          ///< output paths; empty: not asked for
+  std::string residuals{};     ///< (not with compare)
+  std::string plot{};          ///< FILE.svg or FILE.png; its gnuplot script goes to FILE.gp
+  std::string abaqus_props{};  ///< the fit's *USER MATERIAL card (fit_card.hpp; one fit only)
+  CardMaterial card{};         ///< the card's material
 };
 
 /// What a run leaves: the text for standard output, the outputs to commit (all or none), and
@@ -130,7 +134,12 @@ inline void check_outputs(const RunRequest& r) {
                          {{"--json", r.json},
                           {"--residuals", r.residuals},
                           {"--plot", r.plot},
-                          {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"}});
+                          {"--plot (its script)", r.plot.empty() ? "" : r.plot + ".gp"},
+                          {"--abaqus-props", r.abaqus_props}});
+  if (!r.abaqus_props.empty() && (r.compare || !r.read.group_by.empty())) {
+    throw input_error("--abaqus-props", std::string("writes the card of one fit: not with ") +
+                                            (r.compare ? "--compare" : "--group-by"));
+  }
 }
 
 /// The comparison's options for these data: the request's, with the phi_tilde the fits would
@@ -230,9 +239,16 @@ inline RunOutcome run_fit(const RunRequest& r, const Dataset& data) {
                           ".gp (data + script) instead of the picture");
     }
   }
+  const std::string json = json_report(data, result, ctx).dump(2) + "\n";
   if (!r.json.empty()) {
-    out.outputs.add(r.json, json_report(data, result, ctx).dump(2) + "\n");
+    out.outputs.add(r.json, json);
     lines.push_back("json: " + r.json);
+  }
+  if (!r.abaqus_props.empty()) {
+    // The card of the fit file as its readers read it: the same constants, bit for bit.
+    const FitFile fit = parse_fit_file(json, r.json.empty() ? r.input : r.json);
+    out.outputs.add(r.abaqus_props, io::user_material_card(umat_card(fit, r.card)));
+    lines.push_back("Abaqus *USER MATERIAL card: " + r.abaqus_props);
   }
   if (!r.residuals.empty()) {
     out.outputs.add(r.residuals, residual_csv(data, result));
