@@ -1,12 +1,16 @@
 // G with its uncertainty (prediction.hpp): the delta-method confidence interval against a
 // Monte-Carlo interval drawn from the fit's covariance, the prediction interval's coverage of a
-// fresh noisy measurement over seeded synthetic data sets, arrays against scalars.
+// fresh noisy measurement over seeded synthetic data sets, arrays against scalars; the confidence
+// band of the calibration picture's curves.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "gapstiff/calibration/calibration.hpp"
+#include "gapstiff/calibration/plot.hpp"
 #include "gapstiff/calibration/prediction.hpp"
 
 // After the Ceres headers: glog defines its own CHECK, which Catch's must replace here.
@@ -115,4 +119,48 @@ TEST_CASE("intervals over an array of states equal those of each state alone", "
   cal::FitUncertainty none = u;
   none.dof = 0.0;
   CHECK_THROWS_AS(cal::shear_modulus_interval(none, mixture, state), gapstiff::input_error);
+}
+
+TEST_CASE("panel (b)'s curves are drawn inside their 95 % confidence band", "[prediction][plot]") {
+  const cal::Dataset d = cal::synthesize(preset, cal::paper_design(preset.key), 0.03, 11);
+  const cal::FitResult r = cal::calibrate(d);
+  REQUIRE(r.converged);
+  const cal::FitUncertainty u = cal::uncertainty_of(r);
+  const cal::PlotLayout L = cal::plot_layout(d, r);
+  REQUIRE(L.structure);
+  const std::string script = cal::gnuplot_script(d, r, "fit.svg", "t");
+  CHECK_THAT(script, Catch::Matchers::Contains("u 1:3:4 w filledcurves"));
+  for (std::size_t level = 0; level < L.levels.size(); ++level) {
+    // The curve's data lines in the script: phi_a, G, lower and upper end of the band (MPa).
+    const std::string head = "$C" + std::to_string(level) + " << EOD\n";
+    const auto begin = script.find(head);
+    REQUIRE(begin != std::string::npos);
+    std::istringstream block(script.substr(
+        begin + head.size(), script.find("EOD\n", begin + head.size()) - (begin + head.size())));
+    int lines = 0;
+    for (std::string line; std::getline(block, line); ++lines) {
+      std::istringstream in(line);
+      double phi = 0, G = 0, lower = 0, upper = 0;
+      in >> phi >> G >> lower >> upper;
+      REQUIRE(in);
+      INFO("level " << level << " line " << lines << ": " << line);
+      CHECK((lower < G && G < upper));
+      if (lines % 50 != 0) continue;
+      // At a few points: prediction.hpp's interval at a soil of e_m = e_ref and this phi_a,
+      // built here from Eq. (2) with unequal densities (the band depends on e_m and phi_a only).
+      const double e_m = L.e_ref;
+      const double e = e_m * (1 - phi) / (1 + phi * e_m);
+      const double rho_f = 2650, rho_a = 2710;
+      const double solids_a = phi * (1 + e);  // the aggregates' share of the solid volume
+      const gapstiff::Mixture m{
+          solids_a * rho_a / (solids_a * rho_a + (1 - solids_a) * rho_f), rho_f, rho_a, {}};
+      REQUIRE_THAT(gapstiff::matrix_void_ratio(e, m.psi_a, rho_f, rho_a), WithinRel(e_m, 1e-12));
+      const auto at =
+          cal::shear_modulus_interval(u, m, gapstiff::State<double>(e, L.levels[level]));
+      CHECK_THAT(G, WithinRel(at.G / 1e6, 1e-7));  // 8 significant digits in the script
+      CHECK_THAT(lower, WithinRel(at.confidence_lower / 1e6, 1e-7));
+      CHECK_THAT(upper, WithinRel(at.confidence_upper / 1e6, 1e-7));
+    }
+    CHECK(lines == 201);
+  }
 }

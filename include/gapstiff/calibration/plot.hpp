@@ -8,7 +8,9 @@
 /// the pure fines) and to its stress level: G* = G (e_m / e_ref)^alpha (sigma_level / sigma3_m)^n,
 /// so points and curves compare like with like; the curve is
 /// G(phi_a) = A sigma_r e_ref^-alpha (sigma_level / sigma_r)^n (phi_tilde / (phi_tilde -
-/// phi_a))^eta. Output is a self-contained gnuplot script (data in datablocks) rendered by gnuplot
+/// phi_a))^eta, drawn inside its 95 % confidence band (prediction.hpp: the delta method on ln G
+/// with the fit's covariance, Student's t with its degrees of freedom) where the fit has degrees
+/// of freedom left. Output is a self-contained gnuplot script (data in datablocks) rendered by gnuplot
 /// to SVG or PNG (pngcairo), started without a shell (io/gnuplot.hpp). Where gnuplot is absent
 /// the script is still written so the user can run it.
 #pragma once
@@ -17,6 +19,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -26,10 +29,12 @@
 #include "gapstiff/calibration/fit_result.hpp"
 #include "gapstiff/calibration/outliers.hpp"
 #include "gapstiff/calibration/parameter_vector.hpp"
+#include "gapstiff/calibration/prediction.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gnuplot.hpp"
 #include "gapstiff/io/picture.hpp"
+#include "gapstiff/units.hpp"
 
 namespace gapstiff::calibration {
 
@@ -95,7 +100,8 @@ struct PlotLayout {
   double phi_end = 0.0;             ///< panel (b)'s phi_a range
   double lo = 1e300, hi = 0.0;      ///< panel (a)'s range, MPa
   double e_lo = 1e300, e_hi = 0.0;  ///< panel (b)'s e_m range (pure fines)
-  std::vector<std::size_t> outliers;  ///< rows flagged as outliers
+  std::vector<std::size_t> outliers;          ///< rows flagged as outliers
+  std::optional<FitUncertainty> uncertainty;  ///< the curves' bands (none without dof left)
 };
 
 /// The layout of the picture of fit `r` of data `d`; throws std::invalid_argument when the fit is
@@ -136,6 +142,9 @@ inline PlotLayout plot_layout(const Dataset& d, const FitResult& r) {
   L.e_lo = 0.97 * L.e_lo;
   L.e_hi = 1.03 * L.e_hi;
   L.outliers = outlier_rows(r);
+  if (r.residual_dof > 0 && std::isfinite(r.residual_variance) && r.covariance.allFinite()) {
+    L.uncertainty = uncertainty_of(r);
+  }
   return L;
 }
 
@@ -147,30 +156,50 @@ inline double normalised_G(const Dataset& d, const PlotLayout& L, std::size_t i)
   return m.G * void_factor * std::pow(lv / (m.mu_sigma * m.sigma3), L.p.n);
 }
 
-/// One point of a fitted curve of panel (b): phi_a (or e_m for pure fines) and G, Pa.
+/// One point of a fitted curve of panel (b): phi_a (or e_m for pure fines), G and its 95 %
+/// confidence band (NaN where the layout has no uncertainty), Pa.
 struct CurvePoint {
   double x;
   double G;
+  double G_lower = std::numeric_limits<double>::quiet_NaN();
+  double G_upper = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// A soil of matrix void ratio e_m and coarse volume fraction phi_a, as the model's inputs: the
+/// void ratio from Eq. (2), e = e_m (1 - phi_a) / (1 + phi_a e_m), and equal particle densities
+/// (only their ratio enters), so that psi_a is the aggregates' share of the solids phi_a (1 + e).
+struct SoilAt {
+  Mixture mixture;
+  double e;
+};
+inline SoilAt soil_at(double e_m, double phi_a) {
+  const double e = e_m * (1.0 - phi_a) / (1.0 + phi_a * e_m);
+  return {Mixture{phi_a * (1.0 + e), units::quartz_density, units::quartz_density, {}}, e};
+}
+
 /// The fitted curve of stress level `level` in panel (b), `steps` + 1 points: G against phi_a
-/// from 0 to phi_end at e_m = e_ref, or for pure fines G against e_m over the data's range.
+/// from 0 to phi_end at e_m = e_ref, or for pure fines G against e_m over the data's range; with
+/// the layout's uncertainty, each point's confidence interval (shear_modulus_interval).
 inline std::vector<CurvePoint> level_curve(const PlotLayout& L, std::size_t level,
                                            int steps = 200) {
   const Parameters<double>& p = L.p;
   std::vector<CurvePoint> c;
   c.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
-    if (L.structure) {
-      const double phi = L.phi_end * k / steps;
-      const double gm = p.A * p.sigma_r * std::pow(L.e_ref, -p.alpha) *
-                        std::pow(L.levels[level] / p.sigma_r, p.n);
-      c.push_back({phi, gm * std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta)});
-    } else {
-      const double e = L.e_lo + (L.e_hi - L.e_lo) * k / steps;
-      c.push_back({e, p.A * p.sigma_r * std::pow(e, -p.alpha) *
-                          std::pow(L.levels[level] / p.sigma_r, p.n)});
+    const double x = L.structure ? L.phi_end * k / steps : L.e_lo + (L.e_hi - L.e_lo) * k / steps;
+    const double e_m = L.structure ? L.e_ref : x;
+    const double phi = L.structure ? x : 0.0;
+    const double gm =
+        p.A * p.sigma_r * std::pow(e_m, -p.alpha) * std::pow(L.levels[level] / p.sigma_r, p.n);
+    CurvePoint point{x, L.structure ? gm * std::pow(p.phi_tilde / (p.phi_tilde - phi), p.eta) : gm};
+    if (L.uncertainty) {
+      const SoilAt soil = soil_at(e_m, phi);
+      const auto band = shear_modulus_interval(*L.uncertainty, soil.mixture,
+                                               State<double>(soil.e, L.levels[level]));
+      point.G_lower = band.confidence_lower;
+      point.G_upper = band.confidence_upper;
     }
+    c.push_back(point);
   }
   return c;
 }
@@ -184,8 +213,9 @@ inline const char* level_color(std::size_t l) {
 }
 
 /// The data blocks: per stress level, $<prefix>Ll (G_model G_measured phi_a G_normalised, MPa)
-/// and the fitted curve $<prefix>Cl (G against phi_a, or against e_m for pure fines: the paper's
-/// Fig. 8); the prefix keeps the blocks of several fits in one script apart.
+/// and the fitted curve $<prefix>Cl (phi_a, or e_m for pure fines: the paper's Fig. 8; G; with
+/// an uncertainty, the lower and upper ends of its 95 % confidence band; MPa); the prefix keeps
+/// the blocks of several fits in one script apart.
 inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const PlotLayout& L,
                                     const std::string& prefix = "") {
   std::string s;
@@ -199,7 +229,11 @@ inline std::string plot_data_blocks(const Dataset& d, const FitResult& r, const 
     }
     s += "EOD\n";
     s += "$" + prefix + "C" + std::to_string(l) + " << EOD\n";
-    for (const CurvePoint& c : level_curve(L, l)) s += g(c.x, 8) + " " + g(c.G / 1e6, 8) + "\n";
+    for (const CurvePoint& c : level_curve(L, l)) {
+      s += g(c.x, 8) + " " + g(c.G / 1e6, 8);
+      if (L.uncertainty) s += " " + g(c.G_lower / 1e6, 8) + " " + g(c.G_upper / 1e6, 8);
+      s += "\n";
+    }
     s += "EOD\n";
   }
   if (!L.outliers.empty()) {
@@ -294,9 +328,19 @@ inline std::string panel_against_structure(const Dataset& d, const FitResult& r,
         ", η = " + g(r.parameters[eta_index].value, 3) + ", φ̃_a = " + g(L.p.phi_tilde, 3);
   }
   s += "plot NaN w l lc rgb '#333333' lw 2 title '" + model_title + "'";
+  if (L.uncertainty) {
+    s += ", \\\n     NaN w filledcurves fc rgb '#333333' fs transparent solid 0.2 noborder "
+         "title '95 % confidence'";
+  }
   for (std::size_t l = 0; l < L.levels.size(); ++l) {
     const std::string c = level_color(l);
     const std::string li = std::to_string(l);
+    if (L.uncertainty) {
+      s += ", \\\n     $";
+      s += prefix;
+      s += "C" + li;
+      s += " u 1:3:4 w filledcurves fc rgb '" + c + "' fs transparent solid 0.2 noborder notitle";
+    }
     s += ", \\\n     $";
     s += prefix;
     s += "C" + li;
