@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gapstiff/calibration/calibration.hpp"
@@ -23,11 +24,11 @@ namespace {
 
 const gapstiff::Preset& preset = gapstiff::presets::ruan_et_al;
 
-cal::FitResult fit_of(std::uint64_t seed, bool fit_phi_tilde) {
+cal::FitResult fit_of(std::uint64_t seed, bool fit_phi_tilde, double noise = 0.03) {
   cal::FitOptions o;
   o.fit_phi_tilde = fit_phi_tilde;
   const cal::FitResult r =
-      cal::calibrate(cal::synthesize(preset, cal::paper_design(preset.key), 0.03, seed), o);
+      cal::calibrate(cal::synthesize(preset, cal::paper_design(preset.key), noise, seed), o);
   REQUIRE(r.converged);
   return r;
 }
@@ -37,46 +38,93 @@ const gapstiff::State<double> state(0.62, 150e3);
 
 }  // namespace
 
+namespace {
+
+/// The 2.5 and 97.5 % quantiles of G over 10^5 draws of theta ~ N(theta_hat, V), by the
+/// eigenvectors of V (semi-definite: zero rows where not estimated), widened by t/z so that the
+/// quantiles of ln G are the t interval's ends where ln G is linear in theta: of the model's G
+/// (`linearised` false), or of the first-order expansion exp(ln G + g' d theta) with the
+/// sensitivity g written out here (Eqs. 10-17).
+std::pair<double, double> monte_carlo_interval(const cal::FitResult& r, bool linearised) {
+  const cal::FitUncertainty u = cal::uncertainty_of(r);
+  std::array<double, 5> theta{};
+  for (int k = 0; k < 5; ++k) theta[k] = cal::to_theta(k, r.parameters[k].value);
+  const gapstiff::Parameters<double> p = u.constants;
+  const double e_m =
+      gapstiff::matrix_void_ratio(state.e, mixture.psi_a, mixture.rho_f, mixture.rho_a);
+  const double phi =
+      gapstiff::coarse_volume_fraction(state.e, mixture.psi_a, mixture.rho_f, mixture.rho_a);
+  const std::array<double, 5> g{1.0, -std::log(e_m), std::log(state.sigma3 / p.sigma_r),
+                                std::log(p.phi_tilde / (p.phi_tilde - phi)),
+                                -p.eta * phi / (p.phi_tilde * (p.phi_tilde - phi))};
+  const double ln_G = std::log(gapstiff::shear_modulus(p, mixture, state));
+  const Eigen::SelfAdjointEigenSolver<cal::ThetaMatrix> eig(r.covariance);
+  const cal::ThetaMatrix L =
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const double z975 = 1.959963984540054;
+  const double widen = u.t_quantile() / z975;
+  cal::PortableNormal normal(20261217);
+  const int draws = 100000;
+  std::vector<double> G(draws);
+  for (int i = 0; i < draws; ++i) {
+    Eigen::Matrix<double, 5, 1> z;
+    for (int k = 0; k < 5; ++k) z(k) = normal();
+    const Eigen::Matrix<double, 5, 1> dt = widen * (L * z);
+    std::array<double, 5> v{};
+    double first_order = ln_G;
+    for (int k = 0; k < 5; ++k) {
+      v[k] = cal::from_theta(k, theta[k] + dt(k));
+      first_order += g[k] * dt(k);
+    }
+    G[i] = linearised
+               ? std::exp(first_order)
+               : gapstiff::shear_modulus(cal::parameters_of_values(v, r.sigma_r), mixture, state);
+  }
+  std::sort(G.begin(), G.end());
+  return {G[static_cast<std::size_t>(0.025 * draws)], G[static_cast<std::size_t>(0.975 * draws)]};
+}
+
+/// The distance of each end of the Monte-Carlo interval from the delta method's, as a fraction
+/// of the delta method's width: (lower, upper).
+std::pair<double, double> distance(const cal::FitResult& r, bool linearised) {
+  const auto d = cal::shear_modulus_interval(cal::uncertainty_of(r), mixture, state);
+  const auto [lo, hi] = monte_carlo_interval(r, linearised);
+  const double width = d.confidence_upper - d.confidence_lower;
+  REQUIRE(width > 0.0);
+  return {std::abs(lo - d.confidence_lower) / width, std::abs(hi - d.confidence_upper) / width};
+}
+
+}  // namespace
+
 TEST_CASE("the delta-method interval equals a Monte-Carlo interval from the covariance",
           "[prediction][monte-carlo]") {
-  // phi_tilde given (the bundled data's e_min_a): within 2 % of the width. phi_tilde fitted: ln xi
-  // is curved in phi_tilde over its wide interval, and the Monte-Carlo interval sits 2.3 % of
-  // the width above the linearized one at this state (Monte-Carlo noise: ~0.2 %): within 3 %.
-  for (const bool fit_pt : {false, true}) {
-    INFO("phi_tilde fitted: " << fit_pt);
-    const double tolerance = fit_pt ? 0.03 : 0.02;
-    const cal::FitResult r = fit_of(11, fit_pt);
-    const cal::FitUncertainty u = cal::uncertainty_of(r);
-    const auto d = cal::shear_modulus_interval(u, mixture, state);
-    // theta ~ N(theta_hat, V) by the eigenvectors of V (semi-definite: zero rows where not
-    // estimated), widened by t/z so that the draws' 2.5 and 97.5 % quantiles of ln G are the
-    // t interval's ends where ln G is linear in theta.
-    std::array<double, 5> theta{};
-    for (int k = 0; k < 5; ++k) theta[k] = cal::to_theta(k, r.parameters[k].value);
-    const Eigen::SelfAdjointEigenSolver<cal::ThetaMatrix> eig(r.covariance);
-    const cal::ThetaMatrix L =
-        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-    const double z975 = 1.959963984540054;
-    const double widen = u.t_quantile() / z975;
-    cal::PortableNormal normal(20261217);
-    const int draws = 100000;
-    std::vector<double> G(draws);
-    for (int i = 0; i < draws; ++i) {
-      Eigen::Matrix<double, 5, 1> z;
-      for (int k = 0; k < 5; ++k) z(k) = normal();
-      const Eigen::Matrix<double, 5, 1> dt = widen * (L * z);
-      std::array<double, 5> v{};
-      for (int k = 0; k < 5; ++k) v[k] = cal::from_theta(k, theta[k] + dt(k));
-      G[i] = gapstiff::shear_modulus(cal::parameters_of_values(v, r.sigma_r), mixture, state);
-    }
-    std::sort(G.begin(), G.end());
-    const double lo = G[static_cast<std::size_t>(0.025 * draws)];
-    const double hi = G[static_cast<std::size_t>(0.975 * draws)];
-    const double width = d.confidence_upper - d.confidence_lower;
-    CHECK(width > 0.0);
-    CHECK(std::abs(lo - d.confidence_lower) < tolerance * width);
-    CHECK(std::abs(hi - d.confidence_upper) < tolerance * width);
+  // Within 2 % of the width (Monte-Carlo noise of an end: ~0.2 %). Measured: phi_tilde given,
+  // 3 % noise: 0.1 %; phi_tilde fitted on data with 1 % noise (its standard error 0.003):
+  // 0.8 / 0.9 %.
+  for (const auto& [noise, fit_pt] : {std::pair<double, bool>{0.03, false}, {0.01, true}}) {
+    INFO("noise " << noise << ", phi_tilde fitted: " << fit_pt);
+    const auto [lower, upper] = distance(fit_of(11, fit_pt, noise), false);
+    INFO("lower end " << 100 * lower << " %, upper end " << 100 * upper << " % of the width");
+    CHECK(lower < 0.02);
+    CHECK(upper < 0.02);
   }
+}
+
+TEST_CASE("with phi_tilde loosely determined, the delta method is the first-order expansion",
+          "[prediction][monte-carlo]") {
+  // phi_tilde fitted on data with 3 % noise (its standard error 0.009): ln xi is curved in
+  // phi_tilde over that range, and the model's Monte-Carlo interval sits 2.3 / 2.4 % of the
+  // width below the linearised one; the first-order expansion's Monte-Carlo interval equals
+  // the delta method's (0.1 %), so the difference is the model's curvature: 3 % there.
+  const cal::FitResult r = fit_of(11, true);
+  const auto [lin_lower, lin_upper] = distance(r, true);
+  INFO("first order: " << 100 * lin_lower << " / " << 100 * lin_upper << " % of the width");
+  CHECK(lin_lower < 0.02);
+  CHECK(lin_upper < 0.02);
+  const auto [lower, upper] = distance(r, false);
+  INFO("model: " << 100 * lower << " / " << 100 * upper << " % of the width");
+  CHECK(lower < 0.03);
+  CHECK(upper < 0.03);
 }
 
 TEST_CASE("the 95 % prediction interval covers a fresh measurement in 92-98 % of 200 data sets",
