@@ -50,8 +50,9 @@ set(_package "${GAPSTIFF_PYTHON_DIR}/gapstiff")
 
 # NO_EXTRAS: no link-time optimisation (GCC's LTO link step compiles without the vector flags
 # below: the array kernel ran at half speed).
-pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp errors.cpp)
-target_link_libraries(gapstiff_python PRIVATE gapstiff::core)
+pybind11_add_module(gapstiff_python MODULE NO_EXTRAS module.cpp model.cpp types.cpp errors.cpp
+                    fit.cpp)
+target_link_libraries(gapstiff_python PRIVATE gapstiff::core nlohmann_json::nlohmann_json)
 set_target_properties(gapstiff_python PROPERTIES
   OUTPUT_NAME _gapstiff
   LIBRARY_OUTPUT_DIRECTORY "${_package}")

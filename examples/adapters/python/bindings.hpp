@@ -21,6 +21,9 @@ void bind_types(py::module_& m);
 /// Registers the model's functions (Eqs. 1-4, 10-17).
 void bind_model(py::module_& m);
 
+/// Registers read_fit, Fit and Prediction: a fit file and G with its intervals (fit.cpp).
+void bind_fit(py::module_& m);
+
 /// The constants of a call: `preset` (a Preset, its key, or None for gapstiff-evaluate's default
 /// dem-spherical) gives the parameters and the densities; `parameters` (a Parameters or None)
 /// replaces its parameters.

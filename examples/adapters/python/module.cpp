@@ -18,6 +18,7 @@ PYBIND11_MODULE(_gapstiff, m) {
   gapstiff::python::register_error_translation();
   gapstiff::python::bind_types(m);
   gapstiff::python::bind_model(m);
+  gapstiff::python::bind_fit(m);
   pybind11::module_ units =
       m.def_submodule("units", "SI conversions at the edges (gapstiff works in SI: Pa, kg/m^3).");
   units.attr("Pa") = gapstiff::units::Pa;

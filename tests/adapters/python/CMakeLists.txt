@@ -17,7 +17,7 @@ set(_environment
   "GAPSTIFF_EVALUATE=$<TARGET_FILE:gapstiff_evaluate>")
 set(_files model arrays refusals resources stub)
 if(TARGET gapstiff_python_calibration AND TARGET gapstiff_calibrate)
-  list(APPEND _files calibration)
+  list(APPEND _files calibration fit)
   list(APPEND _environment "GAPSTIFF_CALIBRATE=$<TARGET_FILE:gapstiff_calibrate>")
 endif()
 if(TARGET gapstiff_python_dem AND TARGET gapstiff-dem-probe)

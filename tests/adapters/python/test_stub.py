@@ -73,7 +73,7 @@ def docstring_parameters(function):
 def test_stub_functions_have_the_runtime_signatures():
     names = top_level_names(stub("__init__.pyi"))
     functions = [n for n in gs.__all__ if inspect.isroutine(getattr(gs, n))]
-    assert len(functions) == 20
+    assert len(functions) == 21
     for name in functions:
         node = names[name]
         assert isinstance(node, ast.FunctionDef), name
@@ -88,7 +88,8 @@ def test_stub_functions_have_the_runtime_signatures():
 def test_stub_classes_have_the_runtime_members():
     names = top_level_names(stub("__init__.pyi"))
     for name in ("Parameters", "Mixture", "Preset", "Evaluation", "ShearModulusGradient",
-                 "InvalidState", "InputError", "Calibration", "Comparison"):
+                 "InvalidState", "InputError", "Calibration", "Comparison", "Fit",
+                 "Prediction"):
         node = names[name]
         assert isinstance(node, ast.ClassDef), name
         members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}

@@ -266,6 +266,70 @@ def matrix_sustained_limit(e_max_a: _Values, *, out: _Out = None) -> _Result:
 def densest_packing_fraction(e_min_a: _Values, *, out: _Out = None) -> _Result:
     """phi_tilde, Eq. (14b)."""
 
+class Prediction:
+    """G (Pa) with its 95 % intervals at states (Eq. 12 + Eq. 17 with a fit's constants): arrays
+    of the states' broadcast shape (numpy scalars for scalar states)."""
+
+    @property
+    def G(self) -> _Result: ...
+    @property
+    def se_ln_G(self) -> _Result: ...
+    @property
+    def confidence_lower(self) -> _Result: ...
+    @property
+    def confidence_upper(self) -> _Result: ...
+    @property
+    def prediction_lower(self) -> _Result: ...
+    @property
+    def prediction_upper(self) -> _Result: ...
+
+class Fit:
+    """A fit file of gapstiff-calibrate --json (Eqs. 10-17): its constants, the covariance of
+    theta = (ln A, alpha, n, eta, phi_tilde), the residual variance of ln G and its degrees of
+    freedom; predict() gives G with its intervals (the library's prediction.hpp)."""
+
+    @property
+    def source(self) -> str: ...
+    @property
+    def input(self) -> str: ...
+    @property
+    def stage(self) -> str: ...
+    @property
+    def n_rows(self) -> int: ...
+    @property
+    def confidence(self) -> float: ...
+    @property
+    def parameters(self) -> Parameters: ...
+    @property
+    def status(self) -> Dict[str, str]: ...
+    @property
+    def theta_names(self) -> Tuple[str, ...]: ...
+    @property
+    def covariance(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def residual_variance(self) -> float: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def rho_f(self) -> Optional[float]: ...
+    @property
+    def rho_a(self) -> Optional[float]: ...
+    @property
+    def notes(self) -> List[str]: ...
+    def predict(
+        self,
+        e: _Values,
+        sigma3: _Values,
+        psi_a: Optional[_Values] = None,
+        mu_sigma: _Values = 1.0,
+        *,
+        rho_f: Optional[float] = None,
+        rho_a: Optional[float] = None,
+    ) -> Prediction: ...
+
+def read_fit(path: Union[str, "os.PathLike[str]"]) -> Fit:
+    """The fit file of gapstiff-calibrate --json (Eqs. 10-17); InputError names a refused file."""
+
 class Calibration:
     """A fit of the model's constants (Eqs. 10-17); report and to_dict() are gapstiff-calibrate's
     text and --json."""
