@@ -2,7 +2,7 @@
 the layout of the paper's Table 2) on examples/data/dem-spherical.csv and draw the fit with
 matplotlib, the two panels of gapstiff-calibrate --plot: (a) measured against predicted G,
 (b) G normalised to the reference matrix void ratio against phi_a per stress level, with the
-fitted curves of Eq. (12) + Eq. (17).
+fitted curves of Eq. (12) + Eq. (17) inside their 95 % confidence bands.
 
     PYTHONPATH=build/release/python /usr/bin/python3 examples/python/main_job.py [DATA.csv] [OUT.png]
 """
@@ -40,6 +40,8 @@ def main():
         b.scatter(d["x"][rows], d["G_normalised_Pa"][rows] / 1e6, color=color, s=18, label=label)
         curve = d["curves"][level]
         b.plot(curve["x"], curve["G_Pa"] / 1e6, color=color, lw=1.2)
+        b.fill_between(curve["x"], curve["G_lower_Pa"] / 1e6, curve["G_upper_Pa"] / 1e6,
+                       color=color, alpha=0.2, lw=0)
     a.set(xlabel="G predicted (MPa)", ylabel="G measured (MPa)", xlim=(lo, hi), ylim=(lo, hi),
           title="(a) measured against predicted")
     against = "phi_a" if d["against"] == "phi_a" else "e_m"

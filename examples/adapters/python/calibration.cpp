@@ -263,6 +263,9 @@ py::dict picture_data(const Calibration& c) {
     one["level_Pa"] = L.levels[l];
     one["x"] = per_row(curve.size(), [&](std::size_t k) { return curve[k].x; });
     one["G_Pa"] = per_row(curve.size(), [&](std::size_t k) { return curve[k].G; });
+    // the 95 % confidence band (NaN where the fit has no degrees of freedom left)
+    one["G_lower_Pa"] = per_row(curve.size(), [&](std::size_t k) { return curve[k].G_lower; });
+    one["G_upper_Pa"] = per_row(curve.size(), [&](std::size_t k) { return curve[k].G_upper; });
     curves.append(one);
   }
   d["curves"] = curves;
@@ -433,7 +436,8 @@ PYBIND11_MODULE(_calibration, m) {
            "What gapstiff-calibrate --plot draws: (a) G measured against G_model_Pa; (b) "
            "G_normalised_Pa (G at e_m = e_ref and at its stress level) against x (phi_a, or "
            "e_m for pure fines) per stress level (levels_Pa, each row's level), with each "
-           "level's fitted curve (curves); range_Pa of panel (a).")
+           "level's fitted curve (curves: x, G_Pa and its 95 % confidence band G_lower_Pa, "
+           "G_upper_Pa); range_Pa of panel (a).")
       .def("__str__",
            [](const Calibration& c) { return cal::text_report(c.data, c.fit, c.context()); })
       .def("__repr__", [](const Calibration& c) {
