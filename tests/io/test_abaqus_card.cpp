@@ -115,6 +115,10 @@ TEST_CASE("a damaged *USER MATERIAL card is refused by file:line", "[io][abaqus]
              Contains("m.inp:1: error: *USER MATERIAL has no CONSTANTS=N parameter"));
   CHECK_THAT(refusal("*USER MATERIAL, CONSTANTS=2.5\n 1.5\n"),
              Contains("m.inp:1: error: CONSTANTS = '2.5' is not a whole number"));
+  CHECK_THAT(refusal("*USER MATERIAL, CONSTANTS=-3\n 1.5\n"),
+             Contains("m.inp:1: error: CONSTANTS = '-3' is not a whole number from 1 to 10000"));
+  CHECK_THAT(refusal("*USER MATERIAL, CONSTANTS=1e30\n 1.5\n"),
+             Contains("m.inp:1: error: CONSTANTS = '1e30' is not a whole number"));
   CHECK_THAT(refusal(ok + "*USER MATERIAL, CONSTANTS=1\n 1\n"),
              Contains("m.inp:4: error: a second *USER MATERIAL (the first is on line 2)"));
   CHECK_THAT(refusal("*USER MATERIAL, CONSTANTS=9\n 1, 2, 3, 4, 5, 6, 7, 8, 9\n"),

@@ -36,13 +36,12 @@ struct CardMaterial {
 namespace detail {
 
 /// Where a fitted constant's value comes from, for its comment.
-inline std::string constant_source(const Estimate& e, double scale, const std::string& data) {
+inline std::string constant_source(const Estimate& e, const std::string& data) {
   const auto num = [](double x) { return io::format_significant(x, 6); };
   const std::string why = e.note.empty() ? std::string() : ": " + e.note;
   switch (e.status) {
     case EstimateStatus::estimated:
-      return "fitted to " + data + ", 95 % interval [" + num(e.lower * scale) + ", " +
-             num(e.upper * scale) + "]";
+      return "fitted to " + data + ", 95 % interval [" + num(e.lower) + ", " + num(e.upper) + "]";
     case EstimateStatus::at_bound:
       return "fitted to " + data + ", at its physical bound (no interval)" + why;
     case EstimateStatus::fixed_by_user:
@@ -121,12 +120,12 @@ inline io::UserMaterialCard umat_card(const FitFile& fit, const CardMaterial& m)
                           data + " (" + std::to_string(fit.rows) + " rows)");
   card.comments.emplace_back("stresses in Pa; STATEV: give *DEPVAR 5 (e, phi_a, eps_v, G, p')");
   const std::string sources[umat_props_count] = {
-      detail::constant_source(fit.parameters[ln_A], 1.0, data) +
+      detail::constant_source(fit.parameters[ln_A], data) +
           " (SI, dimensionless; Table 2's MPa/kPa: " + num(u.parameters.A / A_printed_to_SI) + ")",
-      detail::constant_source(fit.parameters[alpha_index], 1.0, data),
-      detail::constant_source(fit.parameters[n_index], 1.0, data),
-      detail::constant_source(fit.parameters[eta_index], 1.0, data),
-      detail::constant_source(fit.parameters[phi_tilde_index], 1.0, data),
+      detail::constant_source(fit.parameters[alpha_index], data),
+      detail::constant_source(fit.parameters[n_index], data),
+      detail::constant_source(fit.parameters[eta_index], data),
+      detail::constant_source(fit.parameters[phi_tilde_index], data),
       "from the option --psi-a",
       "the particle density of every row of " + data + " (kg/m^3)",
       "the particle density of every row of " + data + " (kg/m^3)",

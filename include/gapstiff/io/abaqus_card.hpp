@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -85,8 +86,8 @@ inline std::size_t constants_parameter(std::string_view params, const std::strin
     if (name != "CONSTANTS") continue;
     const std::string_view value = eq == std::string_view::npos ? "" : trimmed(p.substr(eq + 1));
     double v = 0.0;
-    if (read_number(value, v) != NumberText::ok || v != static_cast<double>(std::size_t(v)) ||
-        v < 1.0 || v > 10000.0) {
+    if (read_number(value, v) != NumberText::ok || !(v >= 1.0 && v <= 10000.0) ||
+        v != std::floor(v)) {
       throw input_error(
           source, line, 0,
           "CONSTANTS = '" + std::string(value) + "' is not a whole number from 1 to 10000");
