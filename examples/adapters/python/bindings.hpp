@@ -23,6 +23,8 @@ void bind_model(py::module_& m);
 
 /// Registers the hypoelastic update of elasticity.hpp over arrays of Gauss points.
 void bind_elasticity(py::module_& m);
+/// Registers read_fit, Fit and Prediction: a fit file and G with its intervals (fit.cpp).
+void bind_fit(py::module_& m);
 
 /// The constants of a call: `preset` (a Preset, its key, or None for gapstiff-evaluate's default
 /// dem-spherical) gives the parameters and the densities; `parameters` (a Parameters or None)
