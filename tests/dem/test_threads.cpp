@@ -1,8 +1,10 @@
-// The DEM step's OpenMP loops: two threads step a gas of spheres and two-sphere clumps exactly as
-// one thread does. Each loop writes one pair or one body per iteration (the pairs' forces, then
-// the gather, the leapfrog and the clump offsets), so the bodies' and the contacts' state is
-// bit-identical whatever the thread count; only the stress sums are reduced in another order.
-// The thread-sanitizer preset runs this test with two threads to check the loops for races.
+// The DEM step's OpenMP loops with the reference force loop: two threads step a gas of spheres and
+// two-sphere clumps exactly as one thread does. Each loop writes one pair or one body per
+// iteration (the pairs' forces, then the gather, the leapfrog and the clump offsets), so the
+// bodies' and the contacts' state is bit-identical whatever the thread count; only the stress
+// sums are reduced in another order. (The streamed loop sums per-thread force arrays, so it is
+// bit-reproducible per thread count instead: test_streamed_forces.cpp.) The thread-sanitizer
+// preset runs this test with two threads to check the loops for races.
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
@@ -35,6 +37,7 @@ Simulation clump_gas() {
   sim.material.friction = 0.5;
   sim.neighbors.skin = 0.2 * r;
   sim.servo.strain_rate = {-0.5, -0.5, -0.5};
+  sim.force_loop = ForceLoop::reference;
   enable_clumps(sim.bodies, sim.spheres);
   const ClumpShape pair = make_clump_shape({-0.5 * r, 0.5 * r}, {0, 0}, {0, 0}, {r, r}, 32);
   std::mt19937_64 rng(11);
@@ -88,7 +91,8 @@ std::size_t run(Simulation& sim, int threads, int steps) {
 
 }  // namespace
 
-TEST_CASE("Two OpenMP threads step spheres and clumps exactly as one thread does", "[threads]") {
+TEST_CASE("Two OpenMP threads step spheres and clumps exactly as one thread does (reference loop)",
+          "[threads]") {
 #ifndef _OPENMP
   WARN("built without OpenMP: one thread only, nothing to compare");
   return;
