@@ -56,10 +56,10 @@ Simulation clump_gas() {
       apart = apart && d2 > 9.0 * r * r;  // clump extent 1.5 r from its centre
     }
     if (!apart) continue;
-    const auto id = centres.size() % 2 == 0
-                        ? add_clump(sim.bodies, sim.spheres, Phase::coarse, pair, c[0], c[1], c[2],
-                                    2650)
-                        : add_sphere(sim.bodies, sim.spheres, Phase::fine, c[0], c[1], c[2], r, 2650);
+    const auto id =
+        centres.size() % 2 == 0
+            ? add_clump(sim.bodies, sim.spheres, Phase::coarse, pair, c[0], c[1], c[2], 2650)
+            : add_sphere(sim.bodies, sim.spheres, Phase::fine, c[0], c[1], c[2], r, 2650);
     centres.push_back(c);
     sim.bodies.vx[id] = V(rng);
     sim.bodies.vy[id] = V(rng);
