@@ -161,7 +161,7 @@ bool least_squares_covariance(
   if (!(s(k - 1) > 0.0) || s(k - 1) * s(k - 1) < min_reciprocal_condition * s(0) * s(0)) {
     return false;
   }
-  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd& V = svd.matrixV();
   const Eigen::MatrixXd free_covariance =
       V * s.array().square().inverse().matrix().asDiagonal() * V.transpose();
   for (Eigen::Index i = 0; i < k; ++i) {

@@ -456,7 +456,7 @@ class StreamedForces {
       {
         const v4 nought = {0.0, 0.0, 0.0, 0.0};
         const v4 s = f2 > nought ? cap / _mm256_sqrt_pd(f2) : nought;
-        for (std::size_t q = 0; q < 3; ++q) t[q] = sliding ? t[q] * s : t[q];
+        for (v4& tq : t) tq = sliding ? tq * s : tq;
       }
       // the force on a, the torques on both bodies (the arms of contact_action), the sums
       const v4 zero = {0.0, 0.0, 0.0, 0.0};

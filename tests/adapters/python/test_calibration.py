@@ -29,10 +29,10 @@ def run_calibrate(tmp_path, *args):
     return json.loads(out.read_text()), done.stdout
 
 
-def refusal(*args):
-    """The program's one-line message for refused input (exit code 2)."""
+def refusal(*args, code=2):
+    """The program's one-line message for refused input (exit code 2) or a failed run (code=1)."""
     done = subprocess.run([CALIBRATE, *map(str, args)], capture_output=True, text=True, timeout=60)
-    assert done.returncode == 2, (done.returncode, done.stderr)
+    assert done.returncode == code, (done.returncode, done.stderr)
     prefix = "gapstiff-calibrate: "
     line = done.stderr.strip()
     assert line.startswith(prefix), line
@@ -253,5 +253,5 @@ def test_a_fit_that_does_not_converge_raises_run_error(spherical):
     with pytest.raises(gapstiff.RunError) as e:
         gapstiff.calibrate(spherical, max_iterations=0)
     assert isinstance(e.value, RuntimeError)
-    assert str(e.value) == refusal(spherical, "--max-iterations", "0")
+    assert str(e.value) == refusal(spherical, "--max-iterations", "0", code=1)
     assert "did not converge" in str(e.value)
