@@ -44,7 +44,8 @@ target_include_directories(gapstiff_core INTERFACE
 target_link_libraries(gapstiff_core INTERFACE Eigen3::Eigen)
 
 # --- gapstiff::dem: the DEM kernel (header-only, Eigen + OpenMP when found) ------------------
-# nlohmann-json for the probe's JSON report (dem/probe_report.hpp). Optional: OpenMP (threads
+# nlohmann-json for the probe's JSON report (dem/probe_report.hpp), zlib for gzip-compressed
+# LAMMPS data files. Optional: OpenMP (threads
 # over contacts and bodies) and CHOLMOD (the static probe's direct solver); a consumer of the installed package finds the same ones (gapstiffConfig.cmake).
 set(GAPSTIFF_DEM_OPENMP OFF)
 set(GAPSTIFF_DEM_CHOLMOD OFF)
@@ -53,7 +54,9 @@ if(GAPSTIFF_BUILD_DEM)
   add_library(gapstiff::dem ALIAS gapstiff_dem)
   set_target_properties(gapstiff_dem PROPERTIES EXPORT_NAME dem)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(gapstiff_dem INTERFACE gapstiff_core nlohmann_json::nlohmann_json)
+  find_package(ZLIB REQUIRED)  # gzip-compressed LAMMPS data files (io/gzip_file.hpp)
+  target_link_libraries(gapstiff_dem INTERFACE gapstiff_core nlohmann_json::nlohmann_json
+                                               ZLIB::ZLIB)
   if(GAPSTIFF_WITH_OPENMP)
     find_package(OpenMP COMPONENTS CXX)
     if(OpenMP_CXX_FOUND)

@@ -111,7 +111,7 @@ TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
     std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     std::ofstream(gz + ".cut.gz", std::ios::binary) << all.substr(0, all.size() / 2);
     CHECK_THROWS_WITH(lmp::read_data(gz + ".cut.gz", Material{}),
-                      Catch::Contains("gzip could not decompress it"));
+                      Catch::Contains("cut.gz: error: is a truncated gzip file"));
   } else {
     WARN("gzip not found: gzip import not tested");
   }

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <gapstiff/dem/lammps_io.hpp>
-#include <gapstiff/io/read_file.hpp>
+#include <gapstiff/io/gzip_file.hpp>
 #include <string>
 
 namespace {
@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   namespace lmp = gapstiff::dem::lammps;
   try {
     if (gapstiff::io::is_gzip(text)) {
-      text = gapstiff::io::gunzip(std::move(text), "fuzz.data", std::size_t{1} << 20);
+      text = gapstiff::io::gunzip(text, "fuzz.data", std::size_t{1} << 20);
     }
     lmp::ImportOptions opt;
     if (!text.empty() && (text[0] & 1) != 0) opt.type_map = {{1, gapstiff::dem::Phase::fine}};

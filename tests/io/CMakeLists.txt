@@ -4,6 +4,10 @@ gapstiff_add_catch_test(io_tests
           test_process.cpp test_read_file.cpp test_same_file.cpp test_state_table.cpp
           test_abaqus_card.cpp
   LIBS gapstiff::core)
+# gzip inputs (zlib, which the DEM component links for its LAMMPS reader).
+if(TARGET gapstiff::dem)
+  gapstiff_add_catch_test(io_gzip_tests SOURCES test_gzip_file.cpp LIBS gapstiff::dem)
+endif()
 # Reading time linear in the header's width, bounded by the timeout (a quadratic reader takes
 # minutes here; the linear one well under a second).
 gapstiff_add_catch_test(io_wide_header_tests SOURCES test_wide_header.cpp LIBS gapstiff::core

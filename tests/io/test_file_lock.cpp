@@ -64,11 +64,44 @@ TEST_CASE("a lock whose owner is gone is broken, one of a live owner is kept",
 
   LockOwner live = LockOwner::self();
   live.pid = static_cast<long>(::getppid());
+  live.start = LockOwner::start_time(live.pid).value();
   write_bytes(path, live.text());
+  CHECK_FALSE(FileLock::try_take(path));
+  LockOwner older_format = live;
+  older_format.start = 0;  // a record without the start time: a live pid keeps it
+  std::string text = older_format.text();
+  write_bytes(path, text.substr(0, text.find(" start")) + "\n");
+  CHECK(FileLock::owner_of(path)->start == 0);
   CHECK_FALSE(FileLock::try_take(path));
   LockOwner elsewhere = dead;
   elsewhere.host = "another-host";  // cannot be told from here: kept
   write_bytes(path, elsewhere.text());
+  CHECK_FALSE(FileLock::try_take(path));
+}
+
+TEST_CASE("a lock whose owner's pid was taken again by another process is broken",
+          "[io][lock][reliability]") {
+  const TempDir dir;
+  const std::string path = dir / "m.ckpt.lock";
+  // The parent stands for the unrelated process that got the dead owner's pid: alive, but
+  // started at another time than the one the lock records.
+  LockOwner reused = LockOwner::self();
+  reused.pid = static_cast<long>(::getppid());
+  const unsigned long long started = LockOwner::start_time(reused.pid).value();
+  CHECK(started > 0);
+  reused.start = started + 1;
+  write_bytes(path, reused.text());
+  REQUIRE(FileLock::owner_of(path)->start == started + 1);
+  CHECK(FileLock::owner_of(path)->gone());
+  {
+    auto lock = FileLock::try_take(path);
+    REQUIRE(lock);
+    CHECK(FileLock::owner_of(path)->pid == static_cast<long>(::getpid()));
+    CHECK(FileLock::owner_of(path)->start == LockOwner::start_time(::getpid()).value());
+  }
+  reused.start = started;  // the same process: kept
+  write_bytes(path, reused.text());
+  CHECK_FALSE(FileLock::owner_of(path)->gone());
   CHECK_FALSE(FileLock::try_take(path));
 }
 

@@ -4,8 +4,7 @@
 /// Import: a LAMMPS data file of `atom_style sphere` (Atoms columns `id type diameter density x y
 /// z` with optional image flags `ix iy iz`; optional Velocities section `id vx vy vz wx wy wz`), an
 /// orthogonal periodic box, `units si` (or `cgs`, converted), plain or gzip-compressed (read by
-/// io::read_file_decompressed: `gzip -dc` started without a shell, the bytes bounded by
-/// ImportOptions::max_bytes). Counts are bounded before any memory is given to them: the atoms
+/// io::read_file_decompressed: inflated with zlib, the bytes bounded by ImportOptions::max_bytes). Counts are bounded before any memory is given to them: the atoms
 /// against the file's length, the neighbour grid's cells against the atoms (scene_bounds.hpp). Positions are unwrapped with the image
 /// flags and wrapped into [0, L). Types map to fines/coarse by a user map or, by default, by size
 /// (diameter above the geometric mean of the smallest and largest diameter = coarse). A data file
@@ -49,8 +48,8 @@
 #include "gapstiff/dem/simulation.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
+#include "gapstiff/io/gzip_file.hpp"
 #include "gapstiff/io/output_set.hpp"
-#include "gapstiff/io/read_file.hpp"
 
 namespace gapstiff::dem::lammps {
 
@@ -155,8 +154,8 @@ class DataLines {
   std::size_t line_ = 0;
 };
 
-/// Reads the whole file (io/read_file.hpp: its size bounded, gzip decompressed by its magic
-/// bytes, without a shell, and stopped at the bound).
+/// Reads the whole file (io/gzip_file.hpp: its size bounded, gzip decompressed by its magic
+/// bytes and stopped at the bound).
 inline std::string slurp(const std::string& path, std::size_t max_bytes) {
   return io::read_file_decompressed(path, max_bytes);
 }

@@ -1,9 +1,10 @@
 /// @file
-/// A lock file that survives its owner's crash: it holds the owner's pid, host name and boot id
-/// ("pid 1234 host h boot 0b6c...\n"), is created with its contents in one step (written beside
-/// it, then hard-linked into place: no reader ever sees it empty), and is broken by the next
-/// process that finds its owner gone (same host, and another boot, or no process with that pid or
-/// only its zombie). A pid taken again by an unrelated process keeps the lock until that one ends.
+/// A lock file that survives its owner's crash: it holds the owner's pid, host name, boot id and
+/// start time ("pid 1234 host h boot 0b6c... start 5678\n", the start in clock ticks after boot,
+/// /proc/<pid>/stat), is created with its contents in one step (written beside it, then
+/// hard-linked into place: no reader ever sees it empty), and is broken by the next process that
+/// finds its owner gone (same host, and another boot, or no process with that pid, or one that
+/// started at another time: the pid taken again by an unrelated process, or only its zombie).
 /// The owner removes it when the lock ends, and on SIGINT, SIGTERM or SIGHUP
 /// (signal_cleanup.hpp).
 #pragma once
@@ -29,19 +30,22 @@ namespace gapstiff::io {
 struct LockOwner {
   long pid = 0;
   std::string host, boot;
+  unsigned long long start = 0;  ///< clock ticks after boot; 0: not recorded
 
-  /// "pid 1234 host h boot b\n"
+  /// "pid 1234 host h boot b start 5678\n"
   [[nodiscard]] std::string text() const {
-    return "pid " + std::to_string(pid) + " host " + host + " boot " + boot + "\n";
+    return "pid " + std::to_string(pid) + " host " + host + " boot " + boot + " start " +
+           std::to_string(start) + "\n";
   }
-  /// The owner recorded in `text` (nothing when it is not such a record).
+  /// The owner recorded in `text` (nothing when it is not such a record; a record without the
+  /// start time is read with start 0).
   static std::optional<LockOwner> parse(const std::string& text) {
     LockOwner o;
     char host[256] = {}, boot[64] = {};
-    if (std::sscanf(text.c_str(), "pid %ld host %255s boot %63s", &o.pid, host, boot) != 3 ||
-        o.pid <= 0) {
-      return std::nullopt;
-    }
+    const int n = std::sscanf(text.c_str(), "pid %ld host %255s boot %63s start %llu", &o.pid,
+                              host, boot, &o.start);
+    if (n < 3 || o.pid <= 0) return std::nullopt;
+    if (n == 3) o.start = 0;
     o.host = host;
     o.boot = boot;
     return o;
@@ -61,29 +65,55 @@ struct LockOwner {
       for (ssize_t k = 0; k < n && id[k] != '\n'; ++k) o.boot += id[k];
     }
     if (o.boot.empty()) o.boot = "unknown";
+    o.start = start_time(o.pid).value_or(0);
     return o;
   }
-  /// Whether this owner is certainly gone: on this host, and another boot or no such process.
+  /// Whether this owner is certainly gone: on this host, and another boot, or no such process,
+  /// or a process of that pid that started at another time than the recorded one.
   [[nodiscard]] bool gone() const {
     const LockOwner me = self();
     if (host != me.host) return false;  // another machine's process: cannot tell
     if (boot != me.boot) return true;   // the machine has restarted since
     if (::kill(static_cast<pid_t>(pid), 0) != 0) return errno == ESRCH;
-    return is_zombie(pid);  // ended, not yet reaped by its parent
+    const auto stat = ProcessStat::of(pid);
+    if (!stat) return false;  // no /proc: the process exists, cannot tell more
+    if (start != 0 && stat->start != start) return true;  // the pid was taken again
+    return stat->state == 'Z';  // ended, not yet reaped by its parent
   }
 
-  /// Whether process `pid` has ended and waits to be reaped (its state in /proc is Z).
-  static bool is_zombie(long pid) {
-    const std::string stat = "/proc/" + std::to_string(pid) + "/stat";
-    const int fd = ::open(stat.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return false;
-    char buf[512] = {};
-    const ssize_t n = ::read(fd, buf, sizeof buf - 1);
-    ::close(fd);
-    if (n <= 0) return false;
-    const char* paren = std::strrchr(buf, ')');  // "pid (name) S ...": the name may hold blanks
-    return paren != nullptr && paren[1] == ' ' && paren[2] == 'Z';
+  /// The start time of process `pid` (clock ticks after boot), when /proc tells it.
+  static std::optional<unsigned long long> start_time(long pid) {
+    const auto stat = ProcessStat::of(pid);
+    return stat ? std::optional<unsigned long long>(stat->start) : std::nullopt;
   }
+
+ private:
+  /// What /proc/<pid>/stat says of a process: its state (field 3) and start time (field 22).
+  struct ProcessStat {
+    char state = '?';
+    unsigned long long start = 0;
+
+    static std::optional<ProcessStat> of(long pid) {
+      const std::string path = "/proc/" + std::to_string(pid) + "/stat";
+      const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) return std::nullopt;
+      char buf[1024] = {};
+      const ssize_t n = ::read(fd, buf, sizeof buf - 1);
+      ::close(fd);
+      if (n <= 0) return std::nullopt;
+      const char* paren = std::strrchr(buf, ')');  // "pid (name) S ...": the name may hold blanks
+      if (paren == nullptr || paren[1] != ' ') return std::nullopt;
+      ProcessStat s;
+      s.state = paren[2];
+      const char* p = paren + 2;
+      for (int field = 3; field < 22 && p != nullptr; ++field) {
+        p = std::strchr(p, ' ');
+        if (p != nullptr) ++p;
+      }
+      if (p == nullptr || std::sscanf(p, "%llu", &s.start) != 1) return std::nullopt;
+      return s;
+    }
+  };
 };
 
 namespace detail {

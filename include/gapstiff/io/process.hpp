@@ -1,5 +1,5 @@
 /// @file
-/// Starting an external program (gnuplot, gzip) without a shell: the program and its arguments
+/// Starting an external program (gnuplot) without a shell: the program and its arguments
 /// are an argument vector handed to posix_spawnp, never a command string, so a file name with
 /// quotes, spaces, semicolons or line breaks is one argument and nothing else. The child's
 /// standard input is fed from a string, its standard output and error are captured (standard

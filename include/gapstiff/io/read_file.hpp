@@ -1,9 +1,7 @@
 /// @file
-/// Whole-file reading for every input the library takes: a plain file (its size checked against
-/// a bound before it is read), or a gzip-compressed one, decompressed by `gzip -dc` started
-/// without a shell (process.hpp) and stopped as soon as its output passes the bound, so a small
-/// file that decompresses to gigabytes is refused by name instead of filling the memory.
-/// Every failure is an input_error naming the file and the system's (or gzip's) reason.
+/// Whole-file reading for every input the library takes, its size checked against a bound before
+/// it is read (gzip-compressed inputs: gzip_file.hpp). Every failure is an input_error naming the
+/// file and the system's reason.
 #pragma once
 
 #include <fcntl.h>
@@ -14,11 +12,9 @@
 #include <cstddef>
 #include <cstring>
 #include <string>
-#include <string_view>
-#include <utility>
 
 #include "gapstiff/errors.hpp"
-#include "gapstiff/io/process.hpp"
+#include "gapstiff/io/process.hpp"  // detail::Fd
 
 namespace gapstiff::io {
 
@@ -71,46 +67,6 @@ inline std::string read_file(const std::string& path,
     text.append(buffer.data(), static_cast<std::size_t>(n));
   }
   return text;
-}
-
-/// True when `bytes` start with gzip's magic number (1f 8b).
-inline bool is_gzip(std::string_view bytes) noexcept {
-  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-         static_cast<unsigned char>(bytes[1]) == 0x8b;
-}
-
-/// Decompresses gzip data (read from `source`, named in messages) with `gzip -dc`, the data fed
-/// on its standard input (no shell, no file name handed on). Throws input_error when gzip refuses
-/// them (corrupt, truncated) or when they decompress to more than `max_bytes`; run_error when
-/// gzip cannot be started.
-inline std::string gunzip(std::string compressed, const std::string& source,
-                          std::size_t max_bytes = default_max_input_bytes) {
-  ProgramOptions options;
-  options.input = std::move(compressed);
-  options.max_output = max_bytes;
-  ProgramRun run = run_program({"gzip", "-dc"}, options);
-  if (!run.started) {
-    throw run_error("cannot decompress '" + source + "': gzip " + run.outcome());
-  }
-  if (run.output_limit_hit) {
-    throw input_error(
-        source, "decompresses to more than the " + byte_count(max_bytes) + " an input may have");
-  }
-  if (!run.ok()) {
-    const std::string reason = run.error_summary();
-    throw input_error(source, "gzip could not decompress it (" + run.outcome() +
-                                  (reason.empty() ? std::string() : ": " + reason) + ")");
-  }
-  return std::move(run.output);
-}
-
-/// Reads the whole of `path`, decompressing it when it is gzip-compressed (by its first bytes,
-/// not its name); `max_bytes` bounds both the file and its decompressed contents.
-inline std::string read_file_decompressed(const std::string& path,
-                                          std::size_t max_bytes = default_max_input_bytes) {
-  std::string bytes = read_file(path, max_bytes);
-  if (!is_gzip(bytes)) return bytes;
-  return gunzip(std::move(bytes), path, max_bytes);
 }
 
 }  // namespace gapstiff::io
