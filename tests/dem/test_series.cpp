@@ -49,6 +49,7 @@ StateResult state_with(ProbeKind kind) {
   s.volumes.n_fines = 1880;
   s.volumes.n_coarse = 3;
   s.probes = kind;
+  s.steps = StageSteps{64000, 4000, 21000, 1500, 800, kind == ProbeKind::static_only ? 0u : 4000u};
   if (kind != ProbeKind::dynamic_only) {
     StaticProbeResult st;
     st.G_triaxial = 95.86101312e6;
@@ -145,9 +146,10 @@ TEST_CASE("A state carries the static and the dynamic G side by side and G() is 
   CHECK_THROWS_AS(probe_kind_from("quasi-static"), gapstiff::input_error);
 }
 
-TEST_CASE("The column table writes the header of the bundled series CSV and reads it back") {
-  // examples/data/dem-quick.csv was written by gapstiff-dem-series: its header is the table's,
-  // and every row reads back and writes again to the same line
+TEST_CASE("The column table reads the bundled series CSV, of the earlier layout, back") {
+  // examples/data/dem-quick.csv was written by gapstiff-dem-series before the steps per stage
+  // were recorded: its header is the table's first 46 columns, and every row reads back with
+  // those six fields empty and writes again to the same line followed by six empty fields
   const std::string text = read_text(example_data + "/dem-quick.csv");
   REQUIRE_FALSE(text.empty());
   std::istringstream lines(text);
@@ -160,11 +162,15 @@ TEST_CASE("The column table writes the header of the bundled series CSV and read
     else
       rows.push_back(line);
   }
-  CHECK(series_header() == header);
-  CHECK(series_columns().size() == 46);
+  CHECK(series_columns().size() == 52);
+  CHECK(series_columns_before_stage_steps == 46);
+  CHECK(series_header().rfind(header + ",steps_matrix,steps_insertion,", 0) == 0);
   const SeriesTable t = read_series_csv(text, "dem-quick.csv");
   REQUIRE(t.rows.size() == rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) CHECK(series_row(t.rows[k]) == rows[k]);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    CHECK(series_row(t.rows[k]) == rows[k] + ",,,,,,");
+    CHECK(t.rows[k][series_column_index("steps_servo")].empty());
+  }
   CHECK(t.comments.size() == 6);
   CHECK(field(rows[0], "probe") == "both");
 }
@@ -180,6 +186,13 @@ TEST_CASE("A row has a field per column, in the table's formats, and G_MPa's rul
     CHECK(field(row, "N_f") == "1880");
     CHECK(field(row, "paper_e") == "0.587");
     CHECK(field(row, "probe") == to_string(kind));
+    CHECK(field(row, "steps") == "27300");  // insertion to settling
+    CHECK(field(row, "steps_matrix") == "64000");
+    CHECK(field(row, "steps_insertion") == "4000");
+    CHECK(field(row, "steps_reequilibration") == "21000");
+    CHECK(field(row, "steps_servo") == "1500");
+    CHECK(field(row, "steps_settle") == "800");
+    CHECK(field(row, "steps_probe") == (kind == ProbeKind::static_only ? "0" : "4000"));
     if (kind == ProbeKind::static_only) {
       CHECK(field(row, "G_MPa") == "95.861013");  // the static G, 8 significant digits
       CHECK(field(row, "G_dynamic_MPa").empty());
@@ -228,8 +241,13 @@ TEST_CASE(
                     Catch::StartsWith("old.csv:2:1: error: the header is not the series table's"));
   const std::string row = series_row(t.rows[0]);
   CHECK_THROWS_WITH(read_series_csv(header + "\n" + row + "\nS1,1\n", "short.csv"),
-                    Catch::StartsWith("short.csv:3:5: error: expected 46 fields (as in the "
+                    Catch::StartsWith("short.csv:3:5: error: expected 52 fields (as in the "
                                       "header), found 2"));
+  // a header of neither layout: the table's without its last column
+  const std::string cut = header.substr(0, header.rfind(','));
+  CHECK_THROWS_WITH(read_series_csv(cut + "\n" + row.substr(0, row.rfind(',')) + "\n", "cut.csv"),
+                    Catch::StartsWith("cut.csv:1:1: error: the header is not the series table's "
+                                      "(52 columns from 'case' to 'steps_probe', or the first 46"));
   std::vector<std::string> bad = t.rows[0];
   bad[series_column_index("e")] = "0.5x";
   const std::string bad_row = series_row(bad);

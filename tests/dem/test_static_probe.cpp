@@ -212,7 +212,15 @@ TEST_CASE("Static probe: fines packing tensor is symmetric, positive definite, n
   CHECK(r.regularisation_effect < 1e-6);
   const double c = (r.C(0, 0) + r.C(1, 1) + r.C(2, 2)) / 3.0;
   for (int i = 0; i < 3; ++i) CHECK(std::abs(r.C(i, i) - c) < 0.1 * c);
-  CHECK(std::abs(r.G_triaxial - r.G_iso) / r.G_iso < r.anisotropy);
+  // the triaxial G is 1 / (2 w.S.e_a) with S = C^-1 (Mandel form), e_a the axial stress and
+  // w = (1, -1/2, -1/2, 0, 0, 0); for the isotropic projection it is G_iso, and a departure dC
+  // from it moves it by |dG / G| <= |w| |dC| |S_iso e_a| = sqrt(3/2) |dC| sqrt(1/(27 K^2) +
+  // 1/(6 G^2)) to first order (b), so by at most b / (1 - b)
+  const double dC = r.anisotropy * static_detail::to_mandel(r.C).norm();
+  const double b = std::sqrt(1.5) * dC *
+                   std::sqrt(1.0 / (27.0 * r.K_iso * r.K_iso) + 1.0 / (6.0 * r.G_iso * r.G_iso));
+  REQUIRE(b < 0.5);
+  CHECK(std::abs(r.G_triaxial - r.G_iso) / r.G_iso < b / (1.0 - b));
   CHECK(r.anisotropy < 0.15);
   // the non-affine relaxation is large for shear: the affine number is not G
   CHECK(r.G_affine_triaxial > 1.2 * r.G_triaxial);

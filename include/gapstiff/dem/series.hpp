@@ -156,23 +156,33 @@ std::vector<StateResult> run_case(const CaseSpec& c, const FinesSpecimen& matrix
   Simulation sim = matrix.sim;
   const std::size_t n0 = matrix.sim.bodies.size();
   const int na = scaled_aggregates(c, n0);
-  std::uint64_t steps = 0;
+  StageSteps before_states;
+  before_states.matrix = matrix.sim.step_count;
   if (c.shape != AggregateShape::none && na > 0) {
     const auto centres = place_aggregates(static_cast<std::size_t>(na), sim.cell, ps, seed);
     ClumpShape shape;
     if (c.shape == AggregateShape::natural) shape = natural_aggregate(seed);
     set_stage_time_step(sim, ps, 5.0 * ps.preparation_stress);
+    const std::uint64_t start = sim.step_count;
     insert_aggregates(sim, centres, matrix.mu_prep, ps,
                       c.shape == AggregateShape::natural ? &shape : nullptr, seed);
-    const auto eq = equilibrate_isotropic(sim, ps.preparation_stress, matrix.mu_prep, ps,
-                                          ps.unbalanced_tolerance, ps.max_equilibration_steps);
-    steps += ps.growth_steps + eq.steps;
+    before_states.insertion = sim.step_count - start;
+    equilibrate_isotropic(sim, ps.preparation_stress, matrix.mu_prep, ps,
+                          ps.unbalanced_tolerance, ps.max_equilibration_steps);
+    before_states.reequilibration = sim.step_count - start - before_states.insertion;
+  }
+  if (ps.log) {
+    ps.log(c.name + ": steps: matrix " + std::to_string(before_states.matrix) + ", insertion " +
+           std::to_string(before_states.insertion) + ", re-equilibration " +
+           std::to_string(before_states.reequilibration));
   }
   std::vector<StateResult> out;
   for (double s3 : c.stresses_kPa) {
     StateResult r = probe_state(sim, s3 * 1e3, matrix.mu_prep, ps, probes);
-    r.steps += steps;
-    steps = 0;
+    r.steps.matrix = before_states.matrix;
+    r.steps.insertion = before_states.insertion;
+    r.steps.reequilibration = before_states.reequilibration;
+    before_states = StageSteps{before_states.matrix};
     r.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     t0 = clock::now();
     out.push_back(r);

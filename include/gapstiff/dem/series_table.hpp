@@ -8,7 +8,8 @@
 ///
 /// Numbers are written with 8 significant digits (std::setprecision(8)), except G_dynamic_MPa
 /// (fixed, 6 decimals). Columns that a probe that did not run would fill hold 0 (or, for
-/// G_dynamic_MPa, nothing).
+/// G_dynamic_MPa, nothing). Files of the earlier layout, without the last six columns (the steps
+/// per stage), are read with those fields empty.
 ///
 /// G_MPa is the state's reported G (StateResult::G): the dynamic probe's (Eq. 7, the paper's
 /// measurement) when it ran (--probe dynamic or both), else the static probe's triaxial G. The two
@@ -48,9 +49,12 @@ struct SeriesRowData {
   std::size_t state_index = 0;  ///< which of the case's stresses (for the paper's e)
 };
 
-/// What a column holds, for reading a file back: free text, an integer, a number, or a number
-/// that may be empty.
-enum class ColumnKind { text, integer, real, optional_real };
+/// What a column holds, for reading a file back: free text, an integer, a number, or an integer
+/// or a number that may be empty.
+enum class ColumnKind { text, integer, real, optional_integer, optional_real };
+
+/// The columns of the earlier layout of the series CSV: all but the last six (the steps per stage).
+inline constexpr std::size_t series_columns_before_stage_steps = 46;
 
 struct SeriesColumn {
   const char* name;
@@ -112,7 +116,7 @@ inline const std::vector<SeriesColumn>& writers() {
       {"beta_ff", K::real, [](O& o, const R& r) { o << probe_end_of(r.state).beta_ff; }},
       {"beta_fa", K::real, [](O& o, const R& r) { o << probe_end_of(r.state).beta_fa; }},
       {"unbalanced", K::real, [](O& o, const R& r) { o << r.state.unbalanced; }},
-      {"steps", K::integer, [](O& o, const R& r) { o << r.state.steps; }},
+      {"steps", K::integer, [](O& o, const R& r) { o << r.state.steps.to_state(); }},
       {"wall_s", K::real, [](O& o, const R& r) { o << r.state.wall_seconds; }},
       {"paper_psi_a", K::real, [](O& o, const R& r) { o << r.spec.paper_psi_a / 100.0; }},
       {"paper_e", K::real,
@@ -137,6 +141,14 @@ inline const std::vector<SeriesColumn>& writers() {
          const StaticProbeResult& st = static_of(r.state);
          o << st.rattlers_removed + st.cluster_bodies_removed;
        }},
+      {"steps_matrix", K::optional_integer, [](O& o, const R& r) { o << r.state.steps.matrix; }},
+      {"steps_insertion", K::optional_integer,
+       [](O& o, const R& r) { o << r.state.steps.insertion; }},
+      {"steps_reequilibration", K::optional_integer,
+       [](O& o, const R& r) { o << r.state.steps.reequilibration; }},
+      {"steps_servo", K::optional_integer, [](O& o, const R& r) { o << r.state.steps.servo; }},
+      {"steps_settle", K::optional_integer, [](O& o, const R& r) { o << r.state.steps.settle; }},
+      {"steps_probe", K::optional_integer, [](O& o, const R& r) { o << r.state.steps.probe; }},
   };
   return table;
 }
@@ -156,21 +168,28 @@ inline std::vector<SeriesColumn> bind_to_schema() {
   }
   if (bound.size() != w.size())
     throw std::logic_error("series table: a writer for a column the schema does not declare");
+  if (bound.size() <= series_columns_before_stage_steps ||
+      std::string(bound[series_columns_before_stage_steps].name) != "steps_matrix")
+    throw std::logic_error("series table: the earlier layout does not end before steps_matrix");
   return bound;
 }
 
-/// The columns, in the order of the files (the first 38 are the state, the last 8 the probes).
+/// The columns, in the order of the files (the first 38 are the state, the next 8 the probes, the
+/// last 6 the steps per stage).
 inline const std::vector<SeriesColumn>& columns() {
   static const std::vector<SeriesColumn> table = bind_to_schema();
   return table;
 }
 
 /// Whether `field` is a value of the kind (text: anything; integer: an optional sign and digits;
-/// real: a whole decimal number, nan or inf included; optional_real: empty or real).
+/// real: a whole decimal number, nan or inf included; the optional kinds: also empty).
 inline bool holds(ColumnKind kind, const std::string& field) {
   switch (kind) {
     case ColumnKind::text:
       return true;
+    case ColumnKind::optional_integer:
+      if (field.empty()) return true;
+      [[fallthrough]];
     case ColumnKind::integer: {
       std::size_t at = (!field.empty() && (field[0] == '-' || field[0] == '+')) ? 1 : 0;
       if (at == field.size()) return false;
@@ -234,9 +253,10 @@ struct SeriesTable {
 };
 
 /// Reads a series CSV (a part file or a merged one) with the one CSV reader (io/csv.hpp): its
-/// comment lines (starting with #) are kept, then this table's header, then rows with one field
-/// per column, each of its column's kind. Anything else is refused with gapstiff::input_error
-/// naming source:line:column.
+/// comment lines (starting with #) are kept, then this table's header (or the earlier layout's,
+/// series_columns_before_stage_steps columns: the missing fields are read as empty), then rows
+/// with one field per column, each of its column's kind. Anything else is refused with
+/// gapstiff::input_error naming source:line:column.
 inline SeriesTable read_series_csv(const std::string& text, const std::string& source) {
   const auto& cols = series_columns();
   SeriesTable t;
@@ -247,17 +267,23 @@ inline SeriesTable read_series_csv(const std::string& text, const std::string& s
   }
   const io::CsvTable csv = io::parse_csv(text, source);
   const auto& names = csv.header.cells;
-  bool same = names.size() == cols.size();
-  for (std::size_t k = 0; same && k < cols.size(); ++k) same = names[k].text == cols[k].name;
+  const std::size_t given = names.size();
+  bool same = given == cols.size() || given == series_columns_before_stage_steps;
+  for (std::size_t k = 0; same && k < given; ++k) same = names[k].text == cols[k].name;
   if (!same)
     throw input_error(source, csv.header.line(), 1,
                       "the header is not the series table's (" + std::to_string(cols.size()) +
-                          " columns from 'case' to '" + cols.back().name + "')");
+                          " columns from 'case' to '" + cols.back().name + "', or the first " +
+                          std::to_string(series_columns_before_stage_steps) + " of them)");
   t.rows.reserve(csv.rows.size());
   for (const io::CsvRecord& row : csv.rows) {
     std::vector<std::string> fields;
     fields.reserve(cols.size());
     for (std::size_t k = 0; k < cols.size(); ++k) {
+      if (k >= given) {  // the earlier layout: not recorded
+        fields.emplace_back();
+        continue;
+      }
       const io::CsvCell& cell = row.cells[k];
       if (!series_table_detail::holds(cols[k].kind, cell.text))
         throw input_error(source, cell.line, cell.column,

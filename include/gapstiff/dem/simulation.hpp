@@ -72,9 +72,10 @@ class Simulation {
   std::array<double, 3> axis_stiffness{};  ///< affine C_kk of the last force update, Pa
   double max_kn = 0.0, max_kt = 0.0;       ///< stiffest contact of the last force update
   std::uint64_t contact_updates = 0;       ///< pair force evaluations so far (speed figures)
-  /// The reference loop by default: the protocol's figures (the Table 1 series, the bundled DEM
-  /// data) and its fidelity tests are made with it; a caller picks the streamed loop here.
-  ForceLoop force_loop = ForceLoop::reference;
+  /// The streamed loop by default; the reference loop is its test oracle. From one state both
+  /// give the same probed G, e and steps (to round-off); over a whole preparation their round-off
+  /// in the stress sums grows into another jammed state of the same ensemble.
+  ForceLoop force_loop = ForceLoop::streamed;
   StreamedForces streamed;  ///< the streamed loop's records (rebuilt with the neighbour list)
 
   [[nodiscard]] double min_mass() const {

@@ -63,6 +63,22 @@ struct ProbeSettings {
   StaticProbeSettings static_settings;
 };
 
+/// The time steps each stage of the protocol (protocol.hpp) took on the way to one state, from
+/// the simulation's step counter before and after each stage.
+struct StageSteps {
+  std::uint64_t matrix = 0;           ///< the fines matrix: compaction and equilibrium (step 1)
+  std::uint64_t insertion = 0;        ///< the aggregates inserted (step 2; first state only)
+  std::uint64_t reequilibration = 0;  ///< at the preparation stress after the insertion (idem)
+  std::uint64_t servo = 0;            ///< to this state's stress with mu_prep (step 3)
+  std::uint64_t settle = 0;           ///< at this stress with the probe friction
+  std::uint64_t probe = 0;            ///< the dynamic probe (0 when only the static probe ran)
+
+  /// The steps after the matrix that lead to this state (insertion to settling).
+  [[nodiscard]] std::uint64_t to_state() const {
+    return insertion + reequilibration + servo + settle;
+  }
+};
+
 /// Everything measured at one stress state (one row of the series CSV).
 struct StateResult {
   double sigma3_target = 0;
@@ -76,7 +92,7 @@ struct StateResult {
   ProbeKind probes = ProbeKind::dynamic_only;        ///< the probes that ran
   std::optional<StaticProbeResult> static_result;    ///< the static probe, when it ran
   std::optional<DynamicProbeResult> dynamic_result;  ///< the dynamic probe, when it ran
-  std::uint64_t steps = 0;                           ///< steps to reach and settle this state
+  StageSteps steps;                                  ///< time steps, stage by stage
   double wall_seconds = 0;
 
   /// The static probe's triaxial G, Pa (0 when it did not run).
@@ -119,19 +135,24 @@ inline StateResult measure_state(const Simulation& sim, double sigma3_target) {
 inline StateResult probe_state(Simulation& spec, double sigma3, double mu_prep,
                                const ProtocolSettings& ps, const ProbeSettings& probes) {
   set_stage_time_step(spec, ps, sigma3);
-  const auto eq = equilibrate_isotropic(spec, sigma3, mu_prep, ps, ps.unbalanced_tolerance,
-                                        ps.max_equilibration_steps);
+  const std::uint64_t start = spec.step_count;
+  equilibrate_isotropic(spec, sigma3, mu_prep, ps, ps.unbalanced_tolerance,
+                        ps.max_equilibration_steps);
   Simulation sim = spec;
-  const auto eq2 = equilibrate_isotropic(sim, sigma3, ps.material.friction, ps,
-                                         ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  equilibrate_isotropic(sim, sigma3, ps.material.friction, ps, ps.unbalanced_tolerance,
+                        ps.max_equilibration_steps);
   StateResult out = measure_state(sim, sigma3);
-  out.steps = eq.steps + eq2.steps;
+  out.steps.servo = spec.step_count - start;
+  out.steps.settle = sim.step_count - spec.step_count;
   out.probes = probes.kind;
   if (probes.kind != ProbeKind::dynamic_only)
     out.static_result = static_probe(sim, probes.static_settings);
-  if (probes.kind != ProbeKind::static_only)
+  if (probes.kind != ProbeKind::static_only) {
+    const std::uint64_t before = sim.step_count;
     out.dynamic_result =
         dynamic_probe(sim, sigma3, ps.probe_strain, ps.probe_steps, ps.probe_samples, ps);
+    out.steps.probe = sim.step_count - before;
+  }
   return out;
 }
 

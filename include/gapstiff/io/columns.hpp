@@ -154,7 +154,7 @@ inline constexpr Column dem_series_columns[] = {
     {"beta_ff", "-", "contact anisotropy, fine-fine contacts", false},
     {"beta_fa", "-", "contact anisotropy, fine-coarse contacts", false},
     {"unbalanced", "-", "unbalanced force ratio at the state", false},
-    {"steps", "-", "time steps of the state", false},
+    {"steps", "-", "time steps of the state: steps_insertion to steps_settle", false},
     {"wall_s", "s", "wall time of the state", false},
     {"paper_psi_a", "-", "Table 1's psi_a", false},
     {"paper_e", "-", "Table 1's e", false},
@@ -169,6 +169,13 @@ inline constexpr Column dem_series_columns[] = {
     {"G_dynamic_MPa", "MPa", "G of the dynamic probe", false},
     {"static_s", "s", "wall time of the static probe", false},
     {"static_rattlers", "-", "bodies the static probe removed as rattlers", false},
+    {"steps_matrix", "-", "time steps of the fines matrix's compaction and equilibrium", false},
+    {"steps_insertion", "-", "time steps of the aggregates' insertion (first state of a case)",
+     false},
+    {"steps_reequilibration", "-", "time steps at 10 kPa after the insertion (first state)", false},
+    {"steps_servo", "-", "time steps of the servo to the state's stress (friction mu_prep)", false},
+    {"steps_settle", "-", "time steps settling at the stress with the probe friction", false},
+    {"steps_probe", "-", "time steps of the dynamic probe (0: static probe only)", false},
 };
 
 /// The columns of gapstiff-calibrate --residuals, in file order.
