@@ -117,6 +117,33 @@ TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
   }
 }
 
+TEST_CASE("Coordinates far outside the box are wrapped into [0, L), at both rounding edges") {
+  // floor(p / L) rounds to the next integer for a p just below a multiple of L: p - floor L is
+  // then a tiny negative (the fuzzer's z = 46 m, image -1, in a 0.02 m box)
+  const double L = 0.02;
+  for (const double p : {46.0 - 0.02, 45.98, 1e6 * L - 1e-12, -L, -3 * L, 7 * L, 0.0, -0.0,
+                         std::nextafter(L, 0.0), std::nextafter(3 * L, 0.0), 1e300}) {
+    const double w = wrapped(p, L);
+    INFO("p = " << p << ", wrapped " << w);
+    CHECK(w >= 0.0);
+    CHECK(w < L);
+  }
+  CHECK(wrapped(0.005, L) == 0.005);
+  CHECK(wrapped(0.025, L) == Approx(0.005));
+  CHECK(wrapped(-0.005, L) == Approx(0.015));
+  const std::string text =
+      "LAMMPS data\n\n3 atoms\n2 atom types\n\n0.0 0.02 xlo xhi\n0.0 0.02 ylo yhi\n"
+      "0.0 0.02 zlo zhi\n\nAtoms # sphere\n\n1 1 0.0015 2650 0.1 0.001 0.001 0 0 0\n"
+      "2 1 0.006 62150 0.0026 0.001 0.001 0 0 0\n3 2 0.006 2650 0.006 0.006 046 0 0 -1\n";
+  const Simulation s = lmp::parse_data(text, "far.data", Material{});
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    for (const double x : {s.bodies.x[i], s.bodies.y[i], s.bodies.z[i]}) {
+      CHECK(x >= 0.0);
+      CHECK(x < L);
+    }
+  }
+}
+
 TEST_CASE("LAMMPS import: malformed files are refused naming the file, the line and the fault") {
   struct Expected {
     const char* file;

@@ -122,6 +122,7 @@ std::pair<std::size_t, std::size_t> history(const Simulation& s) {
 double largest_difference_over(Simulation fast, int steps, bool vector) {
   fast.force_loop = ForceLoop::streamed;
   fast.streamed.allow_vector = vector;
+  fast.streamed.min_pairs_per_thread = 0;  // as many threads as asked, on these small packings
   Simulation ref = fast;
   double worst = 0.0;
   for (int k = 1; k <= steps; ++k) {
@@ -144,6 +145,7 @@ double largest_difference_over(Simulation fast, int steps, bool vector) {
 std::vector<double> state_after(Simulation s, int steps, int threads) {
   set_threads(threads);
   s.force_loop = ForceLoop::streamed;
+  s.streamed.min_pairs_per_thread = 0;
   for (int k = 1; k <= steps; ++k) {
     if (k % 50 == 0) s.neighbors.dirty = true;
     s.step();

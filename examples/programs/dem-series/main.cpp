@@ -195,10 +195,14 @@ int main(int argc, char** argv) {
           std::fprintf(
               stderr,
               "[%zu/%zu] %-11s sigma3 = %3.0f kPa: e = %.4f phi_a = %.3f N_f = %zu N_a = %zu "
-              "G = %.1f MPa sliding %.2f%% | %zu/%zu states, %.2f states/min, elapsed %s, ETA %s\n",
+              "G = %.1f MPa sliding %.2f%% steps servo %llu settle %llu probe %llu | %zu/%zu "
+              "states, %.2f states/min, elapsed %s, ETA %s\n",
               ci + 1, todo.size(), c.name.c_str(), st.sigma3_target / 1e3, st.e, st.phi_a,
-              st.volumes.n_fines, st.volumes.n_coarse, st.G() / 1e6, sliding, states_done,
-              states_total, 60.0 * rate, format_seconds(el).c_str(), format_seconds(eta).c_str());
+              st.volumes.n_fines, st.volumes.n_coarse, st.G() / 1e6, sliding,
+              static_cast<unsigned long long>(st.steps.servo),
+              static_cast<unsigned long long>(st.steps.settle),
+              static_cast<unsigned long long>(st.steps.probe), states_done, states_total,
+              60.0 * rate, format_seconds(el).c_str(), format_seconds(eta).c_str());
         },
         [](const CaseSpec& c, const std::string& why) {
           // a numerical failure loses this case only; the others still run

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/constants.hpp"
 #include "gapstiff/dem/protocol.hpp"
@@ -72,7 +73,7 @@ inline std::vector<Point3> place_aggregates(std::size_t n, const PeriodicCell& c
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t k = 0; k < 3; ++k) {
         c[i][k] += move[i][k];
-        c[i][k] -= std::floor(c[i][k] / cell.length[k]) * cell.length[k];
+        c[i][k] = wrapped(c[i][k], cell.length[k]);
       }
   }
   throw run_error("dem::place_aggregates: cannot separate " + std::to_string(n) +

@@ -8,6 +8,16 @@
 
 namespace gapstiff::dem {
 
+/// The image of the coordinate p in [0, L): p - floor(p / L) L, with the two edges floor's
+/// rounding can miss put right (a p just below a multiple of L gives -0 or a tiny negative, one
+/// just above it can give L).
+inline double wrapped(double p, double L) noexcept {
+  double w = p - std::floor(p / L) * L;
+  if (w < 0.0) w += L;   // a tiny negative: its image just below L (or L itself, next line)
+  if (w >= L) w -= L;
+  return w;
+}
+
 /// A periodic box [0, L0) x [0, L1) x [0, L2) whose edges deform at strain_rate (1/s, per axis).
 struct PeriodicCell {
   std::array<double, 3> length{1.0, 1.0, 1.0};       ///< edge lengths, m

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/scene_bounds.hpp"
 #include "gapstiff/dem/simulation.hpp"
 #include "gapstiff/errors.hpp"
@@ -404,10 +405,7 @@ inline Simulation build_scene(const DataHeader& h, const AtomTable& table, UnitS
     double x[3];
     for (std::size_t k = 0; k < 3; ++k) {
       const double L = sim.cell.length[k];
-      double w = a.x[k] - h.lo[k] * u.length;
-      w -= std::floor(w / L) * L;
-      if (w >= L) w -= L;  // floor rounding at the upper edge
-      x[k] = w;
+      x[k] = wrapped(a.x[k] - h.lo[k] * u.length, L);
     }
     const auto id = add_sphere(sim.bodies, sim.spheres, ph, x[0], x[1], x[2], 0.5 * a.d, a.rho);
     if (opt.read_velocities && a.has_v) {
@@ -572,9 +570,7 @@ inline std::string data_text(const Simulation& sim, const std::string& title = "
        << 2.0 * sim.spheres.radius[B.sphere_begin[i]] << ' ' << body_density(sim, i);
     for (std::size_t k = 0; k < 3; ++k) {
       const double L = sim.cell.length[k];
-      double u = p[k] - std::floor(p[k] / L) * L;
-      if (u >= L) u -= L;
-      os << ' ' << u;
+      os << ' ' << wrapped(p[k], L);
     }
     os << " 0 0 0\n";
   }

@@ -126,8 +126,7 @@ class NeighborList {
     std::array<int, 3> cells{};
     std::array<double, 3> edge{};
     [[nodiscard]] int cell_of(double p, std::size_t k, const std::array<double, 3>& L) const {
-      const double w = p - std::floor(p / L[k]) * L[k];
-      const int c = static_cast<int>(w / edge[k]);
+      const int c = static_cast<int>(wrapped(p, L[k]) / edge[k]);
       return std::min(std::max(c, 0), cells[k] - 1);
     }
     [[nodiscard]] int index(int x, int y, int z) const { return (z * cells[1] + y) * cells[0] + x; }
@@ -140,9 +139,9 @@ class NeighborList {
   static void wrap_into_cell(const PeriodicCell& cell, Bodies& B) {
     const auto& L = cell.length;
     for (std::size_t i = 0; i < B.size(); ++i) {
-      B.x[i] -= std::floor(B.x[i] / L[0]) * L[0];
-      B.y[i] -= std::floor(B.y[i] / L[1]) * L[1];
-      B.z[i] -= std::floor(B.z[i] / L[2]) * L[2];
+      B.x[i] = wrapped(B.x[i], L[0]);
+      B.y[i] = wrapped(B.y[i], L[1]);
+      B.z[i] = wrapped(B.z[i], L[2]);
     }
   }
 

@@ -263,6 +263,11 @@ class Simulation {
     }
   }
 
+  /// Bodies below which the per-body loops of a step (integrate, clump offsets) run on one
+  /// thread: starting the others costs more than their share of the work. Their results do not
+  /// depend on the thread count.
+  static constexpr std::int64_t parallel_min_bodies = 4096;
+
   /// Leapfrog with local damping; deforms the cell; updates clump orientations and offsets.
   void integrate() {
     const double h = dt, al = local_damping;
@@ -275,7 +280,7 @@ class Simulation {
     auto damp = [al](double f, double v) {
       return f - al * std::abs(f) * (v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
     };
-#pragma omp parallel for schedule(static) reduction(max : vmax2)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (nb >= parallel_min_bodies)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const double im = B.inv_mass[i];
@@ -309,7 +314,7 @@ class Simulation {
     Bodies& B = bodies;
     Spheres& S = spheres;
     const auto nb = static_cast<std::int64_t>(B.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= parallel_min_bodies)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       if (B.sphere_count[i] == 1) continue;

@@ -54,6 +54,16 @@ class StreamedForces {
   /// Whether the four-pair AVX2 law is used (the CPU has AVX2 and `allow_vector` is set).
   [[nodiscard]] bool vectorised() const noexcept { return allow_vector && cpu_has_avx2(); }
   bool allow_vector = true;  ///< false: the scalar law for every pair
+  /// Pairs each thread must have before a step starts another one (below about 2,000 per thread
+  /// two threads step slower than one); 0: every OpenMP thread whatever the pairs.
+  std::size_t min_pairs_per_thread = 4096;
+
+  /// The threads a step over `pairs` pairs uses: the OpenMP threads, fewer on small lists.
+  [[nodiscard]] int threads_for(std::size_t pairs) const noexcept {
+    const auto most = static_cast<std::size_t>(max_threads());
+    if (min_pairs_per_thread == 0) return static_cast<int>(most);
+    return static_cast<int>(std::clamp<std::size_t>(pairs / min_pairs_per_thread, 1, most));
+  }
 
   /// Bytes held by the packed records, the per-thread force arrays and the pair indices.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
@@ -67,7 +77,7 @@ class StreamedForces {
   ForceSums compute(const PeriodicCell& cell, Bodies& B, const Spheres& S, NeighborList& NL,
                     const Material& m, double h) {
     prepare(B, S, NL);
-    const int threads = max_threads();
+    const int threads = threads_for(NL.pairs.size());
     const std::size_t nb = B.size();
     acc_.resize(static_cast<std::size_t>(threads) * nb * 6);
     parts_.assign(static_cast<std::size_t>(threads), Partial{});
