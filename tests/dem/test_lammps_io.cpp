@@ -117,7 +117,7 @@ TEST_CASE("LAMMPS import: phases by size or by type map, image flags, gzip") {
   }
 }
 
-TEST_CASE("Coordinates far outside the box are wrapped into [0, L), at both rounding edges") {
+TEST_CASE("Coordinates far outside the box are wrapped into the cell at both rounding edges") {
   // floor(p / L) rounds to the next integer for a p just below a multiple of L: p - floor L is
   // then a tiny negative (the fuzzer's z = 46 m, image -1, in a 0.02 m box)
   const double L = 0.02;
