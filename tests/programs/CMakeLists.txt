@@ -163,6 +163,11 @@ if(TARGET gapstiff-dem-probe AND TARGET gapstiff-dem-series)
   gapstiff_check_program(dem_probe:refuses-no-network ${probe}
     "COPY=${pdata}/two-spheres.data>two.data" "ARGS=two.data|--no-settle|--export|out" RC=2
     ONE_LINE=ON "ABSENT=out.data|out.in" "STDERR_REGEX=two.data: error: no load-bearing contact network")
+  # ... also when it would be settled first (before any step: not a cell compressed until the
+  # neighbour list refuses it)
+  gapstiff_check_program(dem_probe:refuses-no-network-before-settling ${probe}
+    "COPY=${pdata}/two-spheres.data>two.data" "ARGS=two.data" RC=2
+    ONE_LINE=ON "STDERR_REGEX=two.data: error: no load-bearing contact network")
   gapstiff_check_program(dem_probe:refuses-zero-probe-strain ${probe}
     "COPY=${pdata}/two-spheres.data>two.data" "ARGS=two.data|--probe|dynamic|--probe-strain|0"
     RC=2 ONE_LINE=ON "STDERR_REGEX=--probe-strain: error: '0' is out of range \\(allowed: a number in \\(0, 0.01\\]\\)")

@@ -97,6 +97,8 @@ inline PackingProbe probe_packing(Simulation& sim, double p_loaded,
   out.p_loaded = p_loaded;
   out.sigma3_target = settings.sigma3 > 0 ? settings.sigma3 : p_loaded;
   set_stage_time_step(sim, ps, std::max({out.sigma3_target, p_loaded, 1.0}));
+  // before any work: settling a scene without a network would compress a gas, not probe a packing
+  if (settings.probe) refuse_without_network(find_rattlers(sim), settings.source);
   if (settings.settle && settings.probe) {
     const auto eq = equilibrate_isotropic(sim, out.sigma3_target, settings.friction, ps,
                                           ps.unbalanced_tolerance, settings.settle_max);
