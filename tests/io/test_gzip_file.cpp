@@ -70,9 +70,9 @@ TEST_CASE("corrupt, truncated and trailing gzip data are refused by name", "[io]
   const gapstiff_test::TempDir dir;
   const std::string z = gzip_of(std::string(100000, 'q') + "end");
   gapstiff_test::write_bytes(dir / "cut.gz", z.substr(0, z.size() / 2));
-  CHECK_THROWS_WITH(read_file_decompressed(dir / "cut.gz"),
-                    dir / "cut.gz" +
-                        ": error: is a truncated gzip file (its data end before the gzip stream)");
+  CHECK_THROWS_WITH(
+      read_file_decompressed(dir / "cut.gz"),
+      dir / "cut.gz" + ": error: is a truncated gzip file (its data end before the gzip stream)");
   CHECK_THROWS_WITH(gunzip(z.substr(0, z.size() - 4), "no-length.gz"),
                     "no-length.gz: error: is a truncated gzip file (its data end before the gzip "
                     "stream)");

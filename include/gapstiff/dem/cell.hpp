@@ -13,7 +13,7 @@ namespace gapstiff::dem {
 /// just above it can give L).
 inline double wrapped(double p, double L) noexcept {
   double w = p - std::floor(p / L) * L;
-  if (w < 0.0) w += L;   // a tiny negative: its image just below L (or L itself, next line)
+  if (w < 0.0) w += L;  // a tiny negative: its image just below L (or L itself, next line)
   if (w >= L) w -= L;
   return w;
 }

@@ -167,8 +167,8 @@ std::vector<StateResult> run_case(const CaseSpec& c, const FinesSpecimen& matrix
     insert_aggregates(sim, centres, matrix.mu_prep, ps,
                       c.shape == AggregateShape::natural ? &shape : nullptr, seed);
     before_states.insertion = sim.step_count - start;
-    equilibrate_isotropic(sim, ps.preparation_stress, matrix.mu_prep, ps,
-                          ps.unbalanced_tolerance, ps.max_equilibration_steps);
+    equilibrate_isotropic(sim, ps.preparation_stress, matrix.mu_prep, ps, ps.unbalanced_tolerance,
+                          ps.max_equilibration_steps);
     before_states.reequilibration = sim.step_count - start - before_states.insertion;
   }
   if (ps.log) {

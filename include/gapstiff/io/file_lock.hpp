@@ -42,8 +42,8 @@ struct LockOwner {
   static std::optional<LockOwner> parse(const std::string& text) {
     LockOwner o;
     char host[256] = {}, boot[64] = {};
-    const int n = std::sscanf(text.c_str(), "pid %ld host %255s boot %63s start %llu", &o.pid,
-                              host, boot, &o.start);
+    const int n = std::sscanf(text.c_str(), "pid %ld host %255s boot %63s start %llu", &o.pid, host,
+                              boot, &o.start);
     if (n < 3 || o.pid <= 0) return std::nullopt;
     if (n == 3) o.start = 0;
     o.host = host;
@@ -78,7 +78,7 @@ struct LockOwner {
     const auto stat = ProcessStat::of(pid);
     if (!stat) return false;  // no /proc: the process exists, cannot tell more
     if (start != 0 && stat->start != start) return true;  // the pid was taken again
-    return stat->state == 'Z';  // ended, not yet reaped by its parent
+    return stat->state == 'Z';                            // ended, not yet reaped by its parent
   }
 
   /// The start time of process `pid` (clock ticks after boot), when /proc tells it.

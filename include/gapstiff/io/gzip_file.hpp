@@ -81,8 +81,8 @@ inline std::string gunzip(std::string_view compressed, const std::string& source
     const int code = inflate(&z, Z_NO_FLUSH);
     const std::size_t produced = chunk.size() - z.avail_out;
     if (out.size() + produced > max_bytes) {
-      throw input_error(source, "decompresses to more than the " + byte_count(max_bytes) +
-                                    " an input may have");
+      throw input_error(
+          source, "decompresses to more than the " + byte_count(max_bytes) + " an input may have");
     }
     out.append(chunk.data(), produced);
     if (code == Z_STREAM_END) {
