@@ -122,7 +122,8 @@ TEST_CASE("Coordinates far outside the box are wrapped into the cell at both rou
   // then a tiny negative (the fuzzer's z = 46 m, image -1, in a 0.02 m box)
   const double L = 0.02;
   for (const double p : {46.0 - 0.02, 45.98, 1e6 * L - 1e-12, -L, -3 * L, 7 * L, 0.0, -0.0,
-                         std::nextafter(L, 0.0), std::nextafter(3 * L, 0.0), 1e300}) {
+                         std::nextafter(L, 0.0), std::nextafter(3 * L, 0.0), 7.8e28, -7.8e28,
+                         1e300, -1e-300}) {
     const double w = wrapped(p, L);
     INFO("p = " << p << ", wrapped " << w);
     CHECK(w >= 0.0);
@@ -142,6 +143,14 @@ TEST_CASE("Coordinates far outside the box are wrapped into the cell at both rou
       CHECK(x < L);
     }
   }
+  // an atom whose image in the box would keep no significant digit is refused (the fuzzer's
+  // z = 7.8e28 m in a 0.02 m box)
+  std::string farther = text;
+  farther.replace(farther.find(" 046 "), 5, " 077777777777777777777777777777 ");
+  CHECK_THROWS_WITH(lmp::parse_data(farther, "farther.data", Material{}),
+                    Catch::StartsWith("farther.data:14:") &&
+                        Catch::Contains("z = 7.77778e+28 m is 3.88889e+30 box lengths from the "
+                                        "box (allowed: 1e+06)"));
 }
 
 TEST_CASE("LAMMPS import: malformed files are refused naming the file, the line and the fault") {

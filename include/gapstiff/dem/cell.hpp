@@ -8,12 +8,12 @@
 
 namespace gapstiff::dem {
 
-/// The image of the coordinate p in [0, L): p - floor(p / L) L, with the two edges floor's
-/// rounding can miss put right (a p just below a multiple of L gives -0 or a tiny negative, one
-/// just above it can give L).
+/// The image of the (finite) coordinate p in [0, L). fmod is exact, so however far p lies, the
+/// remainder is in (-L, L); adding L to a tiny negative one can round to L itself, hence the
+/// second correction.
 inline double wrapped(double p, double L) noexcept {
-  double w = p - std::floor(p / L) * L;
-  if (w < 0.0) w += L;  // a tiny negative: its image just below L (or L itself, next line)
+  double w = std::fmod(p, L);
+  if (w < 0.0) w += L;
   if (w >= L) w -= L;
   return w;
 }

@@ -49,6 +49,7 @@
 #include "gapstiff/dem/simulation.hpp"
 #include "gapstiff/errors.hpp"
 #include "gapstiff/io/atomic_file.hpp"
+#include "gapstiff/io/format.hpp"
 #include "gapstiff/io/gzip_file.hpp"
 #include "gapstiff/io/output_set.hpp"
 
@@ -244,6 +245,10 @@ inline void check_header(const DataHeader& h, const DataLines& in) {
   if (h.first_section.empty()) in.refuse_file("no Atoms section (file ends after the header)");
 }
 
+/// How far (in box lengths) an atom, unwrapped by its image flags, may lie from the box: its image
+/// in the box is then known to about 1e-10 of the edge.
+inline constexpr double max_box_lengths_away = 1e6;
+
 /// One atom as read (SI units, position unwrapped by its image flags).
 struct Atom {
   long long id = 0;
@@ -308,9 +313,17 @@ inline void read_atoms(DataLines& in, const DataHeader& h, const std::string& st
         a.x[k] += static_cast<double>(in.integer(w[7 + static_cast<std::size_t>(k)])) *
                   (h.hi[k] - h.lo[k]) * u.length;
     }
-    for (const double x : a.x) {
-      if (!std::isfinite(x))
+    const char* axis = "xyz";
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!std::isfinite(a.x[k]))
         in.refuse("the position is not finite once unwrapped by its image flags");
+      // farther away its image in the box keeps fewer than ~9 significant digits of the edge
+      const double L = (h.hi[k] - h.lo[k]) * u.length;
+      const double away = std::abs(a.x[k] - h.lo[k] * u.length) / L;
+      if (away > max_box_lengths_away)
+        in.refuse(std::string(1, axis[k]) + " = " + io::format_significant(a.x[k]) +
+                  " m is " + io::format_significant(away) + " box lengths from the box (allowed: " +
+                  io::format_significant(max_box_lengths_away) + ")");
     }
     if (a.type < 1 || a.type > h.types)
       in.refuse("atom type " + std::to_string(a.type) + " outside 1.." + std::to_string(h.types));
