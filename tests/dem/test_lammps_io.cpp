@@ -121,9 +121,9 @@ TEST_CASE("Coordinates far outside the box are wrapped into the cell at both rou
   // floor(p / L) rounds to the next integer for a p just below a multiple of L: p - floor L is
   // then a tiny negative (the fuzzer's z = 46 m, image -1, in a 0.02 m box)
   const double L = 0.02;
-  for (const double p : {46.0 - 0.02, 45.98, 1e6 * L - 1e-12, -L, -3 * L, 7 * L, 0.0, -0.0,
-                         std::nextafter(L, 0.0), std::nextafter(3 * L, 0.0), 7.8e28, -7.8e28,
-                         1e300, -1e-300}) {
+  for (const double p :
+       {46.0 - 0.02, 45.98, 1e6 * L - 1e-12, -L, -3 * L, 7 * L, 0.0, -0.0, std::nextafter(L, 0.0),
+        std::nextafter(3 * L, 0.0), 7.8e28, -7.8e28, 1e300, -1e-300}) {
     const double w = wrapped(p, L);
     INFO("p = " << p << ", wrapped " << w);
     CHECK(w >= 0.0);

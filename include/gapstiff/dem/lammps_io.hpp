@@ -321,8 +321,8 @@ inline void read_atoms(DataLines& in, const DataHeader& h, const std::string& st
       const double L = (h.hi[k] - h.lo[k]) * u.length;
       const double away = std::abs(a.x[k] - h.lo[k] * u.length) / L;
       if (away > max_box_lengths_away)
-        in.refuse(std::string(1, axis[k]) + " = " + io::format_significant(a.x[k]) +
-                  " m is " + io::format_significant(away) + " box lengths from the box (allowed: " +
+        in.refuse(std::string(1, axis[k]) + " = " + io::format_significant(a.x[k]) + " m is " +
+                  io::format_significant(away) + " box lengths from the box (allowed: " +
                   io::format_significant(max_box_lengths_away) + ")");
     }
     if (a.type < 1 || a.type > h.types)
