@@ -246,6 +246,36 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   }
 }
 
+TEST_CASE("An overlap above the overlap limit stops the run; the speed cap clamps speed and spin") {
+  // half a fine's radius of overlap: 5 times the kernel's limit
+  const double r1 = 0.75e-3, r2 = 3e-3, delta = 0.5 * r1;
+  auto sim = two_spheres(r1, r2, delta);
+  sim.dt = 1e-9;
+  try {
+    sim.step();
+    FAIL("no error");
+  } catch (const gapstiff::run_error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("overlap 0.5") && Catch::Contains("exceeds 0.1"));
+  }
+  // the same step with the limit raised: the contact force (about 1.6e5 N on 4.7e-6 kg) would
+  // give the fine 0.03 m/s in one step of 1e-9 s; the cap holds it at 1e-3 m/s along the normal
+  auto capped = two_spheres(r1, r2, delta);
+  capped.dt = 1e-9;
+  capped.overlap_limit = 0.6;
+  capped.speed_cap = 1e-3;
+  capped.bodies.wy[0] = 1e3;  // a spin above the cap's 1e-3 / 0.75e-3 rad/s
+  capped.step();
+  const auto& B = capped.bodies;
+  const double v0 = std::sqrt(B.vx[0] * B.vx[0] + B.vy[0] * B.vy[0] + B.vz[0] * B.vz[0]);
+  CHECK(v0 == Approx(1e-3).epsilon(1e-12));
+  CHECK(B.vx[0] < -0.999e-3);  // pushed away from the coarse sphere (the spin adds a little vz)
+  CHECK(std::abs(B.vx[1]) <= 1e-3);
+  CHECK(B.vx[1] > 0.0);
+  const double w0 = std::sqrt(B.wx[0] * B.wx[0] + B.wy[0] * B.wy[0] + B.wz[0] * B.wz[0]);
+  CHECK(w0 == Approx(1e-3 / r1).epsilon(1e-12));
+  CHECK(capped.max_overlap == Approx(0.5).epsilon(1e-12));
+}
+
 TEST_CASE(
     "Contact geometry for a static probe: branch, arms and stiffnesses of a periodic contact") {
   const double r1 = 0.75e-3, r2 = 3e-3, delta = 1e-6, L = 0.02;

@@ -27,6 +27,11 @@ const FinesSpecimen& fines500() {
   static const FinesSpecimen f = prepare_fines(500, 0.05, quick_settings(), 7);
   return f;
 }
+/// 1,000 fines: a cell wide enough for aggregates of 6 mm.
+const FinesSpecimen& fines1000() {
+  static const FinesSpecimen f = prepare_fines(1000, 0.05, quick_settings(), 3);
+  return f;
+}
 }  // namespace
 
 TEST_CASE("Fines preparation reaches equilibrium at 10 kPa and phase stresses add up exactly") {
@@ -200,7 +205,7 @@ TEST_CASE("Halving the probe strain changes G by under 2% (linear range)") {
 
 TEST_CASE("Series-1 mixture: G rises with phi_a for the dense matrix") {
   ProtocolSettings ps = quick_settings();
-  FinesSpecimen f = prepare_fines(1000, 0.05, ps, 3);
+  const FinesSpecimen& f = fines1000();
   REQUIRE(f.equilibrium.converged);
   Simulation fines = f.sim, mix = f.sim;
   // about Table 1's psi_a = 28.9 % (101 aggregates per 20,000 fines -> 5 per 1,000)
@@ -219,6 +224,78 @@ TEST_CASE("Series-1 mixture: G rises with phi_a for the dense matrix") {
   CHECK(rm.e_m > rm.e);
   CHECK(rm.phase_identity_error < 1e-12);
   CHECK(rm.G() > rf.G());
+}
+
+TEST_CASE("The paper's insertion relieves a fine's radius of overlap at the capped speed") {
+  // a fine overlapping a coarse sphere by 0.9 of its radius, on a fixed cell
+  ProtocolSettings ps = quick_settings();
+  const double rf = 0.5 * ps.d_fine, Ra = 0.5 * ps.d_coarse;
+  Simulation sim;
+  sim.cell.length = {0.05, 0.05, 0.05};
+  sim.material = ps.material;
+  sim.neighbors.skin = ps.skin * ps.d_fine;
+  add_sphere(sim.bodies, sim.spheres, Phase::fine, 0.02, 0.025, 0.025, rf, ps.material.density);
+  add_sphere(sim.bodies, sim.spheres, Phase::coarse, 0.02 + Ra + 0.1 * rf, 0.025, 0.025, Ra,
+             ps.material.density);
+  set_stage_time_step(sim, ps, 50e3);
+  const double dt0 = sim.dt, cap = ps.insertion_speed * rf / dt0;
+  const std::uint64_t n0 = sim.step_count;
+  aggregates_detail::relieve_overlaps(sim, ps);
+  const std::uint64_t n = sim.step_count - n0;
+  // each body moves at most cap * dt0 per step, so the overlap shrinks by at most 2 cap dt0 per
+  // step: at least (0.9 - 0.1) rf / (2 cap dt0) = 40 steps to get within the kernel's limit
+  INFO("steps " << n << ", overlap left " << sim.max_overlap);
+  CHECK(n >= 40);
+  CHECK(n < 2000);
+  CHECK(sim.max_overlap <= 0.1);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& B = sim.bodies;
+    CHECK(std::hypot(B.vx[i], B.vy[i], B.vz[i]) <= cap * (1 + 1e-12));
+  }
+  // the stage's settings are back
+  CHECK(sim.dt == dt0);
+  CHECK(sim.speed_cap == 0.0);
+  CHECK(sim.overlap_limit == 0.1);
+}
+
+TEST_CASE("The paper's insertion deletes exactly the fines whose centres fall inside") {
+  ProtocolSettings ps = quick_settings();
+  ps.insertion = Insertion::paper;
+  Simulation mix = fines1000().sim;
+  set_stage_time_step(mix, ps, 5.0 * ps.preparation_stress);
+  const auto centres = place_aggregates(5, mix.cell, ps, 5);
+  // the paper's rule, counted here from the positions: a fine stays unless its centre is
+  // inside an aggregate (minimum image)
+  const auto& L = mix.cell.length;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < mix.bodies.size(); ++i) {
+    bool in = false;
+    for (const auto& c : centres) {
+      double d2 = 0;
+      const double p[3] = {mix.bodies.x[i], mix.bodies.y[i], mix.bodies.z[i]};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double d = p[k] - c[k] - std::round((p[k] - c[k]) / L[k]) * L[k];
+        d2 += d * d;
+      }
+      in = in || d2 < 0.25 * ps.d_coarse * ps.d_coarse;
+    }
+    inside += in ? 1 : 0;
+  }
+  const std::size_t n_fines = mix.bodies.size();
+  insert_aggregates(mix, centres, 0.05, ps);
+  std::size_t fines = 0, coarse = 0;
+  for (std::size_t i = 0; i < mix.bodies.size(); ++i)
+    (mix.bodies.phase[i] == Phase::fine ? fines : coarse) += 1;
+  CHECK(coarse == 5);
+  CHECK(fines == n_fines - inside);
+  // the overlaps are relieved and the stage's step and limits are back
+  CHECK(mix.max_overlap <= 0.1);
+  CHECK(mix.speed_cap == 0.0);
+  CHECK(mix.overlap_limit == 0.1);
+  // it reaches equilibrium at the preparation stress like the grown insertion
+  const auto eq = equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps,
+                                        ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  CHECK(eq.converged);
 }
 
 TEST_CASE("probe_state with both probes: the static and the dynamic G of one state side by side") {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <string>
 
 #include "../common/cli_options.hpp"
@@ -99,6 +100,17 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "rerun cases whose results already exist");
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
       ->check(cli::count({1, 1024}));
+  const std::map<std::string, Insertion> insertions{{"paper", Insertion::paper},
+                                                    {"grow", Insertion::grow}};
+  app.add_option("--insertion", ps.insertion,
+                 "how the aggregates enter the matrix: paper (at full size, the overlaps push "
+                 "the matrix apart at a capped speed, as in the paper's section 3.1) or grow "
+                 "(grown from the largest size free of overlaps, which disturbs the matrix less)")
+      ->transform(CLI::CheckedTransformer(insertions, CLI::ignore_case));
+  app.add_option("--insertion-speed", ps.insertion_speed,
+                 "--insertion paper: the speed cap while the overlaps relax, as a fraction of the "
+                 "smallest radius per time step (the energy the insertion may inject)")
+      ->check(cli::real(RealRange::above_up_to(0.0, 0.04)));
   app.add_option("--probe-steps", ps.probe_steps, "steps of the dynamic probe")
       ->check(cli::count({100, 100000000}));
   app.add_option("--probe-strain", ps.probe_strain, "final axial strain of the probe")

@@ -3,20 +3,28 @@
 /// of the centres (oversized random centroids, overlaps allowed; DEM relaxation among the
 /// aggregates alone; shrink to size), then the insertion into the fine matrix: fines whose
 /// centres fall inside an aggregate are deleted. Fines that overlap an aggregate without their
-/// centre inside it would start with huge Hertz forces, so each aggregate is inserted at the
-/// largest scale free of overlaps and grown to its size under the preparation-stress servo (our
-/// deviation: the paper lets the "excessive forces" relax in one go).
+/// centre inside it start with Hertz forces of up to a fine's radius of overlap. Two insertions
+/// (ProtocolSettings::insertion):
+///  - paper (§3.1): the aggregates at full size, their "excessive forces" left to push the matrix
+///    apart under the preparation-stress servo; the energy they inject is limited by a speed cap
+///    and the time step follows the stiffest contact (relieve_overlaps);
+///  - grow: each aggregate inserted at the largest scale free of overlaps and grown to its size
+///    under the servo, which disturbs the matrix less; fines caught between two aggregates are
+///    deleted too.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "gapstiff/cancel.hpp"
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/constants.hpp"
@@ -153,11 +161,12 @@ void for_fines_near(const Simulation& sim, const Point3& centre, const ProtocolS
 }
 
 /// The fines that stay (1) when the aggregates are inserted at full size: a fine whose centre
-/// is inside an aggregate is deleted (the paper's rule), and so is one that overlaps two
-/// aggregates: it sits in a gap narrower than itself, cannot be pushed aside by the growth and
-/// would be crushed (our deviation; it removes a few fines at high phi_a).
+/// is inside an aggregate is deleted (the paper's rule). `delete_caught`: so is one that overlaps
+/// two aggregates: it sits in a gap narrower than itself, cannot be pushed aside by the growth and
+/// would be crushed (Insertion::grow; it removes a few fines at high phi_a).
 inline std::vector<char> fines_kept(const Simulation& sim, const std::vector<Point3>& centres,
-                                    const std::vector<Geometry>& geo, const ProtocolSettings& ps) {
+                                    const std::vector<Geometry>& geo, const ProtocolSettings& ps,
+                                    bool delete_caught) {
   const double rf = 0.5 * ps.d_fine;
   const std::size_t nb = sim.bodies.size();
   std::vector<char> keep(nb, 1);
@@ -173,8 +182,9 @@ inline std::vector<char> fines_kept(const Simulation& sim, const std::vector<Poi
                      if (overlaps_fine(geo[a], 1.0, dx, dy, dz, rf, false)) ++touching[i];
                    });
   }
-  for (std::size_t i = 0; i < nb; ++i)
-    if (touching[i] >= 2) keep[i] = 0;
+  if (delete_caught)
+    for (std::size_t i = 0; i < nb; ++i)
+      if (touching[i] >= 2) keep[i] = 0;
   return keep;
 }
 
@@ -281,22 +291,93 @@ inline void set_aggregate_scale(Simulation& sim, std::uint32_t id, double s,
         1.0 / (rho * s3 * s * s * shape->inertia_per_density[k]);
 }
 
+/// Insertion::paper after the aggregates are placed at full size: their overlaps with the fines
+/// (up to a fine's radius) push the matrix apart under the servo (set by the caller). The energy
+/// they inject is limited, not the contact law:
+///  - every body's speed is capped at insertion_speed x the smallest radius per stage step;
+///  - the step follows the stiffest contact: time_step_safety x its critical step, at most the
+///    stage's (the first step's from the stiffest contact possible: a fine's radius of overlap
+///    and an effective radius of at most a fine's);
+///  - the servo's strain clamp scales with the step, so the cell strains as fast per second;
+///  - overlaps may exceed the kernel's limit, but never grow beyond 1.05 x the largest of the
+///    first step.
+/// It ends when every overlap is within the kernel's limit and the stage's step is stable again;
+/// the stage's step, limits and clamp are then restored.
+inline void relieve_overlaps(Simulation& sim, const ProtocolSettings& ps) {
+  // the kernel stops a body that moves 5 % of the smallest radius in one step
+  if (!(ps.insertion_speed > 0.0 && ps.insertion_speed <= 0.04))
+    throw input_error("dem::ProtocolSettings",
+                      "insertion_speed = " + std::to_string(ps.insertion_speed) +
+                          " is out of range; allowed: (0, 0.04]");
+  const double dt0 = sim.dt, m_min = sim.min_mass();
+  const double limit0 = sim.overlap_limit, clamp0 = sim.servo.max_strain_per_step;
+  auto stable_step = [&](double kn, double kt) {
+    return std::min(dt0, ps.time_step_safety * critical_time_step(m_min, kn, kt));
+  };
+  const HertzMindlin hm(sim.material);
+  const double rf = 0.5 * ps.d_fine;
+  sim.dt = stable_step(hm.normal_stiffness(rf, rf), hm.tangential_stiffness(rf, rf));
+  sim.overlap_limit = std::numeric_limits<double>::infinity();
+  sim.speed_cap = ps.insertion_speed * sim.min_radius() / dt0;
+  for (std::uint64_t n = 1;; ++n) {
+    sim.servo.max_strain_per_step = clamp0 * sim.dt / dt0;
+    sim.step();
+    poll_cancel(ps.cancel, "dem::insert_aggregates");
+    if (n == 1) sim.overlap_limit = std::max(limit0, 1.05 * sim.max_overlap);
+    sim.dt = stable_step(sim.max_kn, sim.max_kt);
+    if (sim.max_overlap <= limit0 && sim.dt >= dt0) break;
+    if (n >= ps.max_insertion_steps) {
+      std::ostringstream os;
+      os << "dem::insert_aggregates: the inserted aggregates' overlaps did not relax in "
+         << ps.max_insertion_steps << " steps (largest overlap " << sim.max_overlap
+         << " of the smaller radius, allowed " << limit0 << "; stable step " << sim.dt
+         << " s of the stage's " << dt0 << " s)";
+      throw run_error(os.str());
+    }
+  }
+  sim.dt = dt0;
+  sim.overlap_limit = limit0;
+  sim.speed_cap = 0.0;
+  sim.servo.max_strain_per_step = clamp0;
+}
+
+/// Insertion::grow: the aggregates `ids` grown from their start scales to full size in
+/// growth_steps under the servo (set by the caller), a little every step.
+inline void grow_aggregates(Simulation& sim, const std::vector<std::uint32_t>& ids,
+                            const std::vector<double>& scale, const ClumpShape* shape, double Ra,
+                            double rho, const ProtocolSettings& ps) {
+  // rebuild the list every 20 steps (growth between rebuilds is far below the skin:
+  // (1 - s0) Ra / growth_steps * 20)
+  const std::uint64_t n = std::max<std::uint64_t>(1, ps.growth_steps);
+  for (std::uint64_t c = 1; c <= n; ++c) {
+    const double t = static_cast<double>(c) / static_cast<double>(n);
+    for (std::size_t a = 0; a < ids.size(); ++a)
+      set_aggregate_scale(sim, ids[a], scale[a] + (1.0 - scale[a]) * t, shape, Ra, rho);
+    if (shape) sim.update_offsets();
+    if (c % 20 == 0 || c == n) sim.geometry_changed();
+    sim.step();
+  }
+}
+
 }  // namespace aggregates_detail
 
-/// Inserts aggregates at the given centres: deletes the fines whose centres are inside (a clump:
-/// inside one of its spheres) or that touch two aggregates, adds each aggregate scaled down to
-/// the largest size free of overlaps with the remaining fines, and grows all to full size in
-/// growth_steps under the isotropic servo at the preparation stress (friction mu_prep).
+/// Inserts aggregates at the given centres under the isotropic servo at the preparation stress
+/// (friction mu_prep): deletes the fines whose centres are inside (a clump: inside one of its
+/// spheres), then by ps.insertion either places all at full size and relieves the overlaps
+/// (paper), or deletes the fines caught between two aggregates too, adds each aggregate scaled
+/// down to the largest size free of overlaps and grows all to full size (grow).
 /// `shape` null: spheres of d_coarse; otherwise natural aggregates (clumps) in random orientations.
 inline void insert_aggregates(Simulation& sim, const std::vector<Point3>& centres, double mu_prep,
                               const ProtocolSettings& ps, const ClumpShape* shape = nullptr,
                               std::uint64_t seed = 1) {
   namespace d = aggregates_detail;
+  const bool paper = ps.insertion == Insertion::paper;
   const double rho = ps.material.density * ps.density_scale;
   const double Ra = 0.5 * ps.d_coarse;
   const std::vector<d::Geometry> geo = d::orient(centres.size(), shape, Ra, seed);
-  const std::vector<char> keep = d::fines_kept(sim, centres, geo, ps);
-  const std::vector<double> scale = d::start_scales(sim, centres, geo, keep, ps);
+  const std::vector<char> keep = d::fines_kept(sim, centres, geo, ps, !paper);
+  const std::vector<double> scale = paper ? std::vector<double>(centres.size(), 1.0)
+                                          : d::start_scales(sim, centres, geo, keep, ps);
   auto [next, ids] = d::scene_with_aggregates(sim, keep, centres, geo, scale, shape, Ra, rho);
   sim = std::move(next);
   for (std::size_t a = 0; a < ids.size(); ++a)
@@ -307,17 +388,10 @@ inline void insert_aggregates(Simulation& sim, const std::vector<Point3>& centre
   sim.servo.isotropic(ps.preparation_stress);
   sim.servo.gain = ps.servo_gain;
   sim.servo.max_strain_per_step = ps.compaction_strain_per_step;
-  // grow a little every step; rebuild the list every 20 steps (growth between rebuilds is far
-  // below the skin: (1 - s0) Ra / growth_steps * 20)
-  const std::uint64_t n = std::max<std::uint64_t>(1, ps.growth_steps);
-  for (std::uint64_t c = 1; c <= n; ++c) {
-    const double t = static_cast<double>(c) / static_cast<double>(n);
-    for (std::size_t a = 0; a < ids.size(); ++a)
-      d::set_aggregate_scale(sim, ids[a], scale[a] + (1.0 - scale[a]) * t, shape, Ra, rho);
-    if (shape) sim.update_offsets();
-    if (c % 20 == 0 || c == n) sim.geometry_changed();
-    sim.step();
-  }
+  if (paper)
+    d::relieve_overlaps(sim, ps);
+  else
+    d::grow_aggregates(sim, ids, scale, shape, Ra, rho, ps);
 }
 
 }  // namespace gapstiff::dem

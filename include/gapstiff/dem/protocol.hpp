@@ -5,8 +5,9 @@
 ///     isotropically with the preparation friction mu_prep to 10 kPa (or: mu_prep chosen by secant
 ///     search to reach a target void ratio), equilibrated;
 ///  2. aggregates.hpp: coarse aggregates placed by the two-step algorithm and inserted, fines whose
-///     centres fall inside an aggregate deleted, each aggregate grown from the largest radius free
-///     of overlaps under the 10 kPa servo;
+///     centres fall inside an aggregate deleted; then either each aggregate grown from the largest
+///     radius free of overlaps under the 10 kPa servo (Insertion::grow), or all placed at full
+///     size and their overlaps left to push the matrix apart (Insertion::paper, §3.1);
 ///  3. state.hpp: re-equilibrated at 10 kPa, then servoed in turn to each stress (50, 100,
 ///     200 kPa), measured and probed there with mu = 0.30: the static probe (static_probe.hpp) and
 ///     the dynamic probe (dynamic_probe.hpp, Eq. 7), one StateResult per stress.
@@ -28,6 +29,12 @@
 
 namespace gapstiff::dem {
 
+/// How the aggregates enter the fine matrix (aggregates.hpp).
+enum class Insertion : std::uint8_t {
+  grow,   ///< from the largest size free of overlaps, grown to full size under the servo
+  paper,  ///< at full size; the overlaps relax under the servo at a capped speed (§3.1)
+};
+
 struct ProtocolSettings {
   Material material{};            ///< M, nu, rho (unscaled), probe friction
   double density_scale = 1.0;     ///< rho used = material.density * density_scale (reported)
@@ -46,8 +53,13 @@ struct ProtocolSettings {
   std::uint64_t probe_steps = 4000;  ///< steps to reach it
   std::uint64_t probe_samples = 40;  ///< points on the stiffness-strain curve
   double local_damping = 0.7;
-  double aggregate_gap = 0.5;         ///< two-step placement: oversize = d_coarse + gap * d_fine
-  std::uint64_t growth_steps = 4000;  ///< aggregate growth from the free radius to full size
+  double aggregate_gap = 0.5;  ///< two-step placement: oversize = d_coarse + gap * d_fine
+  Insertion insertion = Insertion::grow;
+  std::uint64_t growth_steps = 4000;  ///< Insertion::grow: steps from the free radius to full size
+  /// Insertion::paper: the speed cap while the overlaps relax, as a fraction of the smallest
+  /// radius per time step of the stage (the energy the overlaps may inject)
+  double insertion_speed = 0.01;
+  std::uint64_t max_insertion_steps = 200000;   ///< Insertion::paper: the relief must end by then
   std::function<void(const std::string&)> log;  ///< optional progress sink
   Cancel cancel;  ///< polled once per step of the equilibration and the dynamic probe (cancel.hpp)
 };

@@ -15,8 +15,9 @@
 ///
 /// Robustness: gapstiff::run_error stops the run at once naming the step, the body and the cause (a
 /// non-finite velocity, a body moving more than 5 % of the smallest radius in one step, an overlap
-/// above 10 % of the smaller radius, or a time step above the critical one of the current
-/// contacts).
+/// above overlap_limit (10 %) of the smaller radius, or a time step above the critical one of the
+/// current contacts). A stage that starts with large overlaps on purpose (the paper's insertion,
+/// aggregates.hpp) raises overlap_limit and sets speed_cap, the energy limit of that stage.
 #pragma once
 
 #include <algorithm>
@@ -71,7 +72,13 @@ class Simulation {
   Tensor3 stress{};
   std::array<double, 3> axis_stiffness{};  ///< affine C_kk of the last force update, Pa
   double max_kn = 0.0, max_kt = 0.0;       ///< stiffest contact of the last force update
-  std::uint64_t contact_updates = 0;       ///< pair force evaluations so far (speed figures)
+  double max_overlap = 0.0;  ///< largest overlap / smaller radius of the last force update
+  /// An overlap above this fraction of the smaller radius stops the run (an energy blow-up).
+  double overlap_limit = 0.1;
+  /// > 0: each body's speed is clamped to speed_cap (m/s) and its spin to speed_cap / the
+  /// smallest radius after every velocity update; 0: no clamp (dynamics as they are).
+  double speed_cap = 0.0;
+  std::uint64_t contact_updates = 0;  ///< pair force evaluations so far (speed figures)
   /// The streamed loop by default; the reference loop is its test oracle. From one state both
   /// give the same probed G, e and steps (to round-off); over a whole preparation their round-off
   /// in the stress sums grows into another jammed state of the same ensemble.
@@ -133,6 +140,7 @@ class Simulation {
     axis_stiffness = f.axis_stiffness;
     max_kn = f.max_kn;
     max_kt = f.max_kt;
+    max_overlap = f.max_overlap;
     contact_updates += static_cast<std::uint64_t>(neighbors.pairs.size());
     check_contacts(f.max_kn, f.max_kt, f.max_overlap);
   }
@@ -204,14 +212,15 @@ class Simulation {
     axis_stiffness = {c0 * iv, c1 * iv, c2 * iv};
     max_kn = kmax;
     max_kt = ktmax;
+    max_overlap = ovl;
     contact_updates += static_cast<std::uint64_t>(np);
     check_contacts(kmax, ktmax, ovl);
   }
 
-  /// Stops the run at an overlap above 10 % of the smaller radius, or (every 64 steps) at a time
-  /// step above the critical one of the stiffest contact kmax, ktmax.
+  /// Stops the run at an overlap above overlap_limit of the smaller radius, or (every 64 steps) at
+  /// a time step above the critical one of the stiffest contact kmax, ktmax.
   void check_contacts(double kmax, double ktmax, double ovl) {
-    if (!(ovl <= 0.1)) throw_overlap_blow_up(ovl);
+    if (!(ovl <= overlap_limit)) throw_overlap_blow_up(ovl);
     if (kmax > 0.0 && (step_count % 64 == 0)) {
       const double tc = critical_time_step(cached_min_mass(), kmax, ktmax);
       if (dt > tc) {
@@ -280,6 +289,8 @@ class Simulation {
     auto damp = [al](double f, double v) {
       return f - al * std::abs(f) * (v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
     };
+    const bool capped = speed_cap > 0.0;
+    const double vcap = speed_cap, wcap = speed_cap / cached_min_radius();
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (nb >= parallel_min_bodies)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
@@ -287,6 +298,7 @@ class Simulation {
       B.vx[i] += damp(B.fx[i], B.vx[i]) * im * h;
       B.vy[i] += damp(B.fy[i], B.vy[i]) * im * h;
       B.vz[i] += damp(B.fz[i], B.vz[i]) * im * h;
+      if (capped) clamp_norm(B.vx[i], B.vy[i], B.vz[i], vcap);
       B.x[i] += (B.vx[i] + ed[0] * B.x[i]) * h;
       B.y[i] += (B.vy[i] + ed[1] * B.y[i]) * h;
       B.z[i] += (B.vz[i] + ed[2] * B.z[i]) * h;
@@ -297,8 +309,9 @@ class Simulation {
         B.wx[i] += tx * inv_i * h;
         B.wy[i] += ty * inv_i * h;
         B.wz[i] += tz * inv_i * h;
+        if (capped) clamp_norm(B.wx[i], B.wy[i], B.wz[i], wcap);
       } else {
-        rotate_clump(i, tx, ty, tz, h);
+        rotate_clump(i, tx, ty, tz, h, capped ? wcap : 0.0);
       }
       const double v2 = B.vx[i] * B.vx[i] + B.vy[i] * B.vy[i] + B.vz[i] * B.vz[i];
       constexpr double inf = std::numeric_limits<double>::infinity();
@@ -392,9 +405,20 @@ class Simulation {
     return rotation_matrix({bodies.qw[i], bodies.qx[i], bodies.qy[i], bodies.qz[i]});
   }
 
+  /// Scales (x, y, z) down to the length cap where it is longer.
+  static void clamp_norm(double& x, double& y, double& z, double cap) {
+    const double n2 = x * x + y * y + z * z;
+    if (n2 <= cap * cap) return;
+    const double s = cap / std::sqrt(n2);
+    x *= s;
+    y *= s;
+    z *= s;
+  }
+
   /// Euler's equations of clump i in its principal frame, I dw_b/dt = T_b - w_b x (I w_b), the
-  /// damped torque (tx, ty, tz) given in the world; then its orientation.
-  void rotate_clump(std::size_t i, double tx, double ty, double tz, double h) {
+  /// damped torque (tx, ty, tz) given in the world; then its orientation. wcap > 0: the spin is
+  /// clamped to it before the orientation advances.
+  void rotate_clump(std::size_t i, double tx, double ty, double tz, double h, double wcap) {
     Bodies& B = bodies;
     const Tensor3 Rm = rotation(i);
     const Vector3 tb = to_body(Rm, tx, ty, tz);
@@ -409,6 +433,7 @@ class Simulation {
     B.wx[i] += aw[0] * h;
     B.wy[i] += aw[1] * h;
     B.wz[i] += aw[2] * h;
+    if (wcap > 0.0) clamp_norm(B.wx[i], B.wy[i], B.wz[i], wcap);
     const Quaternion q =
         advance_orientation({B.qw[i], B.qx[i], B.qy[i], B.qz[i]}, B.wx[i], B.wy[i], B.wz[i], h);
     B.qw[i] = q[0];
@@ -462,7 +487,8 @@ class Simulation {
     if (!std::isfinite(ovl))
       os << "non-finite overlap (NaN)";
     else
-      os << "overlap " << ovl << " of the smaller radius exceeds 0.1 (energy blow-up)";
+      os << "overlap " << ovl << " of the smaller radius exceeds " << overlap_limit
+         << " (energy blow-up)";
     throw run_error(os.str());
   }
 };
