@@ -246,7 +246,8 @@ TEST_CASE("A NaN or a blow-up stops the run naming the step and the body and the
   }
 }
 
-TEST_CASE("An overlap above the overlap limit stops the run; the speed cap clamps speed and spin") {
+TEST_CASE(
+    "An overlap above the overlap limit stops the run, and the speed cap clamps speed and spin") {
   // half a fine's radius of overlap: 5 times the kernel's limit
   const double r1 = 0.75e-3, r2 = 3e-3, delta = 0.5 * r1;
   auto sim = two_spheres(r1, r2, delta);

@@ -10,6 +10,7 @@
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/specimen.hpp"
 #include "gapstiff/dem/state.hpp"
+#include "gapstiff/dem/static_probe.hpp"
 
 using namespace gapstiff::dem;
 
@@ -296,6 +297,35 @@ TEST_CASE("The paper's insertion deletes exactly the fines whose centres fall in
   const auto eq = equilibrate_isotropic(mix, ps.preparation_stress, 0.05, ps,
                                         ps.unbalanced_tolerance, ps.max_equilibration_steps);
   CHECK(eq.converged);
+}
+
+TEST_CASE("FIRE reaches the equilibrium of local damping") {
+  // from one state (a packing at 50 kPa, the probe friction), servoed to 100 kPa: by local
+  // damping and by FIRE
+  ProtocolSettings ps = quick_settings();
+  ps.relaxation = Relaxation::damping;
+  Simulation low = fines500().sim;
+  set_stage_time_step(low, ps, 200e3);
+  REQUIRE(equilibrate_isotropic(low, 50e3, 0.3, ps, ps.unbalanced_tolerance, 200000).converged);
+  Simulation damped = low, fired = low;
+  ProtocolSettings pf = ps;
+  pf.relaxation = Relaxation::fire;
+  const auto ed = equilibrate_isotropic(damped, 100e3, 0.3, ps, ps.unbalanced_tolerance, 200000);
+  const auto ef = equilibrate_isotropic(fired, 100e3, 0.3, pf, ps.unbalanced_tolerance, 200000);
+  REQUIRE(ed.converged);
+  REQUIRE(ef.converged);
+  CHECK(ef.stress_error < ps.stress_tolerance);
+  CHECK(ef.unbalanced < ps.unbalanced_tolerance);
+  const double Gd = static_probe(damped).G_triaxial, Gf = static_probe(fired).G_triaxial;
+  const double e_d = phase_volumes(damped).void_ratio(), e_f = phase_volumes(fired).void_ratio();
+  INFO("damping: " << ed.steps << " steps, G " << Gd << ", e " << e_d << "; FIRE: " << ef.steps
+                   << " steps, G " << Gf << ", e " << e_f << ", " << fired.fire.restarts
+                   << " restarts");
+  CHECK(std::abs(Gf / Gd - 1.0) < 2e-3);
+  CHECK(std::abs(e_f - e_d) < 1e-4);
+  // the stage's step and local damping are back
+  CHECK(fired.dt == damped.dt);
+  CHECK(!fired.fire.on);
 }
 
 TEST_CASE("probe_state with both probes: the static and the dynamic G of one state side by side") {

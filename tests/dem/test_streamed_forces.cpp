@@ -200,6 +200,15 @@ TEST_CASE("A streamed run is bit-reproducible for a thread count") {
   }
 }
 
+TEST_CASE("A run relaxed by FIRE is bit-reproducible for a thread count") {
+  Simulation s = sheared_spheres();
+  s.begin_fire();
+  for (int threads : {1, 2}) {
+    INFO(threads << " thread(s)");
+    CHECK(same_bits(state_after(s, 200, threads), state_after(s, 200, threads)));
+  }
+}
+
 TEST_CASE("The pairs are stored along the bodies' Morton ranks") {
   Simulation s = sheared_spheres();
   s.neighbors.build(s.cell, s.bodies, s.spheres);

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "../common/cli_options.hpp"
@@ -69,6 +68,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Regenerate the paper's DEM reference data (Table 1) with gapstiff's DEM kernel"};
   std::string scale = "quick", cases_opt, out, shard_opt, mu_opt, parts_opt;
   std::string probe = "auto", static_solver = "auto", plot, from_csv;
+  std::string insertion = "grow", relaxation = "fire";
   bool merge_only = false, list = false, force = false;
   int threads = 0;
   SeriesSettings s;
@@ -100,13 +100,16 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "rerun cases whose results already exist");
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
       ->check(cli::count({1, 1024}));
-  const std::map<std::string, Insertion> insertions{{"paper", Insertion::paper},
-                                                    {"grow", Insertion::grow}};
-  app.add_option("--insertion", ps.insertion,
-                 "how the aggregates enter the matrix: paper (at full size, the overlaps push "
-                 "the matrix apart at a capped speed, as in the paper's section 3.1) or grow "
-                 "(grown from the largest size free of overlaps, which disturbs the matrix less)")
-      ->transform(CLI::CheckedTransformer(insertions, CLI::ignore_case));
+  app.add_option("--insertion", insertion,
+                 "how the aggregates enter the matrix: grow (default: grown from the largest size "
+                 "free of overlaps, which disturbs the matrix less) or paper (at full size, the "
+                 "overlaps push the matrix apart at a capped speed, as in the paper's section 3.1)")
+      ->check(CLI::IsMember({"grow", "paper"}));
+  app.add_option("--relaxation", relaxation,
+                 "how the equilibration stages relax: fire (default: FIRE, an inertial descent "
+                 "whose step follows the power of the forces) or damping (local damping); the "
+                 "dynamic probe always uses local damping")
+      ->check(CLI::IsMember({"fire", "damping"}));
   app.add_option("--insertion-speed", ps.insertion_speed,
                  "--insertion paper: the speed cap while the overlaps relax, as a fraction of the "
                  "smallest radius per time step (the energy the insertion may inject)")
@@ -143,6 +146,8 @@ int main(int argc, char** argv) {
     const int nthreads = 1;
 #endif
     if (s.fines == 0) s.fines = (scale == "paper") ? 20000 : 2000;
+    ps.insertion = insertion == "paper" ? Insertion::paper : Insertion::grow;
+    ps.relaxation = relaxation == "damping" ? Relaxation::damping : Relaxation::fire;
     s.probes.static_settings.check_regularisation = false;
     s.probes.static_settings.solver = static_solver_from(static_solver, "--static-solver");
     s.probes.kind = probe == "auto" ? automatic_probe_kind(s.probes.static_settings.solver, s.fines)

@@ -299,8 +299,8 @@ inline void set_aggregate_scale(Simulation& sim, std::uint32_t id, double s,
 ///    stage's (the first step's from the stiffest contact possible: a fine's radius of overlap
 ///    and an effective radius of at most a fine's);
 ///  - the servo's strain clamp scales with the step, so the cell strains as fast per second;
-///  - overlaps may exceed the kernel's limit, but never grow beyond 1.05 x the largest of the
-///    first step.
+///  - overlaps may exceed the kernel's limit and grow while a fine finds its way out of a clump's
+///    crevices, but never to twice the largest of the first step.
 /// It ends when every overlap is within the kernel's limit and the stage's step is stable again;
 /// the stage's step, limits and clamp are then restored.
 inline void relieve_overlaps(Simulation& sim, const ProtocolSettings& ps) {
@@ -323,7 +323,7 @@ inline void relieve_overlaps(Simulation& sim, const ProtocolSettings& ps) {
     sim.servo.max_strain_per_step = clamp0 * sim.dt / dt0;
     sim.step();
     poll_cancel(ps.cancel, "dem::insert_aggregates");
-    if (n == 1) sim.overlap_limit = std::max(limit0, 1.05 * sim.max_overlap);
+    if (n == 1) sim.overlap_limit = std::max(limit0, 2.0 * sim.max_overlap);
     sim.dt = stable_step(sim.max_kn, sim.max_kt);
     if (sim.max_overlap <= limit0 && sim.dt >= dt0) break;
     if (n >= ps.max_insertion_steps) {

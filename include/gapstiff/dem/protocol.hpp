@@ -35,6 +35,13 @@ enum class Insertion : std::uint8_t {
   paper,  ///< at full size; the overlaps relax under the servo at a capped speed (§3.1)
 };
 
+/// How the equilibration stages relax the fluctuating motion (the dynamic probe always uses
+/// local damping).
+enum class Relaxation : std::uint8_t {
+  damping,  ///< Cundall's local damping (local_damping)
+  fire,     ///< FIRE (fire.hpp)
+};
+
 struct ProtocolSettings {
   Material material{};            ///< M, nu, rho (unscaled), probe friction
   double density_scale = 1.0;     ///< rho used = material.density * density_scale (reported)
@@ -53,6 +60,7 @@ struct ProtocolSettings {
   std::uint64_t probe_steps = 4000;  ///< steps to reach it
   std::uint64_t probe_samples = 40;  ///< points on the stiffness-strain curve
   double local_damping = 0.7;
+  Relaxation relaxation = Relaxation::fire;  ///< of equilibrate_isotropic
   double aggregate_gap = 0.5;  ///< two-step placement: oversize = d_coarse + gap * d_fine
   Insertion insertion = Insertion::grow;
   std::uint64_t growth_steps = 4000;  ///< Insertion::grow: steps from the free radius to full size
@@ -87,10 +95,19 @@ struct EquilibriumResult {
 
 /// Servo all axes to p (friction mu) until every axis is within stress_tolerance and the
 /// unbalanced force ratio below tol (checked every 100 steps) or max_steps; ps.cancel is polled
-/// after every step.
+/// after every step. Relaxes by ps.relaxation; with FIRE the stage's step is restored at the end.
 inline EquilibriumResult equilibrate_isotropic(Simulation& sim, double p, double mu,
                                                const ProtocolSettings& ps, double tol,
                                                std::uint64_t max_steps) {
+  struct FireStage {
+    Simulation& sim;
+    FireStage(Simulation& s, bool on) : sim(s) {
+      if (on) sim.begin_fire();
+    }
+    ~FireStage() { sim.end_fire(); }
+    FireStage(const FireStage&) = delete;
+    FireStage& operator=(const FireStage&) = delete;
+  } fire_stage(sim, ps.relaxation == Relaxation::fire);
   sim.material.friction = mu;
   sim.servo.isotropic(p);
   sim.servo.gain = ps.servo_gain;

@@ -31,6 +31,7 @@
 
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/contact_law.hpp"
+#include "gapstiff/dem/fire.hpp"
 #include "gapstiff/dem/neighbors.hpp"
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/dem/rotation.hpp"
@@ -78,6 +79,9 @@ class Simulation {
   /// > 0: each body's speed is clamped to speed_cap (m/s) and its spin to speed_cap / the
   /// smallest radius after every velocity update; 0: no clamp (dynamics as they are).
   double speed_cap = 0.0;
+  /// FIRE (fire.hpp) in place of local damping while fire.on: begin_fire() ... end_fire().
+  FireSettings fire_settings;
+  FireState fire;
   std::uint64_t contact_updates = 0;  ///< pair force evaluations so far (speed figures)
   /// The streamed loop by default; the reference loop is its test oracle. From one state both
   /// give the same probed G, e and steps (to round-off); over a whole preparation their round-off
@@ -114,11 +118,21 @@ class Simulation {
     for (std::uint64_t k = 0; k < n; ++k) step();
   }
 
+  /// From the next step on, relax with FIRE from the current step (the stage's).
+  void begin_fire() { fire.start(dt, fire_settings); }
+  /// Back to local damping and the stage's step.
+  void end_fire() {
+    if (!fire.on) return;
+    fire.on = false;
+    dt = fire.dt_stage;
+  }
+
   void step() {
     if (neighbors.needs_rebuild(cell, bodies, spheres)) {
       neighbors.build(cell, bodies, spheres);
     }
     forces();
+    if (fire.on) fire_control();
     const std::array<double, 3> sd{stress[0], stress[4], stress[8]};
     cell.strain_rate = servo.rates(sd, axis_stiffness, dt);
     integrate();
@@ -277,9 +291,54 @@ class Simulation {
   /// depend on the thread count.
   static constexpr std::int64_t parallel_min_bodies = 4096;
 
-  /// Leapfrog with local damping; deforms the cell; updates clump orientations and offsets.
+  /// FIRE's control for this step, between the forces and the velocity update: the power of the
+  /// undamped forces sets the step and alpha (FireState::control); a negative power stops the
+  /// motion (positions back half a step); the mixing coefficients of integrate() follow from the
+  /// norms of the predicted velocities v + a dt and of the accelerations a. The step stays within
+  /// 0.6 of the critical step of the current stiffest contact.
+  void fire_control() {
+    Bodies& B = bodies;
+    const auto nb = static_cast<std::int64_t>(B.size());
+    double P = 0.0, vv = 0.0, va = 0.0, aa = 0.0;
+    // one thread, in the bodies' order: the sums and so the run do not depend on the threads
+    for (std::int64_t ii = 0; ii < nb; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const double im = B.inv_mass[i];
+      P += B.fx[i] * B.vx[i] + B.fy[i] * B.vy[i] + B.fz[i] * B.vz[i] + B.tx[i] * B.wx[i] +
+           B.ty[i] * B.wy[i] + B.tz[i] * B.wz[i];
+      const double ax = B.fx[i] * im, ay = B.fy[i] * im, az = B.fz[i] * im;
+      vv += B.vx[i] * B.vx[i] + B.vy[i] * B.vy[i] + B.vz[i] * B.vz[i];
+      va += B.vx[i] * ax + B.vy[i] * ay + B.vz[i] * az;
+      aa += ax * ax + ay * ay + az * az;
+    }
+    const bool stop = fire.control(P, fire_settings);
+    double h = fire.dt_stage * fire.scale;
+    if (max_kn > 0.0) h = std::min(h, 0.6 * critical_time_step(cached_min_mass(), max_kn, max_kt));
+    if (stop) {
+      const double back = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (nb >= parallel_min_bodies)
+      for (std::int64_t ii = 0; ii < nb; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        B.x[i] -= back * B.vx[i];
+        B.y[i] -= back * B.vy[i];
+        B.z[i] -= back * B.vz[i];
+        B.vx[i] = B.vy[i] = B.vz[i] = 0.0;
+        B.wx[i] = B.wy[i] = B.wz[i] = 0.0;
+      }
+      vv = va = 0.0;
+    }
+    dt = h;
+    const double v2 = std::max(0.0, vv + 2.0 * h * va + h * h * aa);
+    fire_keep_ = aa > 0.0 ? 1.0 - fire.alpha : 1.0;
+    fire_mix_ = aa > 0.0 ? fire.alpha * std::sqrt(v2 / aa) : 0.0;
+  }
+
+  /// Leapfrog with local damping (with FIRE: undamped, the velocities mixed by fire_control's
+  /// coefficients); deforms the cell; updates clump orientations and offsets.
   void integrate() {
-    const double h = dt, al = local_damping;
+    const double h = dt, al = fire.on ? 0.0 : local_damping;
+    const bool mixing = fire.on;
+    const double keep = fire_keep_, mix = fire_mix_;
     const auto ed = cell.strain_rate;
     const auto nb = static_cast<std::int64_t>(bodies.size());
     Bodies& B = bodies;
@@ -298,6 +357,11 @@ class Simulation {
       B.vx[i] += damp(B.fx[i], B.vx[i]) * im * h;
       B.vy[i] += damp(B.fy[i], B.vy[i]) * im * h;
       B.vz[i] += damp(B.fz[i], B.vz[i]) * im * h;
+      if (mixing) {
+        B.vx[i] = keep * B.vx[i] + mix * B.fx[i] * im;
+        B.vy[i] = keep * B.vy[i] + mix * B.fy[i] * im;
+        B.vz[i] = keep * B.vz[i] + mix * B.fz[i] * im;
+      }
       if (capped) clamp_norm(B.vx[i], B.vy[i], B.vz[i], vcap);
       B.x[i] += (B.vx[i] + ed[0] * B.x[i]) * h;
       B.y[i] += (B.vy[i] + ed[1] * B.y[i]) * h;
@@ -392,6 +456,7 @@ class Simulation {
 
  private:
   double min_mass_ = -1.0, min_radius_ = -1.0;
+  double fire_keep_ = 1.0, fire_mix_ = 0.0;  ///< this step's FIRE mixing (fire_control)
   double cached_min_mass() {
     if (min_mass_ < 0) min_mass_ = min_mass();
     return min_mass_;
