@@ -11,8 +11,8 @@
 #include <gapstiff/dem/constants.hpp>
 #include <gapstiff/dem/contact_law.hpp>
 #include <gapstiff/dem/dynamic_probe.hpp>
-#include <gapstiff/dem/lammps_io.hpp>
 #include <gapstiff/dem/fire.hpp>
+#include <gapstiff/dem/lammps_io.hpp>
 #include <gapstiff/dem/large_pages.hpp>
 #include <gapstiff/dem/linalg/block_sparse.hpp>
 #include <gapstiff/dem/linalg/reverse_cuthill_mckee.hpp>
