@@ -283,6 +283,10 @@ TEST_CASE("The merge takes the finished parts in the selection's order, refusing
   CHECK(std::count(t.comments.begin(), t.comments.end(), "# made by: shard 1") == 1);
   CHECK(std::count(t.comments.begin(), t.comments.end(), "# made by: shard 2") == 1);
   CHECK(t.comments.at(1) == "# merged by: merge");
+  // the totals of the two rows: the dense matrix once, every other stage twice
+  CHECK(t.comments.back().rfind("# steps over all rows: matrix 64000 (1 matrix), insertion 8000, "
+                                "re-equilibration 42000, servo 3000, settle 1600, probe 8000; ",
+                                0) == 0);
   // a part of another layout is refused, and the merged file is left as it was
   std::ofstream(part_path(parts, cases[2])) << "case,e\nS1-psi15.4,0.5\n";
   CHECK_THROWS_WITH(merge_series_parts(selected, parts, out, s),

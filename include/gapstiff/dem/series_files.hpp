@@ -17,11 +17,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iterator>
 #include <map>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <utility>
@@ -145,6 +147,7 @@ class MatrixCache {
   [[nodiscard]] std::optional<io::FileLock> take_lock_or_wait(const std::filesystem::path& ck,
                                                               const std::string& matrix) const {
     const std::string lock = ck.string() + ".lock";
+    std::string logged;  // the wait is logged once per owner
     for (;;) {
       if (std::filesystem::exists(ck)) return std::nullopt;
       if (auto held = io::FileLock::try_take(lock)) {
@@ -163,7 +166,8 @@ class MatrixCache {
         waiting += owner->host;
       }
       waiting += ')';
-      log(waiting);
+      if (waiting != logged) log(waiting);
+      logged = waiting;
       std::this_thread::sleep_for(std::chrono::seconds(5));
     }
   }
@@ -267,6 +271,41 @@ std::size_t run_series_cases(const std::vector<CaseSpec>& todo, const SeriesSett
   return failed;
 }
 
+/// The merged file's totals as one comment line: the steps of each stage over all rows (each
+/// matrix counted once) and the rows' wall times summed (the process time of the states; shards
+/// run side by side, so the run's wall time is shorter). Rows of the earlier layout (no steps)
+/// count as zero steps.
+inline std::string series_totals_comment(const std::vector<SeriesTable>& tables) {
+  const auto& cols = series_columns();
+  auto column = [&](const char* name) {
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      if (std::string(cols[k].name) == name) return k;
+    throw std::logic_error(std::string("series table: no column ") + name);
+  };
+  const char* stages[] = {"steps_insertion", "steps_reequilibration", "steps_servo", "steps_settle",
+                          "steps_probe"};
+  std::uint64_t sums[5] = {0, 0, 0, 0, 0}, matrices = 0;
+  double wall = 0.0;
+  std::set<std::string> matrix_seen;
+  const std::size_t i_matrix = column("matrix"), i_steps_matrix = column("steps_matrix"),
+                    i_wall = column("wall_s");
+  auto count = [](const std::string& f) -> std::uint64_t { return f.empty() ? 0 : std::stoull(f); };
+  for (const auto& t : tables)
+    for (const auto& row : t.rows) {
+      for (std::size_t k = 0; k < 5; ++k) sums[k] += count(row[column(stages[k])]);
+      if (matrix_seen.insert(row[i_matrix]).second) matrices += count(row[i_steps_matrix]);
+      wall += std::stod(row[i_wall]);
+    }
+  std::ostringstream o;
+  o << "# steps over all rows: matrix " << matrices << " (" << matrix_seen.size()
+    << (matrix_seen.size() == 1 ? " matrix" : " matrices") << "), insertion " << sums[0]
+    << ", re-equilibration " << sums[1] << ", servo " << sums[2] << ", settle " << sums[3]
+    << ", probe " << sums[4] << "; the rows' wall_s summed " << std::fixed << std::setprecision(0)
+    << wall << " s (process time of the states, matrices "
+    << "not included)";
+  return o.str();
+}
+
 /// What a merge found: rows written and cases without a part file.
 struct MergeResult {
   std::size_t rows = 0, missing = 0;
@@ -311,6 +350,7 @@ inline MergeResult merge_series_parts(const std::vector<CaseSpec>& selected,
     << ", rho = " << mat.density << " kg/m3 x density_scale " << s.protocol.density_scale
     << "; probe friction " << mat.friction << "\n";
   for (const auto& m : made_by) o << "# made by: " << m << "\n";
+  o << series_totals_comment(tables) << "\n";
   o << series_header() << "\n";
   for (const auto& t : tables)
     for (const auto& row : t.rows) {
