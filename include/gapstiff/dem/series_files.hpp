@@ -282,8 +282,9 @@ inline std::string series_totals_comment(const std::vector<SeriesTable>& tables)
       if (std::string(cols[k].name) == name) return k;
     throw std::logic_error(std::string("series table: no column ") + name);
   };
-  const char* stages[] = {"steps_insertion", "steps_reequilibration", "steps_servo", "steps_settle",
-                          "steps_probe"};
+  const std::size_t stages[] = {column("steps_insertion"), column("steps_reequilibration"),
+                                column("steps_servo"), column("steps_settle"),
+                                column("steps_probe")};
   std::uint64_t sums[5] = {0, 0, 0, 0, 0}, matrices = 0;
   double wall = 0.0;
   std::set<std::string> matrix_seen;
@@ -292,7 +293,7 @@ inline std::string series_totals_comment(const std::vector<SeriesTable>& tables)
   auto count = [](const std::string& f) -> std::uint64_t { return f.empty() ? 0 : std::stoull(f); };
   for (const auto& t : tables)
     for (const auto& row : t.rows) {
-      for (std::size_t k = 0; k < 5; ++k) sums[k] += count(row[column(stages[k])]);
+      for (std::size_t k = 0; k < 5; ++k) sums[k] += count(row[stages[k]]);
       if (matrix_seen.insert(row[i_matrix]).second) matrices += count(row[i_steps_matrix]);
       wall += std::stod(row[i_wall]);
     }
