@@ -294,3 +294,37 @@ TEST_CASE("The merge takes the finished parts in the selection's order, refusing
   CHECK(read_series_csv(read_text(out), out).rows.size() == 2);
   fs::remove_all(parts);
 }
+
+TEST_CASE("A shard first runs the cases whose matrix no other shard is preparing") {
+  namespace fs = std::filesystem;
+  const fs::path parts = fs::temp_directory_path() / "gapstiff-test-series-order";
+  fs::remove_all(parts);
+  fs::create_directories(parts);
+  SeriesSettings s;
+  s.fines = 200;
+  s.probes.kind = ProbeKind::static_only;
+  const std::vector<CaseSpec> todo = select_cases(table1_cases(), "S1-psi0.0,S2-psi0.0", "test");
+  MatrixCache matrices(parts, s);
+  // another shard holds the dense matrix's lock; its record names a process that is gone, so a
+  // run that ignored the order would break the lock and start with S1 instead of waiting
+  const std::string lock = matrices.checkpoint_path("dense").string() + ".lock";
+  gapstiff::io::LockOwner gone = gapstiff::io::LockOwner::self();
+  gone.pid = 999999999;
+  std::ofstream(lock) << gone.text();
+  CHECK(matrices.preparing_elsewhere("dense"));
+  CHECK_FALSE(matrices.preparing_elsewhere("medium"));
+  std::vector<std::string> order;
+  const std::size_t failed = run_series_cases(
+      todo, s, parts, matrices,
+      [&](std::size_t, const CaseSpec& c, const StateResult&) {
+        if (order.empty() || order.back() != c.name) order.push_back(c.name);
+        fs::remove(lock);  // the other shard has given the dense matrix up
+      },
+      [](const CaseSpec&, const std::string&) {});
+  CHECK(failed == 0);
+  CHECK(order == std::vector<std::string>{"S2-psi0.0", "S1-psi0.0"});
+  CHECK(fs::exists(part_path(parts, todo[0])));
+  CHECK(fs::exists(part_path(parts, todo[1])));
+  CHECK_FALSE(matrices.preparing_elsewhere("dense"));
+  fs::remove_all(parts);
+}

@@ -129,6 +129,14 @@ class MatrixCache {
     return parts_ / key.str();
   }
 
+  /// Whether another process is preparing the matrix now: its lock is there and its checkpoint
+  /// not yet (a lock whose owner is gone counts too until get() breaks it).
+  [[nodiscard]] bool preparing_elsewhere(const std::string& matrix) const {
+    if (cache_.count(matrix) != 0) return false;
+    const std::filesystem::path ck = checkpoint_path(matrix);
+    return !std::filesystem::exists(ck) && std::filesystem::exists(ck.string() + ".lock");
+  }
+
   /// The matrix, from memory, from its checkpoint, or prepared now (and checkpointed).
   const FinesSpecimen& get(const std::string& matrix) {
     auto it = cache_.find(matrix);
@@ -244,17 +252,28 @@ std::vector<CaseSpec> pending_cases(const std::vector<CaseSpec>& cases,
   return todo;
 }
 
-/// Runs the cases in order, each on its matrix from `matrices`, writing each case's part file
-/// when it finishes. `on_state(case number, case, state)` follows every state; a case whose run
-/// fails (gapstiff::run_error) loses only itself: `on_failure(case, message)`, and the count of
-/// failed cases is returned.
+/// Runs the cases, each on its matrix from `matrices`, writing each case's part file when it
+/// finishes: in order, except that a case whose matrix another shard is preparing waits until no
+/// other case can run (so shards that share matrices work side by side instead of waiting).
+/// `on_state(case number in todo, case, state)` follows every state; a case whose run fails
+/// (gapstiff::run_error) loses only itself: `on_failure(case, message)`, and the count of failed
+/// cases is returned.
 template <class OnState, class OnFailure>
 std::size_t run_series_cases(const std::vector<CaseSpec>& todo, const SeriesSettings& s,
                              const std::filesystem::path& parts, MatrixCache& matrices,
                              OnState&& on_state, OnFailure&& on_failure) {
   std::filesystem::create_directories(parts);
   std::size_t failed = 0;
-  for (std::size_t ci = 0; ci < todo.size(); ++ci) {
+  std::vector<char> done(todo.size(), 0);
+  for (std::size_t n = 0; n < todo.size(); ++n) {
+    std::size_t ci = 0;
+    while (done[ci]) ++ci;  // the first case left: it waits if no other can run now
+    for (std::size_t k = ci; k < todo.size(); ++k)
+      if (!done[k] && !matrices.preparing_elsewhere(todo[k].matrix)) {
+        ci = k;
+        break;
+      }
+    done[ci] = 1;
     const CaseSpec& c = todo[ci];
     const FinesSpecimen& m = matrices.get(c.matrix);
     try {
