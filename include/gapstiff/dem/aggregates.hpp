@@ -309,14 +309,13 @@ inline void relieve_overlaps(Simulation& sim, const ProtocolSettings& ps) {
     throw input_error("dem::ProtocolSettings",
                       "insertion_speed = " + std::to_string(ps.insertion_speed) +
                           " is out of range; allowed: (0, 0.04]");
-  const double dt0 = sim.dt, m_min = sim.min_mass();
+  const double dt0 = sim.dt;
   const double limit0 = sim.overlap_limit, clamp0 = sim.servo.max_strain_per_step;
-  auto stable_step = [&](double kn, double kt) {
-    return std::min(dt0, ps.time_step_safety * critical_time_step(m_min, kn, kt));
-  };
   const HertzMindlin hm(sim.material);
   const double rf = 0.5 * ps.d_fine;
-  sim.dt = stable_step(hm.normal_stiffness(rf, rf), hm.tangential_stiffness(rf, rf));
+  sim.dt = std::min(
+      dt0, ps.time_step_safety * critical_time_step(sim.min_mass(), hm.normal_stiffness(rf, rf),
+                                                    hm.tangential_stiffness(rf, rf)));
   sim.overlap_limit = std::numeric_limits<double>::infinity();
   sim.speed_cap = ps.insertion_speed * sim.min_radius() / dt0;
   for (std::uint64_t n = 1;; ++n) {
@@ -324,7 +323,7 @@ inline void relieve_overlaps(Simulation& sim, const ProtocolSettings& ps) {
     sim.step();
     poll_cancel(ps.cancel, "dem::insert_aggregates");
     if (n == 1) sim.overlap_limit = std::max(limit0, 2.0 * sim.max_overlap);
-    sim.dt = stable_step(sim.max_kn, sim.max_kt);
+    sim.dt = std::min(dt0, ps.time_step_safety * sim.contacts_critical_step());
     if (sim.max_overlap <= limit0 && sim.dt >= dt0) break;
     if (n >= ps.max_insertion_steps) {
       std::ostringstream os;

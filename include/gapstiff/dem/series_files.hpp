@@ -23,7 +23,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <thread>
 #include <utility>
@@ -295,12 +294,7 @@ std::size_t run_series_cases(const std::vector<CaseSpec>& todo, const SeriesSett
 /// run side by side, so the run's wall time is shorter). Rows of the earlier layout (no steps)
 /// count as zero steps.
 inline std::string series_totals_comment(const std::vector<SeriesTable>& tables) {
-  const auto& cols = series_columns();
-  auto column = [&](const char* name) {
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      if (std::string(cols[k].name) == name) return k;
-    throw std::logic_error(std::string("series table: no column ") + name);
-  };
+  const auto column = series_column_index;
   const std::size_t stages[] = {column("steps_insertion"), column("steps_reequilibration"),
                                 column("steps_servo"), column("steps_settle"),
                                 column("steps_probe")};
@@ -312,9 +306,9 @@ inline std::string series_totals_comment(const std::vector<SeriesTable>& tables)
   auto count = [](const std::string& f) -> std::uint64_t { return f.empty() ? 0 : std::stoull(f); };
   for (const auto& t : tables)
     for (const auto& row : t.rows) {
-      for (std::size_t k = 0; k < 5; ++k) sums[k] += count(row[stages[k]]);
-      if (matrix_seen.insert(row[i_matrix]).second) matrices += count(row[i_steps_matrix]);
-      wall += std::stod(row[i_wall]);
+      for (std::size_t k = 0; k < 5; ++k) sums[k] += count(row.at(stages[k]));
+      if (matrix_seen.insert(row.at(i_matrix)).second) matrices += count(row.at(i_steps_matrix));
+      wall += std::stod(row.at(i_wall));
     }
   std::ostringstream o;
   o << "# steps over all rows: matrix " << matrices << " (" << matrix_seen.size()

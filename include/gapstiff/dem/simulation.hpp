@@ -156,7 +156,7 @@ class Simulation {
     max_kt = f.max_kt;
     max_overlap = f.max_overlap;
     contact_updates += static_cast<std::uint64_t>(neighbors.pairs.size());
-    check_contacts(f.max_kn, f.max_kt, f.max_overlap);
+    check_contacts(f.max_overlap);
   }
 
   /// Contact forces for the current positions (ContactLaw::update_contact per pair); updates
@@ -228,19 +228,26 @@ class Simulation {
     max_kt = ktmax;
     max_overlap = ovl;
     contact_updates += static_cast<std::uint64_t>(np);
-    check_contacts(kmax, ktmax, ovl);
+    check_contacts(ovl);
+  }
+
+  /// The critical time step of the stiffest contact of the last force update (max_kn, max_kt)
+  /// on the lightest body; infinite without contacts.
+  [[nodiscard]] double contacts_critical_step() {
+    return max_kn > 0.0 ? critical_time_step(cached_min_mass(), max_kn, max_kt)
+                        : std::numeric_limits<double>::infinity();
   }
 
   /// Stops the run at an overlap above overlap_limit of the smaller radius, or (every 64 steps) at
-  /// a time step above the critical one of the stiffest contact kmax, ktmax.
-  void check_contacts(double kmax, double ktmax, double ovl) {
+  /// a time step above the critical one of the stiffest contact (max_kn, max_kt, set first).
+  void check_contacts(double ovl) {
     if (!(ovl <= overlap_limit)) throw_overlap_blow_up(ovl);
-    if (kmax > 0.0 && (step_count % 64 == 0)) {
-      const double tc = critical_time_step(cached_min_mass(), kmax, ktmax);
+    if (max_kn > 0.0 && (step_count % 64 == 0)) {
+      const double tc = contacts_critical_step();
       if (dt > tc) {
         std::ostringstream os;
         os << "dem: step " << step_count << ": time step " << dt << " s is above the critical step "
-           << tc << " s of the current contacts (kn_max = " << kmax << " N/m, lightest body "
+           << tc << " s of the current contacts (kn_max = " << max_kn << " N/m, lightest body "
            << cached_min_mass() << " kg); reduce dt or the stress";
         throw run_error(os.str());
       }
@@ -312,8 +319,7 @@ class Simulation {
       aa += ax * ax + ay * ay + az * az;
     }
     const bool stop = fire.control(P, fire_settings);
-    double h = fire.dt_stage * fire.scale;
-    if (max_kn > 0.0) h = std::min(h, 0.6 * critical_time_step(cached_min_mass(), max_kn, max_kt));
+    const double h = std::min(fire.dt_stage * fire.scale, 0.6 * contacts_critical_step());
     if (stop) {
       const double back = 0.5 * dt;
 #pragma omp parallel for schedule(static) if (nb >= parallel_min_bodies)
