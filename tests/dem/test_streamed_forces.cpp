@@ -101,7 +101,11 @@ double largest_difference(const Simulation& a, const Simulation& b) {
     const Contact &x = a.neighbors.pairs[p], &y = b.neighbors.pairs[p];
     if (x.key() != y.key() || x.sliding != y.sliding) return 1.0;
     take(x.fn, y.fn, F);
-    for (std::size_t q = 0; q < 3; ++q) take(x.ft[q], y.ft[q], F);
+    take(x.delta, y.delta, L);
+    for (std::size_t q = 0; q < 3; ++q) {
+      take(x.ft[q], y.ft[q], F);
+      take(x.n[q], y.n[q], 1.0);
+    }
   }
   return worst;
 }
@@ -116,6 +120,17 @@ std::pair<std::size_t, std::size_t> history(const Simulation& s) {
   return {with_ft, sliding};
 }
 
+/// Pairs of `before` (the list of revision `revision`) that held a force and are apart in
+/// `after`'s list a step later; 0 where the list was rebuilt in between.
+std::size_t touching_to_apart(const std::vector<Contact>& before, std::uint64_t revision,
+                              const Simulation& after) {
+  const auto& Q = after.neighbors.pairs;
+  if (after.neighbors.revision != revision || before.size() != Q.size()) return 0;
+  std::size_t n = 0;
+  for (std::size_t p = 0; p < Q.size(); ++p) n += (before[p].fn > 0.0 && Q[p].delta <= 0.0) ? 1 : 0;
+  return n;
+}
+
 /// Steps `fast` (streamed loop, the four-pair law if `vector`) for `steps` steps, its list rebuilt
 /// every 50 steps besides the skin's own rebuilds; before every step a copy of it with the reference
 /// loop, stepped once beside it: the largest difference of one step's forces over the run.
@@ -125,18 +140,24 @@ double largest_difference_over(Simulation fast, int steps, bool vector) {
   fast.streamed.min_pairs_per_thread = 0;  // as many threads as asked, on these small packings
   Simulation ref = fast;
   double worst = 0.0;
+  std::size_t broken = 0;  // pairs touching before a step and apart after it (history cleared)
   for (int k = 1; k <= steps; ++k) {
     if (k % 50 == 0) fast.neighbors.dirty = true;
     ref = fast;
     ref.force_loop = ForceLoop::reference;
+    const std::vector<Contact> before = fast.neighbors.pairs;
+    const std::uint64_t revision = fast.neighbors.revision;
     fast.step();
     ref.step();
     worst = std::max(worst, largest_difference(fast, ref));
+    broken += touching_to_apart(before, revision, fast);
   }
   const auto [with_ft, sliding] = history(ref);
-  INFO("contacts with a tangential force: " << with_ft << ", sliding: " << sliding);
+  INFO("contacts with a tangential force: " << with_ft << ", sliding: " << sliding
+                                             << ", contacts broken: " << broken);
   CHECK(with_ft > 100);
   CHECK(sliding > 0);
+  CHECK(broken > 0);
   CHECK(fast.neighbors.builds >= static_cast<std::uint64_t>(steps / 50));
   return worst;
 }

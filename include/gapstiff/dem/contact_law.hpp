@@ -165,6 +165,18 @@ class ContactLaw {
   [[nodiscard]] double normal_per_root() const noexcept { return kn_per_root_; }
   [[nodiscard]] double tangential_per_root() const noexcept { return kt_per_root_; }
 
+  /// What a pair apart keeps besides its overlap delta < 0: no force, no tangential history.
+  [[gnu::always_inline]] static void clear_force(Contact& c) noexcept {
+    c.fn = 0.0;
+    c.sliding = 0;
+    c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
+  }
+  /// Whether clear_force would change c (a normal force, a tangential force or the sliding flag).
+  [[nodiscard, gnu::always_inline]] static bool holds_force(const Contact& c) noexcept {
+    return (c.fn != 0.0) | (c.sliding != 0) | (c.ft[0] != 0.0) | (c.ft[1] != 0.0) |
+           (c.ft[2] != 0.0);
+  }
+
   /// The force update of one sphere pair over a step h: the normal and overlap from the
   /// positions, Fn and the stiffnesses (Eq. 6), the tangential force rotated into the new tangent
   /// plane (its magnitude kept), incremented by kt du_t from the relative velocity of the contact
@@ -182,9 +194,7 @@ class ContactLaw {
     const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (d2 >= rs * rs) {
       c.delta = rs - std::sqrt(d2);
-      c.fn = 0.0;
-      c.sliding = 0;
-      c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
+      clear_force(c);
       return out;
     }
     const double dist = std::sqrt(d2);

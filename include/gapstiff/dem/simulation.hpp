@@ -343,26 +343,100 @@ class Simulation {
   /// coefficients); deforms the cell; updates clump orientations and offsets.
   void integrate() {
     const double h = dt, al = fire.on ? 0.0 : local_damping;
+    const double vlim = 0.05 * cached_min_radius() / h;
+    double vmax2 = 0.0;
+    if (!bodies.clumps && !(speed_cap > 0.0))
+      vmax2 = fire.on ? advance_spheres<true>(h, al) : advance_spheres<false>(h, al);
+    else
+      vmax2 = advance_bodies(h, al);
+    cell.advance(h);
+    if (bodies.clumps) update_offsets();
+    if (!(vmax2 <= vlim * vlim)) throw_velocity_blow_up(vlim);
+  }
+
+  /// Local damping of the force or torque component f on a body moving at v: f - al |f| sign(v),
+  /// without a branch on the sign (the loops over the bodies vectorise).
+  static double damped(double f, double v, double al) noexcept {
+    const double d = al * std::abs(f);
+    return f - d * static_cast<double>((v > 0.0) - (v < 0.0));
+  }
+
+  /// The speed integrate() compares with its limit: v^2, infinite where v is not finite.
+  static double checked_speed2(double vx, double vy, double vz) noexcept {
+    const double v2 = vx * vx + vy * vy + vz * vz;
+    return std::isfinite(v2) ? v2 : std::numeric_limits<double>::infinity();
+  }
+
+  /// integrate()'s update of sphere scenes without a speed cap, Mixing with FIRE's coefficients;
+  /// returns the largest v^2. The same operations per body as advance_bodies.
+  template <bool Mixing>
+  double advance_spheres(double h, double al) {
+    Bodies& B = bodies;
+    const double keep = fire_keep_, mix = fire_mix_;
+    const auto ed = cell.strain_rate;
+    const auto nb = static_cast<std::int64_t>(B.size());
+    double* x = B.x.data();
+    double* y = B.y.data();
+    double* z = B.z.data();
+    double* vx = B.vx.data();
+    double* vy = B.vy.data();
+    double* vz = B.vz.data();
+    double* wx = B.wx.data();
+    double* wy = B.wy.data();
+    double* wz = B.wz.data();
+    const double* fx = B.fx.data();
+    const double* fy = B.fy.data();
+    const double* fz = B.fz.data();
+    const double* tx = B.tx.data();
+    const double* ty = B.ty.data();
+    const double* tz = B.tz.data();
+    const double* inv_m = B.inv_mass.data();
+    const double* inv_i = B.inv_inertia.data();
+    double vmax2 = 0.0;
+#pragma omp parallel for simd schedule(static) reduction(max : vmax2) if (parallel : nb >= parallel_min_bodies)
+    for (std::int64_t i = 0; i < nb; ++i) {
+      const double im = inv_m[i];
+      double ux = vx[i] + damped(fx[i], vx[i], al) * im * h;
+      double uy = vy[i] + damped(fy[i], vy[i], al) * im * h;
+      double uz = vz[i] + damped(fz[i], vz[i], al) * im * h;
+      if constexpr (Mixing) {
+        ux = keep * ux + mix * fx[i] * im;
+        uy = keep * uy + mix * fy[i] * im;
+        uz = keep * uz + mix * fz[i] * im;
+      }
+      vx[i] = ux;
+      vy[i] = uy;
+      vz[i] = uz;
+      x[i] += (ux + ed[0] * x[i]) * h;
+      y[i] += (uy + ed[1] * y[i]) * h;
+      z[i] += (uz + ed[2] * z[i]) * h;
+      const double ii = inv_i[i];
+      wx[i] += damped(tx[i], wx[i], al) * ii * h;
+      wy[i] += damped(ty[i], wy[i], al) * ii * h;
+      wz[i] += damped(tz[i], wz[i], al) * ii * h;
+      vmax2 = std::max(vmax2, checked_speed2(ux, uy, uz));
+    }
+    return vmax2;
+  }
+
+  /// integrate()'s update of every scene (clumps, a speed cap); returns the largest v^2.
+  double advance_bodies(double h, double al) {
     const bool mixing = fire.on;
     const double keep = fire_keep_, mix = fire_mix_;
     const auto ed = cell.strain_rate;
     const auto nb = static_cast<std::int64_t>(bodies.size());
     Bodies& B = bodies;
     const bool clumps = B.clumps;
-    const double vlim = 0.05 * cached_min_radius() / h;
     double vmax2 = 0.0;
-    auto damp = [al](double f, double v) {
-      return f - al * std::abs(f) * (v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
-    };
     const bool capped = speed_cap > 0.0;
     const double vcap = speed_cap, wcap = speed_cap / cached_min_radius();
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (nb >= parallel_min_bodies)
     for (std::int64_t ii = 0; ii < nb; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const double im = B.inv_mass[i];
-      B.vx[i] += damp(B.fx[i], B.vx[i]) * im * h;
-      B.vy[i] += damp(B.fy[i], B.vy[i]) * im * h;
-      B.vz[i] += damp(B.fz[i], B.vz[i]) * im * h;
+      B.vx[i] += damped(B.fx[i], B.vx[i], al) * im * h;
+      B.vy[i] += damped(B.fy[i], B.vy[i], al) * im * h;
+      B.vz[i] += damped(B.fz[i], B.vz[i], al) * im * h;
       if (mixing) {
         B.vx[i] = keep * B.vx[i] + mix * B.fx[i] * im;
         B.vy[i] = keep * B.vy[i] + mix * B.fy[i] * im;
@@ -372,8 +446,8 @@ class Simulation {
       B.x[i] += (B.vx[i] + ed[0] * B.x[i]) * h;
       B.y[i] += (B.vy[i] + ed[1] * B.y[i]) * h;
       B.z[i] += (B.vz[i] + ed[2] * B.z[i]) * h;
-      const double tx = damp(B.tx[i], B.wx[i]), ty = damp(B.ty[i], B.wy[i]),
-                   tz = damp(B.tz[i], B.wz[i]);
+      const double tx = damped(B.tx[i], B.wx[i], al), ty = damped(B.ty[i], B.wy[i], al),
+                   tz = damped(B.tz[i], B.wz[i], al);
       if (!clumps || B.sphere_count[i] == 1) {
         const double inv_i = clumps ? B.inv_inertia_principal[3 * i] : B.inv_inertia[i];
         B.wx[i] += tx * inv_i * h;
@@ -383,13 +457,9 @@ class Simulation {
       } else {
         rotate_clump(i, tx, ty, tz, h, capped ? wcap : 0.0);
       }
-      const double v2 = B.vx[i] * B.vx[i] + B.vy[i] * B.vy[i] + B.vz[i] * B.vz[i];
-      constexpr double inf = std::numeric_limits<double>::infinity();
-      vmax2 = std::max(vmax2, std::isfinite(v2) ? v2 : inf);
+      vmax2 = std::max(vmax2, checked_speed2(B.vx[i], B.vy[i], B.vz[i]));
     }
-    cell.advance(h);
-    if (clumps) update_offsets();
-    if (!(vmax2 <= vlim * vlim)) throw_velocity_blow_up(vlim);
+    return vmax2;
   }
 
   /// World offsets of clump spheres from the body orientations.

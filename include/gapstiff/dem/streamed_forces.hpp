@@ -340,196 +340,253 @@ class StreamedForces {
 #ifdef GAPSTIFF_DEM_AVX2
     if (vectorised()) p = four_pair_range<Clumps>(cx, P, p0, p1, acc, part);
 #endif
-    for (; p < p1; ++p) {
-      Contact& c = P[p];
-      double oa[3], ob[3];
-      const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
-      const PairForce f = cx.law.update_contact(k, cx.h, c);
-      if (f.touching)
-        add_pair(c, k.branch, k.radius_a, k.radius_b, k.offset_a, k.offset_b, f.stiffness.kn,
-                 f.stiffness.kt, pair_rank_[p], acc, part);
+    for (; p < p1; ++p) scalar_pair<Clumps>(cx, P, p, acc, part);
+  }
+
+  /// Pair p by the scalar law: its state, and its sums and body forces where it touches.
+  template <bool Clumps>
+  [[gnu::always_inline]] void scalar_pair(const Context& cx, Contact* P, std::size_t p,
+                                          double* acc, Partial& part) const {
+    Contact& c = P[p];
+    double oa[3], ob[3];
+    const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
+    const PairForce f = cx.law.update_contact(k, cx.h, c);
+    if (f.touching)
+      add_pair(c, k.branch, k.radius_a, k.radius_b, k.offset_a, k.offset_b, f.stiffness.kn,
+               f.stiffness.kt, pair_rank_[p], acc, part);
+  }
+
+  /// Whether pair p is apart, by the scalar law's first test and its operations. Writes its
+  /// overlap rs - |d| (a touching pair's is written again by the law) and, if it is apart, clears
+  /// its force and history as the law does. Without a branch on the outcome: whether a pair
+  /// touches follows no pattern the CPU could predict.
+  template <bool Clumps>
+  [[gnu::always_inline]] bool pair_apart(const Context& cx, Contact& c,
+                                         std::size_t p) const noexcept {
+    const PairRank& q = pair_rank_[p];
+    const Record& A = state_[q.a];
+    const Record& Bq = state_[q.b];
+    Vector3 d = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
+    double rs = 0.0;
+    if constexpr (Clumps) {
+      const PairRank& qs = pair_sphere_rank_[p];
+      const SphereRecord& sa = offsets_[qs.a];
+      const SphereRecord& sb = offsets_[qs.b];
+      d[0] = d[0] + sb.ox - sa.ox;
+      d[1] = d[1] + sb.oy - sa.oy;
+      d[2] = d[2] + sb.oz - sa.oz;
+      rs = sa.r + sb.r;
+    } else {
+      rs = A.r + Bq.r;
     }
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const bool away = d2 >= rs * rs;
+    c.delta = rs - std::sqrt(d2);
+    if (away & ContactLaw::holds_force(c)) ContactLaw::clear_force(c);  // a contact just broken
+    return away;
   }
 
 #ifdef GAPSTIFF_DEM_AVX2
   using v4 = double __attribute__((vector_size(32)));
   using m4 = long long __attribute__((vector_size(32)));
 
-  /// ContactLaw::update_contact for four pairs at once (AVX2), the same operations in the same
-  /// order; then each pair's state, sums and body forces in pair order. Returns where it stopped
-  /// (the last p1 - p0 mod 4 pairs are left to the scalar loop).
+  /// The four-pair law's sums of add_pair, one per lane.
+  struct LaneSums {
+    v4 stress[9], axis[3], kmax, ktmax, ovl;
+  };
+  static constexpr std::size_t block_pairs = 256;  ///< pairs sorted into apart and touching at once
+
+  /// The pairs [p0, p1) in blocks of block_pairs. In a block, each pair apart gets its state at
+  /// once (pair_apart, the scalar law's first test); the touching ones then take the four-pair
+  /// law four at a time, in pair order, the last of a block waiting for the next block's. The
+  /// last touching pairs of the range (fewer than four) take the scalar law. Returns p1.
   template <bool Clumps>
   __attribute__((target("avx2"))) std::size_t four_pair_range(const Context& cx, Contact* P,
                                                               std::size_t p0, std::size_t p1,
                                                               double* acc, Partial& part) const {
-    const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
-    const double mu = cx.law.friction(), h = cx.h;
-    std::size_t p = p0;
-    v4 stress[9], axis[3], kmax, ktmax, ovl;  // the sums of add_pair, one per lane
-    for (v4& x : stress) x = v4{0.0, 0.0, 0.0, 0.0};
-    for (v4& x : axis) x = v4{0.0, 0.0, 0.0, 0.0};
-    kmax = ktmax = ovl = v4{0.0, 0.0, 0.0, 0.0};
-    for (; p + 4 <= p1; p += 4) {
-      double oa[4][3], ob[4][3];
-      v4 D[3], d[3], ra, rb, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
-      for (int j = 0; j < 4; ++j) {
-        const std::size_t pj = p + static_cast<std::size_t>(j);
-        const Contact& c = P[pj];
-        const PairRank& q = pair_rank_[pj];
-        const Record& A = state_[q.a];
-        const Record& Bq = state_[q.b];
-        if (pj + prefetch_distance < p1) {
-          const PairRank& ahead = pair_rank_[pj + prefetch_distance];
+    LaneSums sums{};
+    std::size_t touching[block_pairs + 3];
+    std::size_t waiting = 0;
+    for (std::size_t b0 = p0; b0 < p1; b0 += block_pairs) {
+      const std::size_t b1 = std::min(p1, b0 + block_pairs);
+      for (std::size_t p = b0; p < b1; ++p) {
+        if (p + prefetch_distance < p1) {
+          const PairRank& ahead = pair_rank_[p + prefetch_distance];
           __builtin_prefetch(&state_[ahead.b]);
           __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
         }
-        const Vector3 Dj = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
-        for (std::size_t k = 0; k < 3; ++k) {
-          D[k][j] = Dj[k];
-          t[k][j] = c.ft[k];
-        }
-        va[0][j] = A.vx, va[1][j] = A.vy, va[2][j] = A.vz;
-        wa[0][j] = A.wx, wa[1][j] = A.wy, wa[2][j] = A.wz;
-        vb[0][j] = Bq.vx, vb[1][j] = Bq.vy, vb[2][j] = Bq.vz;
-        wb[0][j] = Bq.wx, wb[1][j] = Bq.wy, wb[2][j] = Bq.wz;
-        if constexpr (Clumps) {
-          const PairRank& qs = pair_sphere_rank_[pj];
-          const SphereRecord& sa = offsets_[qs.a];
-          const SphereRecord& sb = offsets_[qs.b];
-          oa[j][0] = sa.ox, oa[j][1] = sa.oy, oa[j][2] = sa.oz;
-          ob[j][0] = sb.ox, ob[j][1] = sb.oy, ob[j][2] = sb.oz;
-          for (std::size_t k = 0; k < 3; ++k) {
-            oav[k][j] = oa[j][k];
-            obv[k][j] = ob[j][k];
-          }
-          ra[j] = sa.r;
-          rb[j] = sb.r;
-        } else {
-          ra[j] = A.r;
-          rb[j] = Bq.r;
-        }
+        touching[waiting] = p;
+        waiting += pair_apart<Clumps>(cx, P[p], p) ? std::size_t{0} : std::size_t{1};
       }
-      for (std::size_t q = 0; q < 3; ++q) {
-        if constexpr (Clumps)
-          d[q] = D[q] + obv[q] - oav[q];
-        else
-          d[q] = D[q];
-      }
-      const v4 rs = ra + rb;
-      const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      const m4 apart = d2 >= rs * rs;
-      const v4 dist = _mm256_sqrt_pd(d2);
-      const v4 delta = rs - dist;
-      const v4 inv = 1.0 / dist;
-      const v4 n[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-      const v4 Rs = ra * rb / rs;
-      const v4 sq = _mm256_sqrt_pd(Rs * delta);
-      const v4 kn = knr * sq, kt = ktr * sq;
-      const v4 fn = kn * delta * (2.0 / 3.0);
-      const v4 la = ra - 0.5 * delta, lb = -(rb - 0.5 * delta);
-      v4 arm_a[3], arm_b[3];
-      for (std::size_t q = 0; q < 3; ++q) {
-        if constexpr (Clumps) {
-          arm_a[q] = oav[q] + la * n[q];
-          arm_b[q] = obv[q] + lb * n[q];
-        } else {
-          arm_a[q] = la * n[q];
-          arm_b[q] = lb * n[q];
-        }
-      }
-      v4 vr[3];
-      {
-        const v4 pa[3] = {va[0] + wa[1] * arm_a[2] - wa[2] * arm_a[1],
-                          va[1] + wa[2] * arm_a[0] - wa[0] * arm_a[2],
-                          va[2] + wa[0] * arm_a[1] - wa[1] * arm_a[0]};
-        const v4 pb[3] = {vb[0] + wb[1] * arm_b[2] - wb[2] * arm_b[1],
-                          vb[1] + wb[2] * arm_b[0] - wb[0] * arm_b[2],
-                          vb[2] + wb[0] * arm_b[1] - wb[1] * arm_b[0]};
-        for (std::size_t q = 0; q < 3; ++q) vr[q] = pb[q] - pa[q] + cx.ed[q] * D[q];
-      }
-      const v4 vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];
-      {  // the tangential force into the new tangent plane, its magnitude kept
-        const v4 t2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-        const v4 tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
-        v4 u[3];
-        for (std::size_t q = 0; q < 3; ++q) u[q] = t[q] - tn * n[q];
-        const v4 u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-        const v4 s = _mm256_sqrt_pd(t2 / u2);
-        const v4 zero = {0.0, 0.0, 0.0, 0.0};
-        const m4 turn = t2 > zero, scale = u2 > zero;
-        for (std::size_t q = 0; q < 3; ++q) t[q] = turn ? (scale ? u[q] * s : u[q]) : t[q];
-      }
-      for (std::size_t q = 0; q < 3; ++q) t[q] += kt * (vr[q] - vn * n[q]) * h;
-      const v4 cap = mu * fn;
-      const v4 f2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-      const m4 sliding = f2 > cap * cap;
-      {
-        const v4 nought = {0.0, 0.0, 0.0, 0.0};
-        const v4 s = f2 > nought ? cap / _mm256_sqrt_pd(f2) : nought;
-        for (v4& tq : t) tq = sliding ? tq * s : tq;
-      }
-      // the force on a, the torques on both bodies (the arms of contact_action), the sums
-      const v4 zero = {0.0, 0.0, 0.0, 0.0};
-      const m4 touching = ~apart, pushing = touching & (delta > zero);
-      v4 F[3], Fb[3], Ta[3], Tb[3];
-      for (std::size_t q = 0; q < 3; ++q) {
-        F[q] = touching ? (-fn) * n[q] + t[q] : zero;
-        Fb[q] = -1.0 * F[q];
-      }
-      Ta[0] = arm_a[1] * F[2] - arm_a[2] * F[1];
-      Ta[1] = arm_a[2] * F[0] - arm_a[0] * F[2];
-      Ta[2] = arm_a[0] * F[1] - arm_a[1] * F[0];
-      Tb[0] = arm_b[1] * Fb[2] - arm_b[2] * Fb[1];
-      Tb[1] = arm_b[2] * Fb[0] - arm_b[0] * Fb[2];
-      Tb[2] = arm_b[0] * Fb[1] - arm_b[1] * Fb[0];
-      for (std::size_t r = 0; r < 3; ++r)
-        for (std::size_t q = 0; q < 3; ++q) stress[3 * r + q] -= F[r] * D[q];
-      for (std::size_t q = 0; q < 3; ++q) {
-        const v4 cq = kn * n[q] * n[q] * D[q] * D[q];
-        axis[q] += touching ? cq : zero;
-      }
-      const v4 knt = touching ? kn : zero, ktt = touching ? kt : zero;
-      const v4 ov = touching ? delta / (ra < rb ? ra : rb) : zero;
-      kmax = kmax < knt ? knt : kmax;
-      ktmax = ktmax < ktt ? ktt : ktmax;
-      ovl = ovl < ov ? ov : ovl;
-      for (int j = 0; j < 4; ++j) {
-        const std::size_t pj = p + static_cast<std::size_t>(j);
-        Contact& c = P[pj];
-        c.delta = delta[j];
-        if (apart[j]) {
-          c.fn = 0.0;
-          c.sliding = 0;
-          c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
-          continue;
-        }
-        c.fn = fn[j];
-        c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
-        for (std::size_t q = 0; q < 3; ++q) {
-          c.n[q] = n[q][j];
-          c.ft[q] = t[q][j];
-        }
-        if (!pushing[j]) continue;
-        double* fa = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].a);
-        double* fb = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].b);
-        for (std::size_t q = 0; q < 3; ++q) {
-          fa[q] += F[q][j];
-          fa[3 + q] += Ta[q][j];
-        }
-        for (std::size_t q = 0; q < 3; ++q) {
-          fb[q] += Fb[q][j];
-          fb[3 + q] += Tb[q][j];
-        }
-      }
+      std::size_t k = 0;
+      for (; k + 4 <= waiting; k += 4) four_pairs<Clumps>(cx, P, touching + k, acc, sums);
+      std::copy(touching + k, touching + waiting, touching);
+      waiting -= k;
     }
+    for (std::size_t k = 0; k < waiting; ++k) scalar_pair<Clumps>(cx, P, touching[k], acc, part);
     for (int j = 0; j < 4; ++j) {  // the lanes' sums, in lane order
-      for (std::size_t k = 0; k < 9; ++k) part.s[k] += stress[k][j];
-      for (std::size_t k = 0; k < 3; ++k) part.c[k] += axis[k][j];
-      part.kmax = std::max(part.kmax, kmax[j]);
-      part.ktmax = std::max(part.ktmax, ktmax[j]);
-      part.ovl = std::max(part.ovl, ovl[j]);
+      for (std::size_t k = 0; k < 9; ++k) part.s[k] += sums.stress[k][j];
+      for (std::size_t k = 0; k < 3; ++k) part.c[k] += sums.axis[k][j];
+      part.kmax = std::max(part.kmax, sums.kmax[j]);
+      part.ktmax = std::max(part.ktmax, sums.ktmax[j]);
+      part.ovl = std::max(part.ovl, sums.ovl[j]);
     }
-    return p;
+    return p1;
+  }
+
+  /// ContactLaw::update_contact for the four pairs ix[0..4) at once (AVX2), the same operations
+  /// in the same order; then each pair's state, sums and body forces in pair order.
+  template <bool Clumps>
+  [[gnu::always_inline]] __attribute__((target("avx2"))) void four_pairs(
+      const Context& cx, Contact* P, const std::size_t* ix, double* acc, LaneSums& sums) const {
+    const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
+    const double mu = cx.law.friction(), h = cx.h;
+    double oa[4][3], ob[4][3];
+    v4 D[3], d[3], ra{}, rb{}, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
+    for (int j = 0; j < 4; ++j) {
+      const std::size_t pj = ix[j];
+      const Contact& c = P[pj];
+      const PairRank& q = pair_rank_[pj];
+      const Record& A = state_[q.a];
+      const Record& Bq = state_[q.b];
+      const Vector3 Dj = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
+      for (std::size_t k = 0; k < 3; ++k) {
+        D[k][j] = Dj[k];
+        t[k][j] = c.ft[k];
+      }
+      va[0][j] = A.vx, va[1][j] = A.vy, va[2][j] = A.vz;
+      wa[0][j] = A.wx, wa[1][j] = A.wy, wa[2][j] = A.wz;
+      vb[0][j] = Bq.vx, vb[1][j] = Bq.vy, vb[2][j] = Bq.vz;
+      wb[0][j] = Bq.wx, wb[1][j] = Bq.wy, wb[2][j] = Bq.wz;
+      if constexpr (Clumps) {
+        const PairRank& qs = pair_sphere_rank_[pj];
+        const SphereRecord& sa = offsets_[qs.a];
+        const SphereRecord& sb = offsets_[qs.b];
+        oa[j][0] = sa.ox, oa[j][1] = sa.oy, oa[j][2] = sa.oz;
+        ob[j][0] = sb.ox, ob[j][1] = sb.oy, ob[j][2] = sb.oz;
+        for (std::size_t k = 0; k < 3; ++k) {
+          oav[k][j] = oa[j][k];
+          obv[k][j] = ob[j][k];
+        }
+        ra[j] = sa.r;
+        rb[j] = sb.r;
+      } else {
+        ra[j] = A.r;
+        rb[j] = Bq.r;
+      }
+    }
+    for (std::size_t q = 0; q < 3; ++q) {
+      if constexpr (Clumps)
+        d[q] = D[q] + obv[q] - oav[q];
+      else
+        d[q] = D[q];
+    }
+    const v4 rs = ra + rb;
+    const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const m4 apart = d2 >= rs * rs;
+    const v4 dist = _mm256_sqrt_pd(d2);
+    const v4 delta = rs - dist;
+    const v4 inv = 1.0 / dist;
+    const v4 n[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+    const v4 Rs = ra * rb / rs;
+    const v4 sq = _mm256_sqrt_pd(Rs * delta);
+    const v4 kn = knr * sq, kt = ktr * sq;
+    const v4 fn = kn * delta * (2.0 / 3.0);
+    const v4 la = ra - 0.5 * delta, lb = -(rb - 0.5 * delta);
+    v4 arm_a[3], arm_b[3];
+    for (std::size_t q = 0; q < 3; ++q) {
+      if constexpr (Clumps) {
+        arm_a[q] = oav[q] + la * n[q];
+        arm_b[q] = obv[q] + lb * n[q];
+      } else {
+        arm_a[q] = la * n[q];
+        arm_b[q] = lb * n[q];
+      }
+    }
+    v4 vr[3];
+    {
+      const v4 pa[3] = {va[0] + wa[1] * arm_a[2] - wa[2] * arm_a[1],
+                        va[1] + wa[2] * arm_a[0] - wa[0] * arm_a[2],
+                        va[2] + wa[0] * arm_a[1] - wa[1] * arm_a[0]};
+      const v4 pb[3] = {vb[0] + wb[1] * arm_b[2] - wb[2] * arm_b[1],
+                        vb[1] + wb[2] * arm_b[0] - wb[0] * arm_b[2],
+                        vb[2] + wb[0] * arm_b[1] - wb[1] * arm_b[0]};
+      for (std::size_t q = 0; q < 3; ++q) vr[q] = pb[q] - pa[q] + cx.ed[q] * D[q];
+    }
+    const v4 vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];
+    {  // the tangential force into the new tangent plane, its magnitude kept
+      const v4 t2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+      const v4 tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+      v4 u[3];
+      for (std::size_t q = 0; q < 3; ++q) u[q] = t[q] - tn * n[q];
+      const v4 u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+      const v4 s = _mm256_sqrt_pd(t2 / u2);
+      const v4 zero = {0.0, 0.0, 0.0, 0.0};
+      const m4 turn = t2 > zero, scale = u2 > zero;
+      for (std::size_t q = 0; q < 3; ++q) t[q] = turn ? (scale ? u[q] * s : u[q]) : t[q];
+    }
+    for (std::size_t q = 0; q < 3; ++q) t[q] += kt * (vr[q] - vn * n[q]) * h;
+    const v4 cap = mu * fn;
+    const v4 f2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+    const m4 sliding = f2 > cap * cap;
+    {
+      const v4 nought = {0.0, 0.0, 0.0, 0.0};
+      const v4 s = f2 > nought ? cap / _mm256_sqrt_pd(f2) : nought;
+      for (v4& tq : t) tq = sliding ? tq * s : tq;
+    }
+    // the force on a, the torques on both bodies (the arms of contact_action), the sums
+    const v4 zero = {0.0, 0.0, 0.0, 0.0};
+    const m4 touching = ~apart, pushing = touching & (delta > zero);
+    v4 F[3], Fb[3], Ta[3], Tb[3];
+    for (std::size_t q = 0; q < 3; ++q) {
+      F[q] = touching ? (-fn) * n[q] + t[q] : zero;
+      Fb[q] = -1.0 * F[q];
+    }
+    Ta[0] = arm_a[1] * F[2] - arm_a[2] * F[1];
+    Ta[1] = arm_a[2] * F[0] - arm_a[0] * F[2];
+    Ta[2] = arm_a[0] * F[1] - arm_a[1] * F[0];
+    Tb[0] = arm_b[1] * Fb[2] - arm_b[2] * Fb[1];
+    Tb[1] = arm_b[2] * Fb[0] - arm_b[0] * Fb[2];
+    Tb[2] = arm_b[0] * Fb[1] - arm_b[1] * Fb[0];
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t q = 0; q < 3; ++q) sums.stress[3 * r + q] -= F[r] * D[q];
+    for (std::size_t q = 0; q < 3; ++q) {
+      const v4 cq = kn * n[q] * n[q] * D[q] * D[q];
+      sums.axis[q] += touching ? cq : zero;
+    }
+    const v4 knt = touching ? kn : zero, ktt = touching ? kt : zero;
+    const v4 ov = touching ? delta / (ra < rb ? ra : rb) : zero;
+    sums.kmax = sums.kmax < knt ? knt : sums.kmax;
+    sums.ktmax = sums.ktmax < ktt ? ktt : sums.ktmax;
+    sums.ovl = sums.ovl < ov ? ov : sums.ovl;
+    for (int j = 0; j < 4; ++j) {
+      const std::size_t pj = ix[j];
+      Contact& c = P[pj];
+      c.delta = delta[j];
+      if (apart[j]) {
+        c.fn = 0.0;
+        c.sliding = 0;
+        c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
+        continue;
+      }
+      c.fn = fn[j];
+      c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
+      for (std::size_t q = 0; q < 3; ++q) {
+        c.n[q] = n[q][j];
+        c.ft[q] = t[q][j];
+      }
+      if (!pushing[j]) continue;
+      double* fa = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].a);
+      double* fb = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].b);
+      for (std::size_t q = 0; q < 3; ++q) {
+        fa[q] += F[q][j];
+        fa[3 + q] += Ta[q][j];
+      }
+      for (std::size_t q = 0; q < 3; ++q) {
+        fb[q] += Fb[q][j];
+        fb[3 + q] += Tb[q][j];
+      }
+    }
   }
 #endif
 
