@@ -67,6 +67,7 @@ TEST_CASE("Neighbour list equals brute force on random packings with periodic im
       CHECK(it->second[2] == c.shift[2]);
     }
     // the body incidence lists hold each pair exactly twice, once per side
+    sim.neighbors.index_by_body(sim.spheres, sim.bodies.size());
     std::size_t entries = 0;
     for (std::size_t i = 0; i < sim.bodies.size(); ++i)
       for (auto e = sim.neighbors.body_offset[i]; e < sim.neighbors.body_offset[i + 1]; ++e) {

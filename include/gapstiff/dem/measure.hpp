@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "gapstiff/dem/contact_law.hpp"
@@ -70,13 +71,11 @@ inline PhaseStress phase_stress(const Simulation& sim) {
   const auto& S = sim.spheres;
   const auto& NL = sim.neighbors;
   Tensor3 sf{}, sa{};
-  for (std::size_t i = 0; i < B.size(); ++i) {
-    Tensor3& acc = (B.phase[i] == Phase::coarse) ? sa : sf;
-    for (std::uint32_t e = NL.body_offset[i]; e < NL.body_offset[i + 1]; ++e) {
-      const Contact& c = NL.pairs[NL.body_entries[e] >> 1];
-      if (c.delta <= 0.0) continue;
-      const bool side_b = (NL.body_entries[e] & 1u) != 0;
+  for (const Contact& c : NL.pairs) {
+    if (c.delta <= 0.0) continue;
+    for (const bool side_b : {false, true}) {  // the contact's share in each of its two bodies
       const std::uint32_t s = side_b ? c.b : c.a;
+      Tensor3& acc = (B.phase[S.body[s]] == Phase::coarse) ? sa : sf;
       double o[3];
       const ContactAction act =
           contact_action(c, side_b, S.radius[s], sphere_offset(S, B.clumps, s, o));

@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,20 +60,43 @@ inline std::array<double, 3> sphere_position(const Bodies& B, const Spheres& S, 
 class NeighborList {
  public:
   double skin = 0.0;                        ///< Verlet skin, m
-  std::vector<Contact> pairs;               ///< in the order of their bodies' ranks
-  std::vector<std::uint32_t> body_offset;   ///< CSR: entries of body i in [off[i], off[i+1])
-  std::vector<std::uint32_t> body_entries;  ///< 2 * pair + side (0: body of a, 1: body of b)
+  std::vector<Contact> pairs;  ///< in the order of their bodies' ranks
+  /// The body -> pair incidence (CSR) of index_by_body(): the entries of body i are
+  /// body_entries[body_offset[i] .. body_offset[i + 1]), each 2 * pair + side (0: the body of a,
+  /// 1: that of b). Only the reference loop reads it; the streamed loop does without.
+  std::vector<std::uint32_t> body_offset;
+  std::vector<std::uint32_t> body_entries;
   std::vector<std::uint32_t> body_rank;     ///< body -> its place along the Morton curve
   std::uint64_t builds = 0;
   std::uint64_t revision = 0;  ///< +1 at every build (never reset: tells the pairs have changed)
   bool dirty = false;          ///< set to force a rebuild at the next step (radii changed)
 
-  /// Bytes held by the list, its CSR index and its build scratch (vector capacities).
+  /// Bytes held between builds: the list, the ranks, the positions of the last build and the
+  /// incidence where index_by_body() made it (vector capacities). A build's scratch (the grid,
+  /// the positions it bins, the history it carries over) is released when the build ends.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(pairs) + b(body_offset) + b(body_entries) + b(body_rank) + b(rank_key_) + b(px_) +
            b(py_) + b(pz_) + b(rx_) + b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) + b(cidx_) +
-           b(large_) + b(fill_) + b(history_);
+           b(large_) + b(history_);
+  }
+
+  /// Makes body_offset / body_entries the incidence of the current pairs (once per build).
+  void index_by_body(const Spheres& S, std::size_t nb) {
+    if (indexed_revision_ == revision && body_offset.size() == nb + 1) return;
+    body_offset.assign(nb + 1, 0);
+    for (const auto& c : pairs) {
+      ++body_offset[S.body[c.a] + 1];
+      ++body_offset[S.body[c.b] + 1];
+    }
+    for (std::size_t i = 0; i < nb; ++i) body_offset[i + 1] += body_offset[i];
+    body_entries.resize(2 * pairs.size());
+    std::vector<std::uint32_t> fill(body_offset.begin(), body_offset.end() - 1);
+    for (std::uint32_t p = 0; p < pairs.size(); ++p) {
+      body_entries[fill[S.body[pairs[p].a]]++] = 2 * p;
+      body_entries[fill[S.body[pairs[p].b]]++] = 2 * p + 1;
+    }
+    indexed_revision_ = revision;
   }
 
   /// Largest pair cut-off r_a + r_b + skin seen at the last build (for the rebuild criterion).
@@ -111,8 +135,10 @@ class NeighborList {
       strain = std::max(strain, std::abs(f[k] - 1.0));
     }
     double m2 = 0.0;
-    const std::size_t ns = S.size();
-    for (std::uint32_t s = 0; s < ns; ++s) {
+    const auto ns = static_cast<std::int64_t>(S.size());
+#pragma omp parallel for schedule(static) reduction(max : m2) if (ns >= 4096)
+    for (std::int64_t si = 0; si < ns; ++si) {
+      const auto s = static_cast<std::uint32_t>(si);
       const auto p = sphere_position(B, S, s);
       const double dx = p[0] - f[0] * rx_[s], dy = p[1] - f[1] * ry_[s], dz = p[2] - f[2] * rz_[s];
       m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
@@ -389,23 +415,17 @@ class NeighborList {
     });
   }
 
-  /// The body -> contact incidence (CSR) and the positions the rebuild criterion compares with.
+  /// The positions the rebuild criterion compares with; the build's scratch released.
   void finish(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
-    const std::size_t nb = B.size();
-    body_offset.assign(nb + 1, 0);
-    for (const auto& c : pairs) {
-      ++body_offset[S.body[c.a] + 1];
-      ++body_offset[S.body[c.b] + 1];
-    }
-    for (std::size_t i = 0; i < nb; ++i) body_offset[i + 1] += body_offset[i];
-    body_entries.resize(2 * pairs.size());
-    fill_.assign(body_offset.begin(), body_offset.end() - 1);
-    for (std::uint32_t p = 0; p < pairs.size(); ++p) {
-      body_entries[fill_[S.body[pairs[p].a]]++] = 2 * p;
-      body_entries[fill_[S.body[pairs[p].b]]++] = 2 * p + 1;
-    }
     record_positions(B, S, rx_, ry_, rz_);
     ref_L_ = cell.length;
+    for (auto* v : {&px_, &py_, &pz_, &tmp_r_}) std::vector<double>().swap(*v);
+    for (auto* v : {&head_, &next_, &cidx_}) std::vector<std::int32_t>().swap(*v);
+    std::vector<std::uint32_t>().swap(large_);
+    std::vector<std::uint64_t>().swap(rank_key_);
+    std::vector<TangentialHistory>().swap(history_);
+    std::vector<std::uint32_t>().swap(body_offset);
+    std::vector<std::uint32_t>().swap(body_entries);
     ++builds;
     ++revision;
     dirty = false;
@@ -415,8 +435,9 @@ class NeighborList {
   std::array<double, 3> ref_L_{1, 1, 1};
   std::vector<double> px_, py_, pz_, rx_, ry_, rz_, tmp_r_;
   std::vector<std::int32_t> head_, next_, cidx_;
-  std::vector<std::uint32_t> large_, fill_;
+  std::vector<std::uint32_t> large_;
   std::vector<std::uint64_t> rank_key_;
+  std::uint64_t indexed_revision_ = 0;  ///< the revision body_offset / body_entries index
   struct TangentialHistory {
     std::uint64_t key;
     double ft[3];

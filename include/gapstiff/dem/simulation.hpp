@@ -257,6 +257,7 @@ class Simulation {
   /// Net contact force and torque of every body (race-free: one body per iteration), each
   /// contact's share from contact_action. The reference loop (see forces()).
   void gather() {
+    neighbors.index_by_body(spheres, bodies.size());
     const bool clumps = bodies.clumps;
     const Contact* P = neighbors.pairs.data();
     const std::uint32_t* off = neighbors.body_offset.data();
