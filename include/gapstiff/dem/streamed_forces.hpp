@@ -16,7 +16,9 @@
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
 /// it gives the same contact state, forces and torques as the scalar law; its stress and stiffness
 /// sums are taken per lane, then over the lanes (they differ from the scalar sums in the last
-/// bits).
+/// bits). The pairs go through it in blocks: a first pass over a block settles the pairs apart
+/// (about 40 % of a dense packing's list with the protocol's skin) by the law's first test, so
+/// the four lanes carry touching pairs only.
 #pragma once
 
 #include <algorithm>
