@@ -154,7 +154,7 @@ double largest_difference_over(Simulation fast, int steps, bool vector) {
   }
   const auto [with_ft, sliding] = history(ref);
   INFO("contacts with a tangential force: " << with_ft << ", sliding: " << sliding
-                                             << ", contacts broken: " << broken);
+                                            << ", contacts broken: " << broken);
   CHECK(with_ft > 100);
   CHECK(sliding > 0);
   CHECK(broken > 0);

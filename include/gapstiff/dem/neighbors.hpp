@@ -59,14 +59,14 @@ inline std::array<double, 3> sphere_position(const Bodies& B, const Spheres& S, 
 
 class NeighborList {
  public:
-  double skin = 0.0;                        ///< Verlet skin, m
+  double skin = 0.0;           ///< Verlet skin, m
   std::vector<Contact> pairs;  ///< in the order of their bodies' ranks
   /// The body -> pair incidence (CSR) of index_by_body(): the entries of body i are
   /// body_entries[body_offset[i] .. body_offset[i + 1]), each 2 * pair + side (0: the body of a,
   /// 1: that of b). Only the reference loop reads it; the streamed loop does without.
   std::vector<std::uint32_t> body_offset;
   std::vector<std::uint32_t> body_entries;
-  std::vector<std::uint32_t> body_rank;     ///< body -> its place along the Morton curve
+  std::vector<std::uint32_t> body_rank;  ///< body -> its place along the Morton curve
   std::uint64_t builds = 0;
   std::uint64_t revision = 0;  ///< +1 at every build (never reset: tells the pairs have changed)
   bool dirty = false;          ///< set to force a rebuild at the next step (radii changed)

@@ -356,7 +356,7 @@ class Simulation {
   }
 
   /// Local damping of the force or torque component f on a body moving at v: f - al |f| sign(v),
-  /// without a branch on the sign (the loops over the bodies vectorise).
+  /// without a branch on the sign: a random packing gives the CPU no pattern to predict it by.
   static double damped(double f, double v, double al) noexcept {
     const double d = al * std::abs(f);
     return f - d * static_cast<double>((v > 0.0) - (v < 0.0));
@@ -394,7 +394,7 @@ class Simulation {
     const double* inv_m = B.inv_mass.data();
     const double* inv_i = B.inv_inertia.data();
     double vmax2 = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : vmax2) if (parallel : nb >= parallel_min_bodies)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (nb >= parallel_min_bodies)
     for (std::int64_t i = 0; i < nb; ++i) {
       const double im = inv_m[i];
       double ux = vx[i] + damped(fx[i], vx[i], al) * im * h;

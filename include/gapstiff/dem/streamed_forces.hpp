@@ -347,8 +347,8 @@ class StreamedForces {
 
   /// Pair p by the scalar law: its state, and its sums and body forces where it touches.
   template <bool Clumps>
-  [[gnu::always_inline]] void scalar_pair(const Context& cx, Contact* P, std::size_t p,
-                                          double* acc, Partial& part) const {
+  [[gnu::always_inline]] void scalar_pair(const Context& cx, Contact* P, std::size_t p, double* acc,
+                                          Partial& part) const {
     Contact& c = P[p];
     double oa[3], ob[3];
     const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
