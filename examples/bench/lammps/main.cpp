@@ -9,6 +9,9 @@
 // Both start from the data file (no tangential history in either); the cell is held fixed (all
 // axes strain rate 0). Damping differs (gapstiff: local non-viscous; LAMMPS: fix viscous), so the
 // end stresses agree only as far as the packing is in equilibrium.
+// With --rounds N the whole set runs N times, the codes in turn at each core count (streamed,
+// reference, LAMMPS), so that a ratio compares runs minutes apart at most; every ratio is then
+// given per round and as the median over the rounds (on a shared machine absolute speed drifts).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -44,6 +47,7 @@ namespace {
 struct Row {
   std::string code;
   int cores = 1;
+  int round = 1;
   double seconds = 0, contacts = 0, rate = 0, p0 = 0, p1 = 0;
   double bytes_per_body = 0;  ///< gapstiff: bodies, spheres, the list and the force loop's arrays
   bool ok = false;
@@ -203,6 +207,7 @@ int main(int argc, char** argv) {
   std::size_t coarse = 0;
   bool clumps = false;
   std::vector<int> cores{1, 2};
+  int rounds = 1;
   double M = 10e9, nu = 0.15, mu = 0.30;
   app.add_option("input", input,
                  "packing (LAMMPS data file, plain or gzip, or gapstiff checkpoint)")
@@ -220,6 +225,10 @@ int main(int argc, char** argv) {
   app.add_flag("--clumps", clumps,
                "the aggregates are natural ones (clumps of 123 spheres; LAMMPS is skipped)");
   app.add_option("--cores", cores, "core counts to run (OpenMP threads / MPI ranks)");
+  app.add_option("--rounds", rounds,
+                 "run every code at every core count this many times, in turn; the ratios are "
+                 "then medians over the rounds")
+      ->check(CLI::Range(1, 50));
   app.add_option("--lmp", lmp, "LAMMPS executable");
   app.add_option("--mpirun", mpirun, "MPI launcher for more than one LAMMPS rank");
   app.add_option("--workdir", work, "folder for the LAMMPS files");
@@ -270,42 +279,71 @@ int main(int argc, char** argv) {
               load_average().c_str(), base.streamed.vectorised() ? "AVX2" : "scalar");
 
   std::vector<Row> rows;
-  for (int n : cores)
-    for (ForceLoop loop : {ForceLoop::streamed, ForceLoop::reference})
-      if (auto r = run_gapstiff(base, steps, n, nc0, p_start, loop)) rows.push_back(*r);
-  if (base.bodies.clumps) {
-    std::printf("clumps: LAMMPS skipped\n");
-  } else {
+  const bool lammps = !base.bodies.clumps;
+  if (lammps)
     write_lammps_run(base, work, steps);
-    for (int n : cores)
-      if (auto r = run_lammps(work, lmp, mpirun, steps, n)) rows.push_back(*r);
-  }
-  std::printf("\n%-9s %5s %10s %10s %16s %16s %16s %12s\n", "code", "cores", "loop s", "contacts",
-              "contact upd/s", "p start (Pa)", "p end (Pa)", "bytes/body");
+  else
+    std::printf("clumps: LAMMPS skipped\n");
+  for (int round = 1; round <= rounds; ++round)
+    for (int n : cores) {
+      std::vector<std::optional<Row>> runs;
+      for (ForceLoop loop : {ForceLoop::streamed, ForceLoop::reference})
+        runs.push_back(run_gapstiff(base, steps, n, nc0, p_start, loop));
+      if (lammps) runs.push_back(run_lammps(work, lmp, mpirun, steps, n));
+      for (auto& r : runs)
+        if (r) {
+          r->round = round;
+          rows.push_back(*r);
+        }
+    }
+  std::printf("\n%-9s %5s %5s %10s %10s %16s %16s %16s %12s\n", "code", "cores", "round", "loop s",
+              "contacts", "contact upd/s", "p start (Pa)", "p end (Pa)", "bytes/body");
   for (const auto& r : rows)
-    std::printf("%-9s %5d %10.3f %10.0f %16.4g %16.9g %16.9g %12.0f\n", r.code.c_str(), r.cores,
-                r.seconds, r.contacts, r.rate, r.p0, r.p1, r.bytes_per_body);
+    std::printf("%-9s %5d %5d %10.3f %10.0f %16.4g %16.9g %16.9g %12.0f\n", r.code.c_str(), r.cores,
+                r.round, r.seconds, r.contacts, r.rate, r.p0, r.p1, r.bytes_per_body);
   std::printf("\n");
-  auto find = [&rows](const std::string& code, int n) -> const Row* {
+  auto find = [&rows](const std::string& code, int n, int round) -> const Row* {
     for (const auto& r : rows)
-      if (r.code == code && r.cores == n) return &r;
+      if (r.code == code && r.cores == n && r.round == round) return &r;
     return nullptr;
   };
+  // the ratio a / b of the rates of two codes at core counts na, nb in every round where both ran
+  auto ratios = [&](const std::string& a, int na, const std::string& b, int nb) {
+    std::vector<double> out;
+    for (int round = 1; round <= rounds; ++round)
+      if (const Row* x = find(a, na, round), *y = find(b, nb, round); x && y)
+        out.push_back(x->rate / y->rate);
+    return out;
+  };
+  auto report = [rounds](const std::string& what, std::vector<double> v) {
+    if (v.empty()) return;
+    if (rounds == 1) {
+      std::printf("%s %.3f\n", what.c_str(), v[0]);
+      return;
+    }
+    std::string each;
+    for (double x : v) each += (each.empty() ? "" : " ") + std::to_string(x).substr(0, 5);
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    const double median = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    std::printf("%s %.3f: median over %zu rounds (each: %s)\n", what.c_str(), median, v.size(),
+                each.c_str());
+  };
   for (int n : cores) {
-    const Row *g = find("gapstiff", n), *ref = find("reference", n), *l = find("lammps", n);
-    if (g && ref)
-      std::printf("%d core(s): streamed/reference speed ratio %.3f\n", n, g->rate / ref->rate);
-    if (g && l)
-      std::printf(
-          "%d core(s): gapstiff/LAMMPS speed ratio %.3f (reference loop %.3f); p start differs by "
-          "%.2e, p end by %.2e (relative)\n",
-          n, g->rate / l->rate, ref ? ref->rate / l->rate : 0.0, (g->p0 - l->p0) / l->p0,
-          (g->p1 - l->p1) / l->p1);
+    const std::string at = std::to_string(n) + " core(s): ";
+    report(at + "streamed/reference speed ratio", ratios("gapstiff", n, "reference", n));
+    report(at + "gapstiff/LAMMPS speed ratio", ratios("gapstiff", n, "lammps", n));
+    report(at + "reference loop/LAMMPS speed ratio", ratios("reference", n, "lammps", n));
+    if (const Row* g = find("gapstiff", n, 1), *l = find("lammps", n, 1); g && l)
+      std::printf("%sp start differs from LAMMPS's by %.2e, p end by %.2e (relative)\n", at.c_str(),
+                  (g->p0 - l->p0) / l->p0, (g->p1 - l->p1) / l->p1);
   }
-  const Row* g1 = find("gapstiff", 1);
   for (int n : cores)
-    if (const Row* g = find("gapstiff", n); g && g1 && n > 1)
-      std::printf("streamed loop: %d threads / 1 thread %.3f\n", n, g->rate / g1->rate);
+    if (n > 1) {
+      report("streamed loop: " + std::to_string(n) + " threads / 1 thread",
+             ratios("gapstiff", n, "gapstiff", 1));
+      report("LAMMPS: " + std::to_string(n) + " ranks / 1 rank", ratios("lammps", n, "lammps", 1));
+    }
   std::printf("load average at the end: %s\n", load_average().c_str());
   return 0;
 }
