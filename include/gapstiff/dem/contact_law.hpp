@@ -165,6 +165,22 @@ class ContactLaw {
   [[nodiscard]] double normal_per_root() const noexcept { return kn_per_root_; }
   [[nodiscard]] double tangential_per_root() const noexcept { return kt_per_root_; }
 
+  /// A pair's sphere centres: d between them (a to b), their summed radii rs and d2 = |d|^2. The
+  /// pair is apart where d2 >= rs^2: update_contact's first test.
+  struct Separation {
+    Vector3 d;
+    double rs, d2;
+  };
+  [[nodiscard, gnu::always_inline]] static Separation separation(const PairKinematics& k) noexcept {
+    const Vector3& D = k.branch;
+    Separation s{D, k.radius_a + k.radius_b, 0.0};
+    if (k.offset_a) {
+      for (std::size_t q = 0; q < 3; ++q) s.d[q] = D[q] + k.offset_b[q] - k.offset_a[q];
+    }
+    s.d2 = s.d[0] * s.d[0] + s.d[1] * s.d[1] + s.d[2] * s.d[2];
+    return s;
+  }
+
   /// What a pair apart keeps besides its overlap delta < 0: no force, no tangential history.
   [[gnu::always_inline]] static void clear_force(Contact& c) noexcept {
     c.fn = 0.0;
@@ -186,12 +202,9 @@ class ContactLaw {
                                                   Contact& c) const noexcept {
     PairForce out;
     const Vector3& D = k.branch;
-    Vector3 d = D;  // between the sphere centres
-    if (k.offset_a) {
-      for (std::size_t q = 0; q < 3; ++q) d[q] = D[q] + k.offset_b[q] - k.offset_a[q];
-    }
-    const double rs = k.radius_a + k.radius_b;
-    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const Separation sep = separation(k);
+    const Vector3& d = sep.d;
+    const double rs = sep.rs, d2 = sep.d2;
     if (d2 >= rs * rs) {
       c.delta = rs - std::sqrt(d2);
       clear_force(c);

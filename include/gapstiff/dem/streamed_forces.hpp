@@ -358,32 +358,17 @@ class StreamedForces {
                f.stiffness.kt, pair_rank_[p], acc, part);
   }
 
-  /// Whether pair p is apart, by the scalar law's first test and its operations. Writes its
-  /// overlap rs - |d| (a touching pair's is written again by the law) and, if it is apart, clears
-  /// its force and history as the law does. Without a branch on the outcome: whether a pair
-  /// touches follows no pattern the CPU could predict.
+  /// Whether pair p is apart, by the scalar law's first test (ContactLaw::separation). Writes
+  /// its overlap rs - |d| (a touching pair's is written again by the law) and, if it is apart,
+  /// clears its force and history as the law does. Without a branch on the outcome: whether a
+  /// pair touches follows no pattern the CPU could predict.
   template <bool Clumps>
   [[gnu::always_inline]] bool pair_apart(const Context& cx, Contact& c,
                                          std::size_t p) const noexcept {
-    const PairRank& q = pair_rank_[p];
-    const Record& A = state_[q.a];
-    const Record& Bq = state_[q.b];
-    Vector3 d = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
-    double rs = 0.0;
-    if constexpr (Clumps) {
-      const PairRank& qs = pair_sphere_rank_[p];
-      const SphereRecord& sa = offsets_[qs.a];
-      const SphereRecord& sb = offsets_[qs.b];
-      d[0] = d[0] + sb.ox - sa.ox;
-      d[1] = d[1] + sb.oy - sa.oy;
-      d[2] = d[2] + sb.oz - sa.oz;
-      rs = sa.r + sb.r;
-    } else {
-      rs = A.r + Bq.r;
-    }
-    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const bool away = d2 >= rs * rs;
-    c.delta = rs - std::sqrt(d2);
+    double oa[3], ob[3];
+    const ContactLaw::Separation sep = ContactLaw::separation(kinematics<Clumps>(cx, c, p, oa, ob));
+    const bool away = sep.d2 >= sep.rs * sep.rs;
+    c.delta = sep.rs - std::sqrt(sep.d2);
     if (away & ContactLaw::holds_force(c)) ContactLaw::clear_force(c);  // a contact just broken
     return away;
   }
