@@ -322,7 +322,11 @@ int main(int argc, char** argv) {
       return;
     }
     std::string each;
-    for (double x : v) each += (each.empty() ? "" : " ") + std::to_string(x).substr(0, 5);
+    for (double x : v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.3f", each.empty() ? "" : " ", x);
+      each += buf;
+    }
     std::sort(v.begin(), v.end());
     const std::size_t m = v.size() / 2;
     const double median = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);

@@ -421,8 +421,9 @@ class StreamedForces {
     return p1;
   }
 
-  /// ContactLaw::update_contact for the four pairs ix[0..4) at once (AVX2), the same operations
-  /// in the same order; then each pair's state, sums and body forces in pair order.
+  /// ContactLaw::update_contact for the four touching pairs ix[0..4) at once (AVX2; pair_apart
+  /// has settled the pairs apart), the same operations in the same order; then each pair's
+  /// state, sums and body forces in pair order.
   template <bool Clumps>
   [[gnu::always_inline]] __attribute__((target("avx2"))) void four_pairs(
       const Context& cx, Contact* P, const std::size_t* ix, double* acc, LaneSums& sums) const {
@@ -470,7 +471,6 @@ class StreamedForces {
     }
     const v4 rs = ra + rb;
     const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const m4 apart = d2 >= rs * rs;
     const v4 dist = _mm256_sqrt_pd(d2);
     const v4 delta = rs - dist;
     const v4 inv = 1.0 / dist;
@@ -523,10 +523,10 @@ class StreamedForces {
     }
     // the force on a, the torques on both bodies (the arms of contact_action), the sums
     const v4 zero = {0.0, 0.0, 0.0, 0.0};
-    const m4 touching = ~apart, pushing = touching & (delta > zero);
+    const m4 pushing = delta > zero;
     v4 F[3], Fb[3], Ta[3], Tb[3];
     for (std::size_t q = 0; q < 3; ++q) {
-      F[q] = touching ? (-fn) * n[q] + t[q] : zero;
+      F[q] = (-fn) * n[q] + t[q];
       Fb[q] = -1.0 * F[q];
     }
     Ta[0] = arm_a[1] * F[2] - arm_a[2] * F[1];
@@ -537,25 +537,15 @@ class StreamedForces {
     Tb[2] = arm_b[0] * Fb[1] - arm_b[1] * Fb[0];
     for (std::size_t r = 0; r < 3; ++r)
       for (std::size_t q = 0; q < 3; ++q) sums.stress[3 * r + q] -= F[r] * D[q];
-    for (std::size_t q = 0; q < 3; ++q) {
-      const v4 cq = kn * n[q] * n[q] * D[q] * D[q];
-      sums.axis[q] += touching ? cq : zero;
-    }
-    const v4 knt = touching ? kn : zero, ktt = touching ? kt : zero;
-    const v4 ov = touching ? delta / (ra < rb ? ra : rb) : zero;
-    sums.kmax = sums.kmax < knt ? knt : sums.kmax;
-    sums.ktmax = sums.ktmax < ktt ? ktt : sums.ktmax;
+    for (std::size_t q = 0; q < 3; ++q) sums.axis[q] += kn * n[q] * n[q] * D[q] * D[q];
+    const v4 ov = delta / (ra < rb ? ra : rb);
+    sums.kmax = sums.kmax < kn ? kn : sums.kmax;
+    sums.ktmax = sums.ktmax < kt ? kt : sums.ktmax;
     sums.ovl = sums.ovl < ov ? ov : sums.ovl;
     for (int j = 0; j < 4; ++j) {
       const std::size_t pj = ix[j];
       Contact& c = P[pj];
       c.delta = delta[j];
-      if (apart[j]) {
-        c.fn = 0.0;
-        c.sliding = 0;
-        c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
-        continue;
-      }
       c.fn = fn[j];
       c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
       for (std::size_t q = 0; q < 3; ++q) {
