@@ -3,11 +3,15 @@
 // included) within 1e-12 of the scene's scale at every one of hundreds of sheared steps with list
 // rebuilds (each step's reference from the streamed run's state and history),
 // on a LAMMPS-written sphere packing and on the same packing with natural aggregates (clumps);
-// and the same run twice gives the same bits.
+// and the same run twice gives the same bits, as do the integration four spheres at a time and
+// one at a time. Renumbering the bodies along the curve moves every body with its contact state,
+// and a step after it gives them the motion they have numbered as built (to round-off).
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,6 +20,7 @@
 #include "gapstiff/dem/lammps_io.hpp"
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/scene.hpp"
+#include "gapstiff/dem/simd.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -214,10 +219,13 @@ TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 25
 }
 
 TEST_CASE("A streamed run is bit-reproducible for a thread count") {
-  const Simulation s = sheared_spheres();
-  for (int threads : {1, 2}) {
-    INFO(threads << " thread(s)");
-    CHECK(same_bits(state_after(s, 60, threads), state_after(s, 60, threads)));
+  Simulation s = sheared_spheres();
+  for (bool renumber : {false, true}) {
+    s.neighbors.renumber_bodies = renumber;
+    for (int threads : {1, 2}) {
+      INFO(threads << " thread(s), bodies renumbered at each build: " << renumber);
+      CHECK(same_bits(state_after(s, 60, threads), state_after(s, 60, threads)));
+    }
   }
 }
 
@@ -267,4 +275,132 @@ TEST_CASE("The pairs are stored along the bodies' Morton ranks") {
   const double d = 2.0 * s.min_radius();
   INFO("mean distance of rank neighbours: " << along_curve / d << " diameters");
   CHECK(along_curve < 2.0 * d);
+}
+
+TEST_CASE("Integrating four spheres at a time gives the bits of one at a time") {
+  Simulation lanes = sheared_spheres();
+  REQUIRE(lanes.local_damping > 0.0);
+  if (!simd::cpu_has_avx2()) WARN("no AVX2 here: both runs integrate one sphere at a time");
+  Simulation single = lanes;
+  single.integrate_in_lanes = false;
+  SECTION("local damping") {
+    CHECK(same_bits(state_after(lanes, 200, 1), state_after(single, 200, 1)));
+  }
+  SECTION("FIRE") {
+    lanes.begin_fire();
+    single.begin_fire();
+    CHECK(same_bits(state_after(lanes, 200, 1), state_after(single, 200, 1)));
+  }
+}
+
+namespace {
+/// For each body of `renumbered`, the body of `original` at exactly its position (none: -1).
+std::vector<long> same_place(const Simulation& renumbered, const Simulation& original) {
+  std::map<std::array<double, 3>, long> at;
+  const Bodies& O = original.bodies;
+  for (std::size_t i = 0; i < O.size(); ++i) at[{O.x[i], O.y[i], O.z[i]}] = static_cast<long>(i);
+  const Bodies& R = renumbered.bodies;
+  std::vector<long> out(R.size(), -1);
+  for (std::size_t k = 0; k < R.size(); ++k) {
+    const auto it = at.find({R.x[k], R.y[k], R.z[k]});
+    if (it != at.end()) out[k] = it->second;
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("Renumbering the bodies along the curve moves every body with its contacts") {
+  Simulation original = sheared_spheres();
+  original.run(100);  // tangential forces and sliding contacts
+  original.neighbors.build(original.cell, original.bodies, original.spheres);
+  Simulation renumbered = original;
+  renumbered.neighbors.renumber_bodies = true;
+  renumbered.neighbors.build(renumbered.cell, renumbered.bodies, renumbered.spheres);
+  REQUIRE(renumbered.neighbors.renumberings == 1);
+  Simulation ranked = renumbered;  // the curve's ranks taken afresh, without renumbering
+  ranked.neighbors.renumber_bodies = false;
+  ranked.neighbors.build(ranked.cell, ranked.bodies, ranked.spheres);
+  const auto& rank = ranked.neighbors.body_rank;
+  std::size_t in_place = 0;
+  for (std::size_t i = 0; i < rank.size(); ++i) in_place += rank[i] == i ? 1 : 0;
+  CHECK(in_place == rank.size());  // body i is the i-th along the curve
+
+  const std::vector<long> from = same_place(renumbered, original);
+  const Bodies &R = renumbered.bodies, &O = original.bodies;
+  std::vector<char> taken(O.size(), 0);
+  std::size_t moved = 0, same = 0;
+  for (std::size_t k = 0; k < R.size(); ++k) {
+    REQUIRE(from[k] >= 0);
+    const auto i = static_cast<std::size_t>(from[k]);
+    taken[i] = 1;
+    moved += i != k ? 1 : 0;
+    same += (R.vx[k] == O.vx[i] && R.wz[k] == O.wz[i] && R.inv_mass[k] == O.inv_mass[i] &&
+             R.inv_inertia[k] == O.inv_inertia[i] && R.phase[k] == O.phase[i] &&
+             renumbered.spheres.radius[k] == original.spheres.radius[i])
+                ? 1
+                : 0;
+  }
+  CHECK(std::count(taken.begin(), taken.end(), 1) == static_cast<long>(O.size()));
+  CHECK(moved > O.size() / 2);
+  CHECK(same == R.size());
+
+  // every pair with its state: the same contact, seen from the other sphere where swapped
+  std::map<std::uint64_t, const Contact*> by_key;
+  for (const auto& c : original.neighbors.pairs) by_key[c.key()] = &c;
+  std::size_t matched = 0, swapped = 0, with_force = 0;
+  for (const auto& c : renumbered.neighbors.pairs) {
+    const auto a = static_cast<std::uint64_t>(from[c.a]), b = static_cast<std::uint64_t>(from[c.b]);
+    const bool flip = a > b;
+    const auto it = by_key.find(flip ? (b << 32) | a : (a << 32) | b);
+    if (it == by_key.end()) continue;
+    const Contact& o = *it->second;
+    const double s = flip ? -1.0 : 1.0;
+    bool equal = c.fn == o.fn && c.sliding == o.sliding;
+    for (std::size_t q = 0; q < 3; ++q)
+      equal = equal && c.ft[q] == s * o.ft[q] && c.shift[q] == (flip ? -o.shift[q] : o.shift[q]);
+    matched += equal ? 1 : 0;
+    swapped += flip ? 1 : 0;
+    with_force += o.ft[0] != 0.0 ? 1 : 0;  // (a build clears fn: the next step sets it)
+  }
+  CHECK(matched == renumbered.neighbors.pairs.size());
+  CHECK(swapped > 0);
+  CHECK(with_force > 100);
+}
+
+TEST_CASE("After a renumbering a step gives every body the motion it has numbered as built") {
+  Simulation original = sheared_spheres();
+  double worst = 0.0;
+  for (int round = 0; round < 4; ++round) {  // four states of the sheared run, with history
+    original.run(50);
+    original.neighbors.build(original.cell, original.bodies, original.spheres);
+    Simulation renumbered = original;
+    renumbered.neighbors.renumber_bodies = true;
+    renumbered.neighbors.build(renumbered.cell, renumbered.bodies, renumbered.spheres);
+    REQUIRE(renumbered.neighbors.renumberings == 1);
+    const std::vector<long> from = same_place(renumbered, original);
+    REQUIRE(std::count(from.begin(), from.end(), -1L) == 0);
+    Simulation once = original;
+    once.step();
+    renumbered.step();
+    const double F = largest_contact_force(once), L = once.cell.length[0];
+    const Bodies &R = renumbered.bodies, &O = once.bodies;
+    for (std::size_t k = 0; k < R.size(); ++k) {
+      const auto i = static_cast<std::size_t>(from[k]);
+      for (auto [x, y, scale] : {std::array{R.fx[k], O.fx[i], F},
+                                 {R.fy[k], O.fy[i], F},
+                                 {R.fz[k], O.fz[i], F},
+                                 {R.tx[k], O.tx[i], F * L},
+                                 {R.ty[k], O.ty[i], F * L},
+                                 {R.tz[k], O.tz[i], F * L},
+                                 {R.x[k], O.x[i], L},
+                                 {R.y[k], O.y[i], L},
+                                 {R.z[k], O.z[i], L}})
+        worst = std::max(worst, std::abs(x - y) / scale);
+    }
+    const double V = once.cell.volume();
+    for (std::size_t k = 0; k < 9; ++k)
+      worst = std::max(worst, std::abs(renumbered.stress[k] - once.stress[k]) * V / (F * L));
+  }
+  INFO("largest difference " << worst << " of the scale");
+  CHECK(worst < 1e-12);
 }

@@ -214,13 +214,19 @@ if(TARGET gapstiff-dem-probe AND TARGET gapstiff-dem-series)
     UNCHANGED=good.csv "STDERR_REGEX=S1-psi0.0.csv:5:[0-9]+: error: expected 46 fields \\(as in the header\\), found [0-9]+")
   # SIGINT (the lock removed) or SIGKILL (the lock left, its owner gone) 2 s into a series run
   # that prepares its matrix: the same command again completes instead of waiting forever.
-  # 1,000 fines: their matrix takes several seconds, so the signal comes while it is prepared.
+  # Their matrix takes several seconds, so the signal comes while it is prepared: 1,000 fines, or
+  # 300 in the sanitized build (several times slower).
+  if(GAPSTIFF_SANITIZED)
+    set(interrupted_fines 300)
+  else()
+    set(interrupted_fines 1000)
+  endif()
   find_program(GAPSTIFF_TIMEOUT_PROGRAM timeout)
   if(GAPSTIFF_TIMEOUT_PROGRAM)
     foreach(sig INT KILL)
       add_test(NAME dem_series:rerun-after-sig${sig}
                COMMAND ${CMAKE_COMMAND} -DEXE=${series} -DSIGNAL=${sig} -DDELAY=2 -DTIMEOUT=300
-                       "-DARGS=--fines|1000|--cases|S1-psi0.0|--probe|static|--out|o.csv" -DOUT=o.csv
+                       "-DARGS=--fines|${interrupted_fines}|--cases|S1-psi0.0|--probe|static|--out|o.csv" -DOUT=o.csv
                        -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/reliability/rerun-${sig}
                        -P "${CMAKE_CURRENT_SOURCE_DIR}/check_interrupted_series.cmake")
       set_tests_properties(dem_series:rerun-after-sig${sig} PROPERTIES

@@ -1,7 +1,8 @@
 // gapstiff-dem-benchmark: speed figures of the DEM kernel. Prints contact updates per second
 // (1 thread and all threads), particle-steps per second, bytes per particle and peak memory for a
 // quick packing and a paper-sized one (the quick packing tiled periodically: same state), and the
-// time per stage of one Series-1 case at quick scale.
+// time per stage of one Series-1 case at quick scale. The rate runs renumber the bodies along the
+// neighbour list's curve at every build (--keep-numbering: as they are numbered).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -58,13 +59,15 @@ long peak_rss_kib() {
   return -1;
 }
 
-void rate(const char* label, Simulation sim, std::uint64_t steps, int threads) {
+void rate(const char* label, Simulation sim, std::uint64_t steps, int threads, bool renumber) {
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #else
   if (threads > 1) return;
 #endif
   sim.servo.isotropic(100e3);
+  sim.neighbors.renumber_bodies = renumber;  // from the warm-up's first step on
+  sim.neighbors.dirty = true;
   sim.run(10);
   const auto u0 = sim.contact_updates;
   const auto b0 = sim.neighbors.builds;
@@ -142,7 +145,7 @@ int main(int argc, char** argv) {
   std::size_t fines = 2000;
   int tiles = 2, max_threads = 2;
   std::uint64_t steps = 2000;
-  bool no_case = false, probes = false;
+  bool no_case = false, probes = false, renumber = true;
   std::string packing;
   app.add_option("--fines", fines, "fines of the quick packing")
       ->check(CLI::Range(std::size_t{100}, std::size_t{1000000}));
@@ -153,6 +156,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", max_threads, "largest thread count measured")
       ->check(CLI::Range(1, 256));
   app.add_flag("--no-case", no_case, "skip the per-stage timing of one case");
+  app.add_flag("--renumber,!--keep-numbering", renumber,
+               "the rate runs renumber a sphere scene's bodies along the neighbour list's Morton "
+               "curve at every list build (the default; --keep-numbering: as numbered)");
   app.add_flag("--probes", probes,
                "also time the static probe against 1,000- and 4,000-step dynamic probes on both "
                "packings (re-equilibrated at 100 kPa with the probe friction)");
@@ -187,9 +193,10 @@ int main(int argc, char** argv) {
         "| packing | threads | bodies | contacts | contact updates/s | particle-steps/s | ms/step "
         "| list builds | bytes/particle | after a rebuild |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-    for (int th = 1; th <= max_threads; th *= 2) rate("quick", quick, steps, th);
+    for (int th = 1; th <= max_threads; th *= 2) rate("quick", quick, steps, th, renumber);
     for (int th = 1; th <= max_threads; th *= 2)
-      rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th);
+      rate("tiled", big, std::max<std::uint64_t>(10, steps / (tiles * tiles * tiles)), th,
+           renumber);
     std::printf("\npeak resident memory: %.1f MiB\n", peak_rss_kib() / 1024.0);
     if (probes) {
       std::vector<std::pair<const char*, const Simulation*>> packings{

@@ -12,6 +12,8 @@
 // With --rounds N the whole set runs N times, the codes in turn at each core count (streamed,
 // reference, LAMMPS), so that a ratio compares runs minutes apart at most; every ratio is then
 // given per round and as the median over the rounds (on a shared machine absolute speed drifts).
+// gapstiff renumbers a sphere scene's bodies along the curve of its neighbour list at every build
+// (--keep-numbering: as they are numbered), as LAMMPS sorts its atoms spatially.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -108,9 +110,10 @@ std::string load_average() {
 }
 
 /// gapstiff stepping `base` for `steps` on n OpenMP threads (none without OpenMP) with the force
-/// loop `loop`.
+/// loop `loop`; with `renumber`, the bodies renumbered along the curve at every list build, the
+/// first one at the first step.
 std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int n, std::size_t nc0,
-                                double p_start, ForceLoop loop) {
+                                double p_start, ForceLoop loop, bool renumber) {
   Row r;
   r.code = loop == ForceLoop::streamed ? "gapstiff" : "reference";
   r.cores = n;
@@ -125,6 +128,10 @@ std::optional<Row> run_gapstiff(const Simulation& base, std::uint64_t steps, int
   Simulation sim = base;
   sim.step_count = 0;
   sim.force_loop = loop;
+  if (renumber) {  // at the run's first step (its time counted)
+    sim.neighbors.renumber_bodies = true;
+    sim.neighbors.dirty = true;
+  }
   std::size_t nc_sum = 0;
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(steps);
@@ -206,6 +213,7 @@ int main(int argc, char** argv) {
   std::uint64_t shuffle_seed = 0;
   std::size_t coarse = 0;
   bool clumps = false;
+  bool renumber = true;
   std::vector<int> cores{1, 2};
   int rounds = 1;
   double M = 10e9, nu = 0.15, mu = 0.30;
@@ -224,6 +232,9 @@ int main(int argc, char** argv) {
                  "deleted, grown at 10 kPa) before the runs");
   app.add_flag("--clumps", clumps,
                "the aggregates are natural ones (clumps of 123 spheres; LAMMPS is skipped)");
+  app.add_flag("--renumber,!--keep-numbering", renumber,
+               "gapstiff renumbers a sphere scene's bodies along its neighbour list's Morton "
+               "curve at every list build (the default; LAMMPS sorts its atoms every 1000 steps)");
   app.add_option("--cores", cores, "core counts to run (OpenMP threads / MPI ranks)");
   app.add_option("--rounds", rounds,
                  "run every code at every core count this many times, in turn; the ratios are "
@@ -275,8 +286,13 @@ int main(int argc, char** argv) {
       "steps\n",
       input.c_str(), base.bodies.size(), base.spheres.size(), nc0, p_start, base.dt,
       static_cast<unsigned long long>(steps));
-  std::printf("load average at the start: %s; streamed force loop: %s law\n",
-              load_average().c_str(), base.streamed.vectorised() ? "AVX2" : "scalar");
+  const char* wait = std::getenv("OMP_WAIT_POLICY");
+  std::printf(
+      "load average at the start: %s; streamed force loop: %s law; bodies %s; OMP_WAIT_POLICY "
+      "%s\n",
+      load_average().c_str(), base.streamed.vectorised() ? "AVX2" : "scalar",
+      renumber && !base.bodies.clumps ? "renumbered along the curve" : "as numbered",
+      wait ? wait : "unset");
 
   std::vector<Row> rows;
   const bool lammps = !base.bodies.clumps;
@@ -288,7 +304,7 @@ int main(int argc, char** argv) {
     for (int n : cores) {
       std::vector<std::optional<Row>> runs;
       for (ForceLoop loop : {ForceLoop::streamed, ForceLoop::reference})
-        runs.push_back(run_gapstiff(base, steps, n, nc0, p_start, loop));
+        runs.push_back(run_gapstiff(base, steps, n, nc0, p_start, loop, renumber));
       if (lammps) runs.push_back(run_lammps(work, lmp, mpirun, steps, n));
       for (auto& r : runs)
         if (r) {

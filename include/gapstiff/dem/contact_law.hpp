@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "gapstiff/dem/neighbors.hpp"
@@ -188,9 +189,16 @@ class ContactLaw {
     c.ft[0] = c.ft[1] = c.ft[2] = 0.0;
   }
   /// Whether clear_force would change c (a normal force, a tangential force or the sliding flag).
+  /// Taken on the bits (x != 0.0 exactly where the bits without the sign are not all zero):
+  /// the same answer as comparing each value with 0.0, without a branch.
   [[nodiscard, gnu::always_inline]] static bool holds_force(const Contact& c) noexcept {
-    return (c.fn != 0.0) | (c.sliding != 0) | (c.ft[0] != 0.0) | (c.ft[1] != 0.0) |
-           (c.ft[2] != 0.0);
+    auto bits = [](double x) {
+      std::uint64_t u;
+      std::memcpy(&u, &x, sizeof u);
+      return u;
+    };
+    const std::uint64_t any = bits(c.fn) | bits(c.ft[0]) | bits(c.ft[1]) | bits(c.ft[2]);
+    return ((any << 1) != 0) | (c.sliding != 0);
   }
 
   /// The force update of one sphere pair over a step h: the normal and overlap from the

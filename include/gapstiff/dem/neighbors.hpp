@@ -17,7 +17,8 @@
 /// (`body_rank`) and the pairs stored in the order of their bodies' ranks, so a loop over the
 /// pairs touches bodies that are close in space one after another (a packing numbered at random
 /// would otherwise send every pair to two random places in memory). The bodies themselves keep
-/// their indices.
+/// their indices, unless renumber_bodies asks to renumber them along the curve (body_order.hpp):
+/// then body i is the i-th along it, and the threads of a step share little memory.
 #pragma once
 
 #include <algorithm>
@@ -29,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "gapstiff/dem/body_order.hpp"
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/errors.hpp"
@@ -70,6 +72,11 @@ class NeighborList {
   std::uint64_t builds = 0;
   std::uint64_t revision = 0;  ///< +1 at every build (never reset: tells the pairs have changed)
   bool dirty = false;          ///< set to force a rebuild at the next step (radii changed)
+  /// Scenes without clumps: renumber the bodies along the Morton curve at each build
+  /// (body_order.hpp), body i then the i-th along it; their contact state follows. Indices of
+  /// bodies held across a build then name other bodies.
+  bool renumber_bodies = false;
+  std::uint64_t renumberings = 0;  ///< builds that renumbered the bodies
 
   /// Bytes held between builds: the list, the ranks, the positions of the last build and the
   /// incidence where index_by_body() made it (vector capacities). A build's scratch (the grid,
@@ -104,12 +111,14 @@ class NeighborList {
 
   /// Rebuilds the list: wraps bodies into the cell, bins the small spheres, searches the pairs in
   /// range, carries the contact state over.
-  void build(const PeriodicCell& cell, Bodies& B, const Spheres& S) {
+  void build(const PeriodicCell& cell, Bodies& B, Spheres& S) {
     wrap_into_cell(cell, B);
+    const bool along_curve = renumber_bodies && spheres_are_bodies(B, S);
+    if (along_curve) renumber_along_curve(cell, B, S);
     record_positions(B, S, px_, py_, pz_);
     if (S.size() == 0) {
       pairs.clear();
-      order_along_curve(cell, B, S);
+      order_along_curve(cell, B, S, along_curve);
       finish(cell, B, S);
       return;
     }
@@ -119,7 +128,7 @@ class NeighborList {
     set_history_aside();
     search_pairs(cell, S, grid, r_small);
     restore_history();
-    order_along_curve(cell, B, S);
+    order_along_curve(cell, B, S, along_curve);
     finish(cell, B, S);
   }
 
@@ -375,10 +384,9 @@ class NeighborList {
       std::vector<Contact>(pairs.begin(), pairs.end()).swap(pairs);
   }
 
-  /// Ranks the bodies along a Morton curve through the cell (their centres, wrapped, on a 2^10
-  /// grid per axis; ties by index) and stores the pairs in the order of their bodies' ranks (the
-  /// lower, then the higher; ties by key).
-  void order_along_curve(const PeriodicCell& cell, const Bodies& B, const Spheres& S) {
+  /// rank_key_: the bodies' Morton codes through the cell (their centres, wrapped, on a 2^10 grid
+  /// per axis) above their indices, sorted: the bodies along the curve, ties by index.
+  void curve_keys(const PeriodicCell& cell, const Bodies& B) {
     const std::size_t nb = B.size();
     auto spread = [](std::uint64_t v) {  // the 10 bits of v to every third bit
       v &= 0x3ffu;
@@ -400,9 +408,38 @@ class NeighborList {
       rank_key_[i] = (code << 32) | i;
     }
     std::sort(rank_key_.begin(), rank_key_.end());
+  }
+
+  /// Renumbers the bodies (a scene without clumps) in the order of curve_keys, if that is not
+  /// already theirs; the current pairs follow (their history is carried over by key).
+  void renumber_along_curve(const PeriodicCell& cell, Bodies& B, Spheres& S) {
+    curve_keys(cell, B);
+    const std::size_t nb = B.size();
+    std::vector<std::uint32_t> order(nb);
+    bool same = true;
+    for (std::size_t k = 0; k < nb; ++k) {
+      order[k] = static_cast<std::uint32_t>(rank_key_[k] & 0xffffffffULL);
+      same = same && order[k] == k;
+    }
+    if (same) return;
+    renumber_spheres(B, S, pairs, order);
+    ++renumberings;
+  }
+
+  /// Ranks the bodies along the Morton curve (curve_keys; each its own index where the build
+  /// has just numbered them along it) and stores the pairs in the order of their bodies' ranks
+  /// (the lower, then the higher; ties by key).
+  void order_along_curve(const PeriodicCell& cell, const Bodies& B, const Spheres& S,
+                         bool numbered_along_curve) {
+    const std::size_t nb = B.size();
     body_rank.resize(nb);
-    for (std::size_t r = 0; r < nb; ++r)
-      body_rank[rank_key_[r] & 0xffffffffULL] = static_cast<std::uint32_t>(r);
+    if (numbered_along_curve) {
+      for (std::size_t i = 0; i < nb; ++i) body_rank[i] = static_cast<std::uint32_t>(i);
+    } else {
+      curve_keys(cell, B);
+      for (std::size_t r = 0; r < nb; ++r)
+        body_rank[rank_key_[r] & 0xffffffffULL] = static_cast<std::uint32_t>(r);
+    }
     const std::uint32_t* sb = S.body.data();
     const std::uint32_t* rk = body_rank.data();
     auto ranks = [sb, rk](const Contact& c) {

@@ -36,6 +36,7 @@
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/dem/rotation.hpp"
 #include "gapstiff/dem/servo.hpp"
+#include "gapstiff/dem/simd.hpp"
 #include "gapstiff/dem/streamed_forces.hpp"
 #include "gapstiff/dem/tensor.hpp"
 #include "gapstiff/errors.hpp"
@@ -88,6 +89,9 @@ class Simulation {
   /// in the stress sums grows into another jammed state of the same ensemble.
   ForceLoop force_loop = ForceLoop::streamed;
   StreamedForces streamed;  ///< the streamed loop's records (rebuilt with the neighbour list)
+  /// Sphere scenes without a speed cap integrate four bodies at a time where the CPU has AVX2
+  /// (the same bits); false: one at a time.
+  bool integrate_in_lanes = true;
 
   [[nodiscard]] double min_mass() const {
     double m = std::numeric_limits<double>::infinity();
@@ -368,54 +372,137 @@ class Simulation {
     return std::isfinite(v2) ? v2 : std::numeric_limits<double>::infinity();
   }
 
+  /// The arrays integrate() reads and writes for a sphere scene.
+  struct SphereMotion {
+    double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+    const double *fx, *fy, *fz, *tx, *ty, *tz, *inv_m, *inv_i;
+  };
+  [[nodiscard]] SphereMotion sphere_motion() noexcept {
+    Bodies& B = bodies;
+    return {B.x.data(),        B.y.data(),          B.z.data(),  B.vx.data(), B.vy.data(),
+            B.vz.data(),       B.wx.data(),         B.wy.data(), B.wz.data(), B.fx.data(),
+            B.fy.data(),       B.fz.data(),         B.tx.data(), B.ty.data(), B.tz.data(),
+            B.inv_mass.data(), B.inv_inertia.data()};
+  }
+  /// The coefficients of one velocity update: step h, local damping al, FIRE's mixing (keep, mix)
+  /// and the cell's strain rate.
+  struct MotionStep {
+    double h, al, keep, mix;
+    std::array<double, 3> ed;
+  };
+
+  /// Body i's update by advance_spheres; returns its v^2 (checked_speed2).
+  template <bool Mixing>
+  [[gnu::always_inline]] static double advance_sphere(const SphereMotion& M, const MotionStep& c,
+                                                      std::size_t i) noexcept {
+    const double im = M.inv_m[i], h = c.h, al = c.al;
+    double ux = M.vx[i] + damped(M.fx[i], M.vx[i], al) * im * h;
+    double uy = M.vy[i] + damped(M.fy[i], M.vy[i], al) * im * h;
+    double uz = M.vz[i] + damped(M.fz[i], M.vz[i], al) * im * h;
+    if constexpr (Mixing) {
+      ux = c.keep * ux + c.mix * M.fx[i] * im;
+      uy = c.keep * uy + c.mix * M.fy[i] * im;
+      uz = c.keep * uz + c.mix * M.fz[i] * im;
+    }
+    M.vx[i] = ux;
+    M.vy[i] = uy;
+    M.vz[i] = uz;
+    M.x[i] += (ux + c.ed[0] * M.x[i]) * h;
+    M.y[i] += (uy + c.ed[1] * M.y[i]) * h;
+    M.z[i] += (uz + c.ed[2] * M.z[i]) * h;
+    const double ii = M.inv_i[i];
+    M.wx[i] += damped(M.tx[i], M.wx[i], al) * ii * h;
+    M.wy[i] += damped(M.ty[i], M.wy[i], al) * ii * h;
+    M.wz[i] += damped(M.tz[i], M.wz[i], al) * ii * h;
+    return checked_speed2(ux, uy, uz);
+  }
+
+#ifdef GAPSTIFF_DEM_AVX2
+  /// damped() on four lanes: f - al |f| sign(v), the same operations.
+  [[gnu::always_inline]] __attribute__((target("avx2"))) static simd::v4 damped_lanes(
+      simd::v4 f, simd::v4 v, simd::v4 al) noexcept {
+    using simd::v4;
+    const v4 zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    const v4 d = al * v4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), f));
+    const v4 sign = (v > zero ? one : zero) - (v < zero ? one : zero);
+    return f - d * sign;
+  }
+
+  /// advance_sphere for the bodies i .. i+3 at once (AVX2), the same operations in the same
+  /// order; returns the largest of their v^2.
+  template <bool Mixing>
+  [[gnu::always_inline]] __attribute__((target("avx2"))) static double advance_four_spheres(
+      const SphereMotion& M, const MotionStep& c, std::size_t i) noexcept {
+    using simd::v4;
+    const v4 h = {c.h, c.h, c.h, c.h}, al = {c.al, c.al, c.al, c.al};
+    const v4 im = _mm256_loadu_pd(M.inv_m + i);
+    const v4 vx = _mm256_loadu_pd(M.vx + i), vy = _mm256_loadu_pd(M.vy + i),
+             vz = _mm256_loadu_pd(M.vz + i);
+    const v4 fx = _mm256_loadu_pd(M.fx + i), fy = _mm256_loadu_pd(M.fy + i),
+             fz = _mm256_loadu_pd(M.fz + i);
+    v4 ux = vx + damped_lanes(fx, vx, al) * im * h;
+    v4 uy = vy + damped_lanes(fy, vy, al) * im * h;
+    v4 uz = vz + damped_lanes(fz, vz, al) * im * h;
+    if constexpr (Mixing) {
+      ux = c.keep * ux + c.mix * fx * im;
+      uy = c.keep * uy + c.mix * fy * im;
+      uz = c.keep * uz + c.mix * fz * im;
+    }
+    _mm256_storeu_pd(M.vx + i, ux);
+    _mm256_storeu_pd(M.vy + i, uy);
+    _mm256_storeu_pd(M.vz + i, uz);
+    const v4 x = _mm256_loadu_pd(M.x + i), y = _mm256_loadu_pd(M.y + i),
+             z = _mm256_loadu_pd(M.z + i);
+    _mm256_storeu_pd(M.x + i, x + (ux + c.ed[0] * x) * h);
+    _mm256_storeu_pd(M.y + i, y + (uy + c.ed[1] * y) * h);
+    _mm256_storeu_pd(M.z + i, z + (uz + c.ed[2] * z) * h);
+    const v4 ii = _mm256_loadu_pd(M.inv_i + i);
+    const v4 wx = _mm256_loadu_pd(M.wx + i), wy = _mm256_loadu_pd(M.wy + i),
+             wz = _mm256_loadu_pd(M.wz + i);
+    _mm256_storeu_pd(M.wx + i, wx + damped_lanes(_mm256_loadu_pd(M.tx + i), wx, al) * ii * h);
+    _mm256_storeu_pd(M.wy + i, wy + damped_lanes(_mm256_loadu_pd(M.ty + i), wy, al) * ii * h);
+    _mm256_storeu_pd(M.wz + i, wz + damped_lanes(_mm256_loadu_pd(M.tz + i), wz, al) * ii * h);
+    const v4 v2 = ux * ux + uy * uy + uz * uz;  // checked_speed2: infinite where not finite
+    const v4 inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+    const v4 s = v4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), v2)) < inf ? v2 : inf;
+    return std::max(std::max(s[0], s[1]), std::max(s[2], s[3]));
+  }
+
+  /// The bodies [0, 4 fours) by advance_four_spheres, shared among the threads of the enclosing
+  /// parallel region (no barrier at the end); returns the largest v^2 of this thread's bodies.
+  template <bool Mixing>
+  __attribute__((target("avx2"))) static double advance_in_lanes(const SphereMotion& M,
+                                                                 const MotionStep& c,
+                                                                 std::int64_t fours) noexcept {
+    double vmax2 = 0.0;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t g = 0; g < fours; ++g)
+      vmax2 = std::max(vmax2, advance_four_spheres<Mixing>(M, c, 4 * static_cast<std::size_t>(g)));
+    return vmax2;
+  }
+#endif
+
   /// integrate()'s update of sphere scenes without a speed cap, Mixing with FIRE's coefficients;
-  /// returns the largest v^2. The same operations per body as advance_bodies.
+  /// returns the largest v^2. The same operations per body as advance_bodies; four bodies at a
+  /// time where the CPU has AVX2 (integrate_in_lanes).
   template <bool Mixing>
   double advance_spheres(double h, double al) {
-    Bodies& B = bodies;
-    const double keep = fire_keep_, mix = fire_mix_;
-    const auto ed = cell.strain_rate;
-    const auto nb = static_cast<std::int64_t>(B.size());
-    double* x = B.x.data();
-    double* y = B.y.data();
-    double* z = B.z.data();
-    double* vx = B.vx.data();
-    double* vy = B.vy.data();
-    double* vz = B.vz.data();
-    double* wx = B.wx.data();
-    double* wy = B.wy.data();
-    double* wz = B.wz.data();
-    const double* fx = B.fx.data();
-    const double* fy = B.fy.data();
-    const double* fz = B.fz.data();
-    const double* tx = B.tx.data();
-    const double* ty = B.ty.data();
-    const double* tz = B.tz.data();
-    const double* inv_m = B.inv_mass.data();
-    const double* inv_i = B.inv_inertia.data();
+    const SphereMotion M = sphere_motion();
+    const MotionStep c{h, al, fire_keep_, fire_mix_, cell.strain_rate};
+    const auto nb = static_cast<std::int64_t>(bodies.size());
+    std::int64_t fours = 0;  // bodies [0, 4 fours) go four at a time
+#ifdef GAPSTIFF_DEM_AVX2
+    if (integrate_in_lanes && simd::cpu_has_avx2()) fours = nb / 4;
+#endif
     double vmax2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (nb >= parallel_min_bodies)
-    for (std::int64_t i = 0; i < nb; ++i) {
-      const double im = inv_m[i];
-      double ux = vx[i] + damped(fx[i], vx[i], al) * im * h;
-      double uy = vy[i] + damped(fy[i], vy[i], al) * im * h;
-      double uz = vz[i] + damped(fz[i], vz[i], al) * im * h;
-      if constexpr (Mixing) {
-        ux = keep * ux + mix * fx[i] * im;
-        uy = keep * uy + mix * fy[i] * im;
-        uz = keep * uz + mix * fz[i] * im;
-      }
-      vx[i] = ux;
-      vy[i] = uy;
-      vz[i] = uz;
-      x[i] += (ux + ed[0] * x[i]) * h;
-      y[i] += (uy + ed[1] * y[i]) * h;
-      z[i] += (uz + ed[2] * z[i]) * h;
-      const double ii = inv_i[i];
-      wx[i] += damped(tx[i], wx[i], al) * ii * h;
-      wy[i] += damped(ty[i], wy[i], al) * ii * h;
-      wz[i] += damped(tz[i], wz[i], al) * ii * h;
-      vmax2 = std::max(vmax2, checked_speed2(ux, uy, uz));
+#pragma omp parallel reduction(max : vmax2) if (nb >= parallel_min_bodies)
+    {
+#ifdef GAPSTIFF_DEM_AVX2
+      vmax2 = std::max(vmax2, advance_in_lanes<Mixing>(M, c, fours));
+#endif
+#pragma omp for schedule(static)
+      for (std::int64_t i = 4 * fours; i < nb; ++i)
+        vmax2 = std::max(vmax2, advance_sphere<Mixing>(M, c, static_cast<std::size_t>(i)));
     }
     return vmax2;
   }

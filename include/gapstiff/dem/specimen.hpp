@@ -93,8 +93,12 @@ inline FinesSpecimen prepare_fines(std::size_t n, double mu_prep, const Protocol
   f.sim = make_fines_gas(n, ps, seed);
   f.mu_prep = mu_prep;
   set_stage_time_step(f.sim, ps, ps.preparation_stress);
+  // the fines renumbered along the curve at every list build while they compact (nothing holds
+  // their numbers meanwhile); the specimen keeps the last numbering
+  f.sim.neighbors.renumber_bodies = true;
   f.equilibrium = equilibrate_isotropic(f.sim, ps.preparation_stress, mu_prep, ps,
                                         ps.unbalanced_tolerance, ps.max_equilibration_steps);
+  f.sim.neighbors.renumber_bodies = false;
   f.void_ratio = phase_volumes(f.sim).void_ratio();
   if (ps.log)
     ps.log("fines: mu_prep = " + std::to_string(mu_prep) + " -> e = " +

@@ -17,28 +17,27 @@
 /// it gives the same contact state, forces and torques as the scalar law; its stress and stiffness
 /// sums are taken per lane, then over the lanes (they differ from the scalar sums in the last
 /// bits). The pairs go through it in blocks: a first pass over a block settles the pairs apart
-/// (about 40 % of a dense packing's list with the protocol's skin) by the law's first test, so
-/// the four lanes carry touching pairs only.
+/// (about 40 % of a dense packing's list with the protocol's skin) by the law's first test, four
+/// pairs at a time, so the four lanes of the law carry touching pairs only. The lanes load a
+/// pair's records and contact state two doubles at a time (load_lanes) and store them back so.
 #pragma once
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/contact_law.hpp"
 #include "gapstiff/dem/neighbors.hpp"
 #include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/simd.hpp"
 #include "gapstiff/dem/tensor.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
-#endif
-
-#if defined(__GNUC__) && defined(__x86_64__)
-#include <immintrin.h>
-#define GAPSTIFF_DEM_AVX2 1
 #endif
 
 namespace gapstiff::dem {
@@ -54,7 +53,7 @@ struct ForceSums {
 class StreamedForces {
  public:
   /// Whether the four-pair AVX2 law is used (the CPU has AVX2 and `allow_vector` is set).
-  [[nodiscard]] bool vectorised() const noexcept { return allow_vector && cpu_has_avx2(); }
+  [[nodiscard]] bool vectorised() const noexcept { return allow_vector && simd::cpu_has_avx2(); }
   bool allow_vector = true;  ///< false: the scalar law for every pair
   /// Pairs each thread must have before a step starts another one (below about 2,000 per thread
   /// two threads step slower than one); 0: every OpenMP thread whatever the pairs.
@@ -120,9 +119,10 @@ class StreamedForces {
   }
 
  private:
-  /// One body's record, in rank order: centre, velocity, spin, radius (sphere scenes).
+  /// One body's record, in rank order: centre, radius (sphere scenes), velocity, spin. The four-pair
+  /// law loads them two doubles at a time (load_lanes).
   struct Record {
-    double x, y, z, vx, vy, vz, wx, wy, wz, r;
+    double x, y, z, r, vx, vy, vz, wx, wy, wz;
   };
   /// A clump scene's sphere record, in the order of the bodies' ranks: world offset, radius.
   struct SphereRecord {
@@ -157,15 +157,6 @@ class StreamedForces {
     return std::max(1, omp_get_max_threads());
 #else
     return 1;
-#endif
-  }
-
-  static bool cpu_has_avx2() noexcept {
-#ifdef GAPSTIFF_DEM_AVX2
-    static const bool has = __builtin_cpu_supports("avx2") != 0;
-    return has;
-#else
-    return false;
 #endif
   }
 
@@ -374,8 +365,8 @@ class StreamedForces {
   }
 
 #ifdef GAPSTIFF_DEM_AVX2
-  using v4 = double __attribute__((vector_size(32)));
-  using m4 = long long __attribute__((vector_size(32)));
+  using v4 = simd::v4;
+  using m4 = simd::m4;
 
   /// The four-pair law's sums of add_pair, one per lane.
   struct LaneSums {
@@ -383,10 +374,139 @@ class StreamedForces {
   };
   static constexpr std::size_t block_pairs = 256;  ///< pairs sorted into apart and touching at once
 
-  /// The pairs [p0, p1) in blocks of block_pairs. In a block, each pair apart gets its state at
-  /// once (pair_apart, the scalar law's first test); the touching ones then take the four-pair
-  /// law four at a time, in pair order, the last of a block waiting for the next block's. The
-  /// last touching pairs of the range (fewer than four) take the scalar law. Returns p1.
+  // The lanes load and store a contact's state as eight doubles in a row (delta, fn, n, ft) and
+  // its image shift with the sliding flag as four bytes.
+  static_assert(offsetof(Contact, fn) == offsetof(Contact, delta) + 8 &&
+                    offsetof(Contact, n) == offsetof(Contact, delta) + 16 &&
+                    offsetof(Contact, ft) == offsetof(Contact, delta) + 40,
+                "delta, fn, n and ft follow each other");
+  static_assert(offsetof(Contact, sliding) == offsetof(Contact, shift) + 3,
+                "the sliding flag follows the shift");
+  static_assert(offsetof(Record, r) == 3 * sizeof(double) &&
+                    offsetof(Record, vx) == 4 * sizeof(double),
+                "a record is centre, radius, velocity, spin");
+  static_assert(offsetof(SphereRecord, r) == 3 * sizeof(double), "an offset record ends in r");
+
+  /// The eight doubles of a contact's state: delta, fn, n[0..3), ft[0..3).
+  [[gnu::always_inline]] static double* contact_state(Contact& c) noexcept {
+    return reinterpret_cast<double*>(reinterpret_cast<unsigned char*>(&c) +
+                                     offsetof(Contact, delta));
+  }
+
+  /// Pair j's two doubles p[j][at], p[j][at + 1], as lane j of `first` and of `second`.
+  [[gnu::always_inline]] __attribute__((target("avx2"))) static void load_lanes(
+      const double* const (&p)[4], std::size_t at, v4& first, v4& second) noexcept {
+    const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0] + at)),
+                                              _mm_loadu_pd(p[2] + at), 1);
+    const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[1] + at)),
+                                             _mm_loadu_pd(p[3] + at), 1);
+    first = _mm256_unpacklo_pd(even, odd);
+    second = _mm256_unpackhi_pd(even, odd);
+  }
+  /// Lane j of two vectors side by side: lanes 0 and 2 in `even`, 1 and 3 in `odd`.
+  struct LanePairs {
+    __m256d even, odd;
+  };
+  [[gnu::always_inline]] __attribute__((target("avx2"))) static LanePairs side_by_side(
+      v4 first, v4 second) noexcept {
+    return {_mm256_unpacklo_pd(first, second), _mm256_unpackhi_pd(first, second)};
+  }
+  [[gnu::always_inline]] __attribute__((target("avx2"))) static __m128d lane(const LanePairs& x,
+                                                                             int j) noexcept {
+    const __m256d v = (j & 1) != 0 ? x.odd : x.even;
+    return (j & 2) != 0 ? _mm256_extractf128_pd(v, 1) : _mm256_castpd256_pd128(v);
+  }
+
+  /// Four pairs as the lanes see them: their contacts, their bodies' ranks and records.
+  struct FourPairs {
+    Contact* c[4];
+    PairRank q[4];
+    const double* A[4];
+    const double* B[4];
+  };
+  [[nodiscard, gnu::always_inline]] FourPairs lanes_of(Contact* P,
+                                                       const std::size_t (&pj)[4]) const noexcept {
+    FourPairs l;
+    for (std::size_t j = 0; j < 4; ++j) {
+      l.c[j] = P + pj[j];
+      l.q[j] = pair_rank_[pj[j]];
+      l.A[j] = &state_[l.q[j].a].x;
+      l.B[j] = &state_[l.q[j].b].x;
+    }
+    return l;
+  }
+
+  /// The four pairs' geometry: the branches D (contact_branch), the sphere centres' separations
+  /// d (ContactLaw::separation), the radii and, with clumps, the spheres' offsets.
+  struct LaneGeometry {
+    v4 D[3], d[3], ra, rb, oa[3], ob[3];
+  };
+  template <bool Clumps>
+  [[nodiscard, gnu::always_inline]] __attribute__((target("avx2"))) LaneGeometry lane_geometry(
+      const Context& cx, const FourPairs& l, const std::size_t (&pj)[4]) const noexcept {
+    LaneGeometry g;
+    v4 xa[3], xb[3];
+    load_lanes(l.A, 0, xa[0], xa[1]);
+    load_lanes(l.A, 2, xa[2], g.ra);
+    load_lanes(l.B, 0, xb[0], xb[1]);
+    load_lanes(l.B, 2, xb[2], g.rb);
+    std::int32_t w[4];  // the shift's three bytes, then the sliding flag
+    for (std::size_t j = 0; j < 4; ++j)
+      std::memcpy(&w[j], reinterpret_cast<const unsigned char*>(l.c[j]) + offsetof(Contact, shift),
+                  sizeof w[j]);
+    const __m128i sw = _mm_set_epi32(w[3], w[2], w[1], w[0]);
+    const v4 shift[3] = {_mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(sw, 24), 24)),
+                         _mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(sw, 16), 24)),
+                         _mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(sw, 8), 24))};
+    for (std::size_t k = 0; k < 3; ++k) g.D[k] = xb[k] + shift[k] * cx.L[k] - xa[k];
+    if constexpr (Clumps) {
+      const double *sa[4], *sb[4];
+      for (std::size_t j = 0; j < 4; ++j) {
+        const PairRank& qs = pair_sphere_rank_[pj[j]];
+        sa[j] = &offsets_[qs.a].ox;
+        sb[j] = &offsets_[qs.b].ox;
+      }
+      load_lanes(sa, 0, g.oa[0], g.oa[1]);
+      load_lanes(sa, 2, g.oa[2], g.ra);
+      load_lanes(sb, 0, g.ob[0], g.ob[1]);
+      load_lanes(sb, 2, g.ob[2], g.rb);
+      for (std::size_t k = 0; k < 3; ++k) g.d[k] = g.D[k] + g.ob[k] - g.oa[k];
+    } else {
+      for (std::size_t k = 0; k < 3; ++k) g.d[k] = g.D[k];
+    }
+    return g;
+  }
+
+  /// pair_apart for the pairs p .. p+3 at once: their overlaps, and the contacts among them
+  /// just broken cleared. Returns the touching ones as bits (pair p + j at bit j).
+  template <bool Clumps>
+  [[gnu::always_inline]] __attribute__((target("avx2"))) unsigned four_apart(
+      const Context& cx, Contact* P, std::size_t p) const noexcept {
+    const std::size_t pj[4] = {p, p + 1, p + 2, p + 3};
+    const FourPairs l = lanes_of(P, pj);
+    const LaneGeometry g = lane_geometry<Clumps>(cx, l, pj);
+    const v4 rs = g.ra + g.rb;
+    const v4 d2 = g.d[0] * g.d[0] + g.d[1] * g.d[1] + g.d[2] * g.d[2];
+    const v4 delta = rs - _mm256_sqrt_pd(d2);
+    const auto apart =
+        static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rs * rs, _CMP_GE_OQ)));
+    unsigned broken = 0;
+    for (std::size_t j = 0; j < 4; ++j) {
+      l.c[j]->delta = delta[j];
+      broken |= static_cast<unsigned>(ContactLaw::holds_force(*l.c[j])) << j;
+    }
+    broken &= apart;
+    if (broken != 0)
+      for (std::size_t j = 0; j < 4; ++j)
+        if ((broken >> j) & 1u) ContactLaw::clear_force(*l.c[j]);
+    return ~apart & 0xFu;
+  }
+
+  /// The pairs [p0, p1) in blocks of block_pairs. In a block, the pairs apart get their state at
+  /// once (four_apart, the scalar law's first test four pairs at a time); the touching ones then
+  /// take the four-pair law four at a time, in pair order, the last of a block waiting for the
+  /// next block's. The last touching pairs of the range (fewer than four) take the scalar law.
+  /// Returns p1.
   template <bool Clumps>
   __attribute__((target("avx2"))) std::size_t four_pair_range(const Context& cx, Contact* P,
                                                               std::size_t p0, std::size_t p1,
@@ -396,12 +516,21 @@ class StreamedForces {
     std::size_t waiting = 0;
     for (std::size_t b0 = p0; b0 < p1; b0 += block_pairs) {
       const std::size_t b1 = std::min(p1, b0 + block_pairs);
-      for (std::size_t p = b0; p < b1; ++p) {
-        if (p + prefetch_distance < p1) {
-          const PairRank& ahead = pair_rank_[p + prefetch_distance];
-          __builtin_prefetch(&state_[ahead.b]);
-          __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
+      std::size_t p = b0;
+      for (; p + 4 <= b1; p += 4) {
+        for (std::size_t j = 0; j < 4; ++j)
+          if (p + j + prefetch_distance < p1) {
+            const PairRank& ahead = pair_rank_[p + j + prefetch_distance];
+            __builtin_prefetch(&state_[ahead.b]);
+            __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
+          }
+        const unsigned touch = four_apart<Clumps>(cx, P, p);
+        for (std::size_t j = 0; j < 4; ++j) {
+          touching[waiting] = p + j;
+          waiting += (touch >> j) & 1u;
         }
+      }
+      for (; p < b1; ++p) {
         touching[waiting] = p;
         waiting += pair_apart<Clumps>(cx, P[p], p) ? std::size_t{0} : std::size_t{1};
       }
@@ -421,7 +550,7 @@ class StreamedForces {
     return p1;
   }
 
-  /// ContactLaw::update_contact for the four touching pairs ix[0..4) at once (AVX2; pair_apart
+  /// ContactLaw::update_contact for the four touching pairs ix[0..4) at once (AVX2; four_apart
   /// has settled the pairs apart), the same operations in the same order; then each pair's
   /// state, sums and body forces in pair order.
   template <bool Clumps>
@@ -429,46 +558,24 @@ class StreamedForces {
       const Context& cx, Contact* P, const std::size_t* ix, double* acc, LaneSums& sums) const {
     const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
     const double mu = cx.law.friction(), h = cx.h;
-    double oa[4][3], ob[4][3];
-    v4 D[3], d[3], ra{}, rb{}, va[3], wa[3], vb[3], wb[3], oav[3], obv[3], t[3];
-    for (int j = 0; j < 4; ++j) {
-      const std::size_t pj = ix[j];
-      const Contact& c = P[pj];
-      const PairRank& q = pair_rank_[pj];
-      const Record& A = state_[q.a];
-      const Record& Bq = state_[q.b];
-      const Vector3 Dj = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
-      for (std::size_t k = 0; k < 3; ++k) {
-        D[k][j] = Dj[k];
-        t[k][j] = c.ft[k];
-      }
-      va[0][j] = A.vx, va[1][j] = A.vy, va[2][j] = A.vz;
-      wa[0][j] = A.wx, wa[1][j] = A.wy, wa[2][j] = A.wz;
-      vb[0][j] = Bq.vx, vb[1][j] = Bq.vy, vb[2][j] = Bq.vz;
-      wb[0][j] = Bq.wx, wb[1][j] = Bq.wy, wb[2][j] = Bq.wz;
-      if constexpr (Clumps) {
-        const PairRank& qs = pair_sphere_rank_[pj];
-        const SphereRecord& sa = offsets_[qs.a];
-        const SphereRecord& sb = offsets_[qs.b];
-        oa[j][0] = sa.ox, oa[j][1] = sa.oy, oa[j][2] = sa.oz;
-        ob[j][0] = sb.ox, ob[j][1] = sb.oy, ob[j][2] = sb.oz;
-        for (std::size_t k = 0; k < 3; ++k) {
-          oav[k][j] = oa[j][k];
-          obv[k][j] = ob[j][k];
-        }
-        ra[j] = sa.r;
-        rb[j] = sb.r;
-      } else {
-        ra[j] = A.r;
-        rb[j] = Bq.r;
-      }
-    }
-    for (std::size_t q = 0; q < 3; ++q) {
-      if constexpr (Clumps)
-        d[q] = D[q] + obv[q] - oav[q];
-      else
-        d[q] = D[q];
-    }
+    const std::size_t pj[4] = {ix[0], ix[1], ix[2], ix[3]};
+    const FourPairs l = lanes_of(P, pj);
+    const LaneGeometry g = lane_geometry<Clumps>(cx, l, pj);
+    const v4(&D)[3] = g.D;
+    const v4(&d)[3] = g.d;
+    const v4 &ra = g.ra, &rb = g.rb;
+    v4 va[3], wa[3], vb[3], wb[3], t[3], n2;
+    load_lanes(l.A, 4, va[0], va[1]);
+    load_lanes(l.A, 6, va[2], wa[0]);
+    load_lanes(l.A, 8, wa[1], wa[2]);
+    load_lanes(l.B, 4, vb[0], vb[1]);
+    load_lanes(l.B, 6, vb[2], wb[0]);
+    load_lanes(l.B, 8, wb[1], wb[2]);
+    double* cs[4];
+    const double* cr[4];
+    for (std::size_t j = 0; j < 4; ++j) cr[j] = cs[j] = contact_state(*l.c[j]);
+    load_lanes(cr, 4, n2, t[0]);
+    load_lanes(cr, 6, t[1], t[2]);
     const v4 rs = ra + rb;
     const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     const v4 dist = _mm256_sqrt_pd(d2);
@@ -483,8 +590,8 @@ class StreamedForces {
     v4 arm_a[3], arm_b[3];
     for (std::size_t q = 0; q < 3; ++q) {
       if constexpr (Clumps) {
-        arm_a[q] = oav[q] + la * n[q];
-        arm_b[q] = obv[q] + lb * n[q];
+        arm_a[q] = g.oa[q] + la * n[q];
+        arm_b[q] = g.ob[q] + lb * n[q];
       } else {
         arm_a[q] = la * n[q];
         arm_b[q] = lb * n[q];
@@ -542,27 +649,27 @@ class StreamedForces {
     sums.kmax = sums.kmax < kn ? kn : sums.kmax;
     sums.ktmax = sums.ktmax < kt ? kt : sums.ktmax;
     sums.ovl = sums.ovl < ov ? ov : sums.ovl;
+    // the contact state, then the forces and torques on both bodies, lane by lane in pair order
+    const LanePairs state[4] = {side_by_side(delta, fn), side_by_side(n[0], n[1]),
+                                side_by_side(n[2], t[0]), side_by_side(t[1], t[2])};
+    const auto slides = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(sliding)));
+    const auto pushes = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(pushing)));
+    const LanePairs on_a[3] = {side_by_side(F[0], F[1]), side_by_side(F[2], Ta[0]),
+                               side_by_side(Ta[1], Ta[2])};
+    const LanePairs on_b[3] = {side_by_side(Fb[0], Fb[1]), side_by_side(Fb[2], Tb[0]),
+                               side_by_side(Tb[1], Tb[2])};
+#pragma GCC unroll 4
     for (int j = 0; j < 4; ++j) {
-      const std::size_t pj = ix[j];
-      Contact& c = P[pj];
-      c.delta = delta[j];
-      c.fn = fn[j];
-      c.sliding = static_cast<std::uint8_t>(sliding[j] != 0);
-      for (std::size_t q = 0; q < 3; ++q) {
-        c.n[q] = n[q][j];
-        c.ft[q] = t[q][j];
-      }
-      if (!pushing[j]) continue;
-      double* fa = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].a);
-      double* fb = acc + 6 * static_cast<std::size_t>(pair_rank_[pj].b);
-      for (std::size_t q = 0; q < 3; ++q) {
-        fa[q] += F[q][j];
-        fa[3 + q] += Ta[q][j];
-      }
-      for (std::size_t q = 0; q < 3; ++q) {
-        fb[q] += Fb[q][j];
-        fb[3 + q] += Tb[q][j];
-      }
+      const auto u = static_cast<std::size_t>(j);
+      for (std::size_t k = 0; k < 4; ++k) _mm_storeu_pd(cs[u] + 2 * k, lane(state[k], j));
+      l.c[u]->sliding = static_cast<std::uint8_t>((slides >> u) & 1u);
+      if (((pushes >> u) & 1u) == 0) continue;
+      double* fa = acc + 6 * static_cast<std::size_t>(l.q[u].a);
+      double* fb = acc + 6 * static_cast<std::size_t>(l.q[u].b);
+      for (std::size_t k = 0; k < 3; ++k)
+        _mm_storeu_pd(fa + 2 * k, _mm_add_pd(_mm_loadu_pd(fa + 2 * k), lane(on_a[k], j)));
+      for (std::size_t k = 0; k < 3; ++k)
+        _mm_storeu_pd(fb + 2 * k, _mm_add_pd(_mm_loadu_pd(fb + 2 * k), lane(on_b[k], j)));
     }
   }
 #endif
