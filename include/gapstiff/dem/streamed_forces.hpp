@@ -20,6 +20,8 @@
 /// (about 40 % of a dense packing's list with the protocol's skin) by the law's first test, four
 /// pairs at a time, so the four lanes of the law carry touching pairs only. The lanes load a
 /// pair's records and contact state two doubles at a time (load_lanes) and store them back so.
+/// The first pass hands each touching pair's |d|, 1 / |d| and R* on to the law (Lead), which
+/// then starts its chain of dependent operations after them.
 #pragma once
 
 #include <algorithm>
@@ -146,6 +148,9 @@ class StreamedForces {
     }
   };
   static constexpr std::size_t prefetch_distance = 8;  ///< pairs ahead whose records are fetched
+  /// Pairs ahead whose contacts the first pass fetches (to be written): the list is walked in
+  /// order, yet without it the first touch of each contact waits on memory.
+  static constexpr std::size_t contact_prefetch = 64;
   struct Context {
     ContactLaw law;
     std::array<double, 3> L, ed;
@@ -349,17 +354,26 @@ class StreamedForces {
                f.stiffness.kt, pair_rank_[p], acc, part);
   }
 
+  /// What the law takes first of a touching pair, found by the first test: |d|, 1 / |d| and
+  /// R* = ra rb / rs (the operations of ContactLaw::update_contact).
+  struct Lead {
+    double dist, inv, Rs;
+  };
   /// Whether pair p is apart, by the scalar law's first test (ContactLaw::separation). Writes
   /// its overlap rs - |d| (a touching pair's is written again by the law) and, if it is apart,
-  /// clears its force and history as the law does. Without a branch on the outcome: whether a
-  /// pair touches follows no pattern the CPU could predict.
+  /// clears its force and history as the law does; `lead` gets the pair's Lead. Without a branch
+  /// on the outcome: whether a pair touches follows no pattern the CPU could predict.
   template <bool Clumps>
-  [[gnu::always_inline]] bool pair_apart(const Context& cx, Contact& c,
-                                         std::size_t p) const noexcept {
+  [[gnu::always_inline]] bool pair_apart(const Context& cx, Contact& c, std::size_t p,
+                                         Lead& lead) const noexcept {
     double oa[3], ob[3];
-    const ContactLaw::Separation sep = ContactLaw::separation(kinematics<Clumps>(cx, c, p, oa, ob));
+    const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
+    const ContactLaw::Separation sep = ContactLaw::separation(k);
     const bool away = sep.d2 >= sep.rs * sep.rs;
-    c.delta = sep.rs - std::sqrt(sep.d2);
+    lead.dist = std::sqrt(sep.d2);
+    lead.inv = 1.0 / lead.dist;
+    lead.Rs = k.radius_a * k.radius_b / sep.rs;
+    c.delta = sep.rs - lead.dist;
     if (away & ContactLaw::holds_force(c)) ContactLaw::clear_force(c);  // a contact just broken
     return away;
   }
@@ -477,17 +491,24 @@ class StreamedForces {
     return g;
   }
 
+  /// The Lead of four pairs, a lane each.
+  struct LaneLead {
+    v4 dist, inv, Rs;
+  };
   /// pair_apart for the pairs p .. p+3 at once: their overlaps, and the contacts among them
-  /// just broken cleared. Returns the touching ones as bits (pair p + j at bit j).
+  /// just broken cleared, and their Lead. Returns the touching ones as bits (pair p + j at bit j).
   template <bool Clumps>
   [[gnu::always_inline]] __attribute__((target("avx2"))) unsigned four_apart(
-      const Context& cx, Contact* P, std::size_t p) const noexcept {
+      const Context& cx, Contact* P, std::size_t p, LaneLead& lead) const noexcept {
     const std::size_t pj[4] = {p, p + 1, p + 2, p + 3};
     const FourPairs l = lanes_of(P, pj);
     const LaneGeometry g = lane_geometry<Clumps>(cx, l, pj);
     const v4 rs = g.ra + g.rb;
     const v4 d2 = g.d[0] * g.d[0] + g.d[1] * g.d[1] + g.d[2] * g.d[2];
-    const v4 delta = rs - _mm256_sqrt_pd(d2);
+    lead.dist = _mm256_sqrt_pd(d2);
+    lead.inv = 1.0 / lead.dist;
+    lead.Rs = g.ra * g.rb / rs;
+    const v4 delta = rs - lead.dist;
     const auto apart =
         static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rs * rs, _CMP_GE_OQ)));
     unsigned broken = 0;
@@ -505,14 +526,16 @@ class StreamedForces {
   /// The pairs [p0, p1) in blocks of block_pairs. In a block, the pairs apart get their state at
   /// once (four_apart, the scalar law's first test four pairs at a time); the touching ones then
   /// take the four-pair law four at a time, in pair order, the last of a block waiting for the
-  /// next block's. The last touching pairs of the range (fewer than four) take the scalar law.
-  /// Returns p1.
+  /// next block's. The first test hands each touching pair's Lead on to the law, so that the
+  /// square root and divisions it begins with are off the law's chain of dependent operations.
+  /// The last touching pairs of the range (fewer than four) take the scalar law. Returns p1.
   template <bool Clumps>
   __attribute__((target("avx2"))) std::size_t four_pair_range(const Context& cx, Contact* P,
                                                               std::size_t p0, std::size_t p1,
                                                               double* acc, Partial& part) const {
     LaneSums sums{};
     std::size_t touching[block_pairs + 3];
+    double dist[block_pairs + 3], inv[block_pairs + 3], Rs[block_pairs + 3];  // their Lead
     std::size_t waiting = 0;
     for (std::size_t b0 = p0; b0 < p1; b0 += block_pairs) {
       const std::size_t b1 = std::min(p1, b0 + block_pairs);
@@ -524,18 +547,37 @@ class StreamedForces {
             __builtin_prefetch(&state_[ahead.b]);
             __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
           }
-        const unsigned touch = four_apart<Clumps>(cx, P, p);
+        if (p + contact_prefetch + 4 <= p1) {
+          const auto* ahead = reinterpret_cast<const char*>(P + p + contact_prefetch);
+          for (std::size_t k = 0; k < 4 * sizeof(Contact); k += 64)
+            __builtin_prefetch(ahead + k, 1);
+        }
+        LaneLead lead;
+        const unsigned touch = four_apart<Clumps>(cx, P, p, lead);
         for (std::size_t j = 0; j < 4; ++j) {
           touching[waiting] = p + j;
+          dist[waiting] = lead.dist[j];
+          inv[waiting] = lead.inv[j];
+          Rs[waiting] = lead.Rs[j];
           waiting += (touch >> j) & 1u;
         }
       }
       for (; p < b1; ++p) {
+        Lead lead;
+        const bool away = pair_apart<Clumps>(cx, P[p], p, lead);
         touching[waiting] = p;
-        waiting += pair_apart<Clumps>(cx, P[p], p) ? std::size_t{0} : std::size_t{1};
+        dist[waiting] = lead.dist;
+        inv[waiting] = lead.inv;
+        Rs[waiting] = lead.Rs;
+        waiting += away ? std::size_t{0} : std::size_t{1};
       }
       std::size_t k = 0;
-      for (; k + 4 <= waiting; k += 4) four_pairs<Clumps>(cx, P, touching + k, acc, sums);
+      for (; k + 4 <= waiting; k += 4) {
+        const LaneLead lead{_mm256_loadu_pd(dist + k), _mm256_loadu_pd(inv + k),
+                            _mm256_loadu_pd(Rs + k)};
+        four_pairs<Clumps>(cx, P, touching + k, lead, acc, sums);
+      }
+      for (double* a : {dist, inv, Rs}) std::copy(a + k, a + waiting, a);
       std::copy(touching + k, touching + waiting, touching);
       waiting -= k;
     }
@@ -551,11 +593,12 @@ class StreamedForces {
   }
 
   /// ContactLaw::update_contact for the four touching pairs ix[0..4) at once (AVX2; four_apart
-  /// has settled the pairs apart), the same operations in the same order; then each pair's
-  /// state, sums and body forces in pair order.
+  /// has settled the pairs apart and found their Lead), the same operations in the same order;
+  /// then each pair's state, sums and body forces in pair order.
   template <bool Clumps>
   [[gnu::always_inline]] __attribute__((target("avx2"))) void four_pairs(
-      const Context& cx, Contact* P, const std::size_t* ix, double* acc, LaneSums& sums) const {
+      const Context& cx, Contact* P, const std::size_t* ix, const LaneLead& lead, double* acc,
+      LaneSums& sums) const {
     const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
     const double mu = cx.law.friction(), h = cx.h;
     const std::size_t pj[4] = {ix[0], ix[1], ix[2], ix[3]};
@@ -577,13 +620,9 @@ class StreamedForces {
     load_lanes(cr, 4, n2, t[0]);
     load_lanes(cr, 6, t[1], t[2]);
     const v4 rs = ra + rb;
-    const v4 d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const v4 dist = _mm256_sqrt_pd(d2);
-    const v4 delta = rs - dist;
-    const v4 inv = 1.0 / dist;
-    const v4 n[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-    const v4 Rs = ra * rb / rs;
-    const v4 sq = _mm256_sqrt_pd(Rs * delta);
+    const v4 delta = rs - lead.dist;
+    const v4 n[3] = {d[0] * lead.inv, d[1] * lead.inv, d[2] * lead.inv};
+    const v4 sq = _mm256_sqrt_pd(lead.Rs * delta);
     const v4 kn = knr * sq, kt = ktr * sq;
     const v4 fn = kn * delta * (2.0 / 3.0);
     const v4 la = ra - 0.5 * delta, lb = -(rb - 0.5 * delta);
@@ -623,7 +662,8 @@ class StreamedForces {
     const v4 cap = mu * fn;
     const v4 f2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
     const m4 sliding = f2 > cap * cap;
-    {
+    const auto slides = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(sliding)));
+    if (slides != 0) {  // mostly none of the four in a packing at rest: then t is kept as it is
       const v4 nought = {0.0, 0.0, 0.0, 0.0};
       const v4 s = f2 > nought ? cap / _mm256_sqrt_pd(f2) : nought;
       for (v4& tq : t) tq = sliding ? tq * s : tq;
@@ -652,7 +692,6 @@ class StreamedForces {
     // the contact state, then the forces and torques on both bodies, lane by lane in pair order
     const LanePairs state[4] = {side_by_side(delta, fn), side_by_side(n[0], n[1]),
                                 side_by_side(n[2], t[0]), side_by_side(t[1], t[2])};
-    const auto slides = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(sliding)));
     const auto pushes = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(pushing)));
     const LanePairs on_a[3] = {side_by_side(F[0], F[1]), side_by_side(F[2], Ta[0]),
                                side_by_side(Ta[1], Ta[2])};
