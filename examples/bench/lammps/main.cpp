@@ -5,7 +5,9 @@
 // per core count: with the step's streamed force loop and with the reference loop it is tested
 // against (compute_forces then gather), so the table gives both ratios from one run; the machine's
 // load average is printed with it. With --coarse the packing becomes a mixture first (coarse
-// spheres, or natural aggregates with --clumps: LAMMPS is then skipped, it has no clumps here).
+// spheres, or natural aggregates with --clumps: LAMMPS is then skipped, it has no clumps here),
+// brought to equilibrium at the packing's stress (--settle-at) so that both codes step a jammed
+// mixture, not one still collapsing after the insertion.
 // Both start from the data file (no tangential history in either); the cell is held fixed (all
 // axes strain rate 0). Damping differs (gapstiff: local non-viscous; LAMMPS: fix viscous), so the
 // end stresses agree only as far as the packing is in equilibrium.
@@ -213,6 +215,7 @@ int main(int argc, char** argv) {
   std::uint64_t shuffle_seed = 0;
   std::size_t coarse = 0;
   bool clumps = false;
+  double settle_at = -1.0;
   bool renumber = true;
   std::vector<int> cores{1, 2};
   int rounds = 1;
@@ -230,6 +233,11 @@ int main(int argc, char** argv) {
   app.add_option("--coarse", coarse,
                  "insert this many coarse aggregates (6 mm, as the protocol does: fines inside "
                  "deleted, grown at 10 kPa) before the runs");
+  app.add_option("--settle-at", settle_at,
+                 "with --coarse: bring the mixture to equilibrium at this mean stress (Pa; FIRE, "
+                 "the protocol's tolerances) before the runs; default the packing's stress as "
+                 "read, 0 as the insertion leaves it")
+      ->check(CLI::Range(0.0, 1e9));
   app.add_flag("--clumps", clumps,
                "the aggregates are natural ones (clumps of 123 spheres; LAMMPS is skipped)");
   app.add_flag("--renumber,!--keep-numbering", renumber,
@@ -263,11 +271,26 @@ int main(int argc, char** argv) {
     if (shuffle_seed != 0) base = shuffled(base, shuffle_seed);
     if (coarse > 0) {
       ProtocolSettings ps = protocol_settings_for(base);
+      if (settle_at < 0) {  // the packing's stress as read
+        base.neighbors.build(base.cell, base.bodies, base.spheres);
+        base.compute_forces();
+        settle_at = mean_stress(base);
+      }
       const ClumpShape shape = clumps ? natural_aggregate(1) : ClumpShape{};
       set_stage_time_step(base, ps, 5.0 * ps.preparation_stress);
       insert_aggregates(base, place_aggregates(coarse, base.cell, ps, 1), mu, ps,
                         clumps ? &shape : nullptr, 1);
+      if (settle_at > 0) {
+        set_stage_time_step(base, ps, settle_at);
+        const EquilibriumResult eq = equilibrate_isotropic(
+            base, settle_at, mu, ps, ps.unbalanced_tolerance, ps.max_equilibration_steps);
+        std::printf("mixture settled at %.6g Pa: %s after %llu steps (unbalanced %.3g)\n",
+                    settle_at, eq.converged ? "in equilibrium" : "NOT in equilibrium",
+                    static_cast<unsigned long long>(eq.steps), eq.unbalanced);
+      }
       base.material.friction = mu;
+      // both codes start from the positions only, as LAMMPS reads them
+      if (!clumps) base = lammps::parse_data(lammps::data_text(base), input, base.material);
     }
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-lammps-bench: " << e.what() << "\n";
