@@ -237,7 +237,13 @@ int main(int argc, char** argv) {
                  "with --coarse: bring the mixture to equilibrium at this mean stress (Pa; FIRE, "
                  "the protocol's tolerances) before the runs; default the packing's stress as "
                  "read, 0 as the insertion leaves it")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const double x = std::strtod(v.c_str(), nullptr);
+            return x >= 0.0 && x <= 1e9 ? std::string{}
+                                        : "a mean stress in Pa from 0 to 1e9, not " + v;
+          },
+          "Pa"));
   app.add_flag("--clumps", clumps,
                "the aggregates are natural ones (clumps of 123 spheres; LAMMPS is skipped)");
   app.add_flag("--renumber,!--keep-numbering", renumber,
