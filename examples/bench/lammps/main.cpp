@@ -271,8 +271,12 @@ int main(int argc, char** argv) {
     LoadedScene scene = load_scene(input, mat);
     base = std::move(scene.sim);
     base.material.friction = mu;
-    // no tangential history in either code: start both from the positions only
-    if (scene.checkpoint) base = lammps::parse_data(lammps::data_text(base), input, base.material);
+    // no tangential history in either code: start both from the positions only, as LAMMPS
+    // reads them
+    auto positions_only = [&] {
+      base = lammps::parse_data(lammps::data_text(base), input, base.material);
+    };
+    if (scene.checkpoint) positions_only();
     if (tile > 1) base = tile_periodically(base, tile);
     if (shuffle_seed != 0) base = shuffled(base, shuffle_seed);
     if (coarse > 0) {
@@ -295,8 +299,7 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(eq.steps), eq.unbalanced);
       }
       base.material.friction = mu;
-      // both codes start from the positions only, as LAMMPS reads them
-      if (!clumps) base = lammps::parse_data(lammps::data_text(base), input, base.material);
+      if (!clumps) positions_only();
     }
   } catch (const std::exception& e) {
     std::cerr << "gapstiff-dem-lammps-bench: " << e.what() << "\n";

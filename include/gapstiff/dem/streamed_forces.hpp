@@ -495,6 +495,31 @@ class StreamedForces {
   struct LaneLead {
     v4 dist, inv, Rs;
   };
+  /// A block's touching pairs waiting for the four-pair law, with their Lead.
+  struct Waiting {
+    std::size_t pair[block_pairs + 3];
+    double dist[block_pairs + 3], inv[block_pairs + 3], Rs[block_pairs + 3];
+    std::size_t count = 0;
+    /// Writes pair p in the next place and keeps it there if it touches (no branch on that).
+    [[gnu::always_inline]] void offer(std::size_t p, const Lead& lead, bool touches) noexcept {
+      pair[count] = p;
+      dist[count] = lead.dist;
+      inv[count] = lead.inv;
+      Rs[count] = lead.Rs;
+      count += touches ? std::size_t{1} : std::size_t{0};
+    }
+    /// The Lead of the four pairs from place k.
+    [[nodiscard, gnu::always_inline]] __attribute__((target("avx2"))) LaneLead lanes(
+        std::size_t k) const noexcept {
+      return {_mm256_loadu_pd(dist + k), _mm256_loadu_pd(inv + k), _mm256_loadu_pd(Rs + k)};
+    }
+    /// Drops the first k (the law has taken them); the rest move to the front.
+    void drop(std::size_t k) noexcept {
+      for (double* a : {dist, inv, Rs}) std::copy(a + k, a + count, a);
+      std::copy(pair + k, pair + count, pair);
+      count -= k;
+    }
+  };
   /// pair_apart for the pairs p .. p+3 at once: their overlaps, and the contacts among them
   /// just broken cleared, and their Lead. Returns the touching ones as bits (pair p + j at bit j).
   template <bool Clumps>
@@ -534,9 +559,7 @@ class StreamedForces {
                                                               std::size_t p0, std::size_t p1,
                                                               double* acc, Partial& part) const {
     LaneSums sums{};
-    std::size_t touching[block_pairs + 3];
-    double dist[block_pairs + 3], inv[block_pairs + 3], Rs[block_pairs + 3];  // their Lead
-    std::size_t waiting = 0;
+    Waiting waiting;
     for (std::size_t b0 = p0; b0 < p1; b0 += block_pairs) {
       const std::size_t b1 = std::min(p1, b0 + block_pairs);
       std::size_t p = b0;
@@ -554,34 +577,22 @@ class StreamedForces {
         }
         LaneLead lead;
         const unsigned touch = four_apart<Clumps>(cx, P, p, lead);
-        for (std::size_t j = 0; j < 4; ++j) {
-          touching[waiting] = p + j;
-          dist[waiting] = lead.dist[j];
-          inv[waiting] = lead.inv[j];
-          Rs[waiting] = lead.Rs[j];
-          waiting += (touch >> j) & 1u;
-        }
+        for (std::size_t j = 0; j < 4; ++j)
+          waiting.offer(p + j, Lead{lead.dist[j], lead.inv[j], lead.Rs[j]},
+                        ((touch >> j) & 1u) != 0);
       }
       for (; p < b1; ++p) {
         Lead lead;
         const bool away = pair_apart<Clumps>(cx, P[p], p, lead);
-        touching[waiting] = p;
-        dist[waiting] = lead.dist;
-        inv[waiting] = lead.inv;
-        Rs[waiting] = lead.Rs;
-        waiting += away ? std::size_t{0} : std::size_t{1};
+        waiting.offer(p, lead, !away);
       }
       std::size_t k = 0;
-      for (; k + 4 <= waiting; k += 4) {
-        const LaneLead lead{_mm256_loadu_pd(dist + k), _mm256_loadu_pd(inv + k),
-                            _mm256_loadu_pd(Rs + k)};
-        four_pairs<Clumps>(cx, P, touching + k, lead, acc, sums);
-      }
-      for (double* a : {dist, inv, Rs}) std::copy(a + k, a + waiting, a);
-      std::copy(touching + k, touching + waiting, touching);
-      waiting -= k;
+      for (; k + 4 <= waiting.count; k += 4)
+        four_pairs<Clumps>(cx, P, waiting.pair + k, waiting.lanes(k), acc, sums);
+      waiting.drop(k);
     }
-    for (std::size_t k = 0; k < waiting; ++k) scalar_pair<Clumps>(cx, P, touching[k], acc, part);
+    for (std::size_t k = 0; k < waiting.count; ++k)
+      scalar_pair<Clumps>(cx, P, waiting.pair[k], acc, part);
     for (int j = 0; j < 4; ++j) {  // the lanes' sums, in lane order
       for (std::size_t k = 0; k < 9; ++k) part.s[k] += sums.stress[k][j];
       for (std::size_t k = 0; k < 3; ++k) part.c[k] += sums.axis[k][j];
