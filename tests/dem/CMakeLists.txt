@@ -5,7 +5,12 @@ set_property(DIRECTORY PROPERTY LABELS dem)
 set(GAPSTIFF_TEST_OMP_THREADS 1 CACHE STRING "OpenMP threads of each DEM test")
 gapstiff_add_catch_test(dem_tests
   SOURCES test_contact_law.cpp test_contact.cpp test_neighbors.cpp test_clump.cpp
-          test_packing.cpp test_series.cpp test_linalg.cpp test_threads.cpp
+          test_packing.cpp test_series.cpp test_linalg.cpp
+  LIBS gapstiff::dem
+  PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${GAPSTIFF_TEST_OMP_THREADS})
+# two threads stepping as one does (its own program: the thread-sanitizer preset builds it alone)
+gapstiff_add_catch_test(dem_thread_tests
+  SOURCES test_threads.cpp
   LIBS gapstiff::dem
   PROPERTIES ENVIRONMENT OMP_NUM_THREADS=${GAPSTIFF_TEST_OMP_THREADS})
 # the bundled series CSV, whose header and rows the column table must reproduce
