@@ -4,7 +4,8 @@
 // bodies' and the contacts' state is bit-identical whatever the thread count; only the stress
 // sums are reduced in another order. (The streamed loop sums per-thread force arrays, so it is
 // bit-reproducible per thread count instead: test_streamed_forces.cpp.) The thread-sanitizer
-// preset runs this test with two threads to check the loops for races.
+// preset runs this test with two threads to check the loops for races. The neighbour search is
+// parallel too: two threads find the list one thread finds.
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
@@ -128,4 +129,55 @@ TEST_CASE("Two OpenMP threads step spheres and clumps exactly as one thread does
     CHECK(std::abs(one.stress[k] - two.stress[k]) <= 1e-12 * scale);
   }
 #endif
+}
+
+TEST_CASE("Two OpenMP threads build the neighbour list one thread builds, and every pair in range",
+          "[threads]") {
+  // 6,000 spheres (the search runs on the threads from 4,096 on) in a cell of about 16 grid cells
+  // per axis (the half stencil), overlaps allowed: only geometry matters here
+  Simulation sim;
+  const double L = 30e-3;
+  sim.cell.length = {L, 1.05 * L, 0.95 * L};
+  sim.neighbors.skin = 0.2e-3;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0, 1), R(0.5e-3, 0.8e-3);
+  for (int k = 0; k < 6000; ++k)
+    add_sphere(sim.bodies, sim.spheres, Phase::fine, U(rng) * sim.cell.length[0],
+               U(rng) * sim.cell.length[1], U(rng) * sim.cell.length[2], R(rng), 2650);
+  Simulation two = sim;
+#ifdef _OPENMP
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  omp_set_num_threads(2);
+  two.neighbors.build(two.cell, two.bodies, two.spheres);
+  omp_set_num_threads(saved);
+#else
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  two.neighbors.build(two.cell, two.bodies, two.spheres);
+#endif
+  const auto& p1 = sim.neighbors.pairs;
+  const auto& p2 = two.neighbors.pairs;
+  REQUIRE(p1.size() == p2.size());
+  for (std::size_t k = 0; k < p1.size(); ++k) {
+    REQUIRE(p1[k].key() == p2[k].key());
+    for (std::size_t q = 0; q < 3; ++q) REQUIRE(p1[k].shift[q] == p2[k].shift[q]);
+  }
+  // every pair within r_a + r_b + skin in its minimum image (the cell is over ten cut-offs wide)
+  const auto& S = sim.spheres;
+  const auto& B = sim.bodies;
+  std::size_t in_range = 0;
+  for (std::uint32_t a = 0; a < S.size(); ++a)
+    for (std::uint32_t b = a + 1; b < S.size(); ++b) {
+      double d2 = 0.0;
+      const double d[3] = {B.x[b] - B.x[a], B.y[b] - B.y[a], B.z[b] - B.z[a]};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double m = d[k] - std::round(d[k] / sim.cell.length[k]) * sim.cell.length[k];
+        d2 += m * m;
+      }
+      const double rc = S.radius[a] + S.radius[b] + sim.neighbors.skin;
+      in_range += d2 < rc * rc ? 1 : 0;
+    }
+  CHECK(in_range > 5000);
+  CHECK(p1.size() == in_range);
 }

@@ -5,7 +5,9 @@
 /// the positions and are recomputed by the next force update (ContactLaw::update_contact), so
 /// after a force update the list is also the contact table a static probe reads. Memory: the
 /// list is rebuilt in place; only the pairs with a tangential history are set aside during a
-/// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list.
+/// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list; the search
+/// finds the pairs as keys and image shifts (16 bytes each, kept from build to build: on a
+/// virtual machine a page touched for the first time costs more than the search of its pairs).
 ///
 /// Spheres are "small" (radius <= 2 x the median: they fill the cell grid, 27-cell stencil) or
 /// "large" (coarse aggregates: searched with a wider stencil against the small ones, brute force
@@ -26,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +37,10 @@
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/errors.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace gapstiff::dem {
 
@@ -78,14 +85,16 @@ class NeighborList {
   bool renumber_bodies = false;
   std::uint64_t renumberings = 0;  ///< builds that renumbered the bodies
 
-  /// Bytes held between builds: the list, the ranks, the positions of the last build and the
-  /// incidence where index_by_body() made it (vector capacities). A build's scratch (the grid,
+  /// Bytes held between builds: the list, the ranks, the positions of the last build, the
+  /// search's lists and the incidence where index_by_body() made it (vector capacities). A build's scratch (the grid,
   /// the positions it bins, the history it carries over) is released when the build ends.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(pairs) + b(body_offset) + b(body_entries) + b(body_rank) + b(rank_key_) + b(px_) +
-           b(py_) + b(pz_) + b(rx_) + b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) + b(cidx_) +
-           b(large_) + b(history_);
+    std::size_t found = b(found_);
+    for (const auto& f : found_) found += b(f);
+    return found + b(pairs) + b(body_offset) + b(body_entries) + b(body_rank) + b(rank_key_) +
+           b(px_) + b(py_) + b(pz_) + b(rx_) + b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) +
+           b(cidx_) + b(large_) + b(history_);
   }
 
   /// Makes body_offset / body_entries the incidence of the current pairs (once per build).
@@ -278,9 +287,17 @@ class NeighborList {
     if (pairs.capacity() < room) pairs.reserve(room);
   }
 
-  /// Appends the pair (a, b) of spheres of different bodies when it is within range r_a + r_b +
-  /// skin in its minimum image.
-  void consider(const PeriodicCell& cell, const Spheres& S, std::uint32_t a, std::uint32_t b) {
+  /// A pair the search found: its key (a < b) and image shift.
+  struct Found {
+    std::uint64_t key;
+    std::int8_t shift[3];
+    bool operator<(const Found& o) const noexcept { return key < o.key; }
+  };
+
+  /// Appends the pair (a, b) of spheres of different bodies to `out` when it is within range
+  /// r_a + r_b + skin in its minimum image.
+  void consider(const PeriodicCell& cell, const Spheres& S, std::uint32_t a, std::uint32_t b,
+                std::vector<Found>& out) const {
     if (S.body[a] == S.body[b]) return;
     if (a > b) std::swap(a, b);
     double d[3] = {px_[b] - px_[a], py_[b] - py_[a], pz_[b] - pz_[a]};
@@ -293,11 +310,9 @@ class NeighborList {
     }
     const double rc = S.radius[a] + S.radius[b] + skin;
     if (d2 >= rc * rc) return;
-    Contact c;
-    c.a = a;
-    c.b = b;
-    for (int k = 0; k < 3; ++k) c.shift[k] = static_cast<std::int8_t>(sh[k]);
-    pairs.push_back(c);
+    Found f{(static_cast<std::uint64_t>(a) << 32) | b, {}};
+    for (int k = 0; k < 3; ++k) f.shift[k] = static_cast<std::int8_t>(sh[k]);
+    out.push_back(f);
   }
 
   /// The cell offsets of a stencil of half-width m along an axis of n cells (each cell once).
@@ -310,35 +325,28 @@ class NeighborList {
     for (int o = -m; o <= m; ++o) out.push_back(o);
   }
 
-  /// All pairs in range: small-small over the 27-cell stencil, large-small over a stencil as wide
-  /// as the large sphere's range, large-large by brute force; sorted by key.
+  /// All pairs in range, into `pairs` sorted by key: small-small over the 27-cell stencil (in
+  /// parallel over the cells, each thread into its own list, sorted; the lists then merged, so
+  /// the list is the same whatever the threads), large-small over a stencil as wide as the large
+  /// sphere's range, large-large by brute force.
   void search_pairs(const PeriodicCell& cell, const Spheres& S, const Grid& g, double r_small) {
     const auto& nc = g.cells;
-    std::array<std::vector<int>, 3> off1;
-    std::array<bool, 3> all1{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      stencil_offsets(nc[k], 1, off1[k]);
-      all1[k] = (3 >= nc[k]);
+    const int threads = S.size() >= 4096 ? max_threads() : 1;
+    found_.resize(static_cast<std::size_t>(threads) + 1);
+#pragma omp parallel num_threads(threads)
+    {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      std::vector<Found>& out = found_[static_cast<std::size_t>(t)];
+      out.clear();
+      out.reserve(pairs.capacity() / static_cast<std::size_t>(threads) + 16);
+      search_small_pairs(cell, S, g, out);
+      std::sort(out.begin(), out.end());
     }
-    for (int cz = 0; cz < nc[2]; ++cz)
-      for (int cy = 0; cy < nc[1]; ++cy)
-        for (int cx = 0; cx < nc[0]; ++cx) {
-          const auto c0 = static_cast<std::size_t>(g.index(cx, cy, cz));
-          if (head_[c0] < 0) continue;
-          for (int oz : off1[2])
-            for (int oy : off1[1])
-              for (int ox : off1[0]) {
-                const int qx = all1[0] ? ox : wrap(cx + ox, nc[0]);
-                const int qy = all1[1] ? oy : wrap(cy + oy, nc[1]);
-                const int qz = all1[2] ? oz : wrap(cz + oz, nc[2]);
-                const auto c1 = static_cast<std::size_t>(g.index(qx, qy, qz));
-                for (std::int32_t a = head_[c0]; a >= 0; a = next_[static_cast<std::size_t>(a)])
-                  for (std::int32_t b = head_[c1]; b >= 0; b = next_[static_cast<std::size_t>(b)])
-                    if (a < b)
-                      consider(cell, S, static_cast<std::uint32_t>(a),
-                               static_cast<std::uint32_t>(b));
-              }
-        }
+    std::vector<Found>& large = found_.back();
+    large.clear();
     const auto& L = cell.length;
     std::array<std::vector<int>, 3> offm;
     for (std::uint32_t a : large_) {
@@ -358,13 +366,90 @@ class NeighborList {
             const int qz = all[2] ? oz : wrap(c[2] + oz, nc[2]);
             const auto cell_index = static_cast<std::size_t>(g.index(qx, qy, qz));
             for (std::int32_t b = head_[cell_index]; b >= 0; b = next_[static_cast<std::size_t>(b)])
-              consider(cell, S, a, static_cast<std::uint32_t>(b));
+              consider(cell, S, a, static_cast<std::uint32_t>(b), large);
           }
     }
     for (std::size_t i = 0; i < large_.size(); ++i)
-      for (std::size_t j = i + 1; j < large_.size(); ++j) consider(cell, S, large_[i], large_[j]);
-    std::sort(pairs.begin(), pairs.end(),
-              [](const Contact& x, const Contact& y) { return x.key() < y.key(); });
+      for (std::size_t j = i + 1; j < large_.size(); ++j)
+        consider(cell, S, large_[i], large_[j], large);
+    std::sort(large.begin(), large.end());
+    merge_found();
+  }
+
+  /// The small-small pairs of this thread's share of the cells (inside a parallel region): each
+  /// pair of cells once where every axis has more than three cells (half the stencil), else the
+  /// whole stencil with each sphere pair taken once (a < b).
+  void search_small_pairs(const PeriodicCell& cell, const Spheres& S, const Grid& g,
+                          std::vector<Found>& out) const {
+    const auto& nc = g.cells;
+    std::array<std::vector<int>, 3> off1;
+    std::array<bool, 3> all1{};
+    bool half = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      stencil_offsets(nc[k], 1, off1[k]);
+      all1[k] = (3 >= nc[k]);
+      half = half && !all1[k];
+    }
+    std::vector<std::array<int, 3>> stencil;  // the offsets, or on an axis of <= 3 cells the cells
+    for (int oz : off1[2])
+      for (int oy : off1[1])
+        for (int ox : off1[0])
+          if (!half || oz > 0 || (oz == 0 && (oy > 0 || (oy == 0 && ox >= 0))))
+            stencil.push_back({ox, oy, oz});
+    const int cells = nc[0] * nc[1] * nc[2];
+#pragma omp for schedule(static) nowait
+    for (int c0 = 0; c0 < cells; ++c0) {
+      if (head_[static_cast<std::size_t>(c0)] < 0) continue;
+      const int cx = c0 % nc[0], cy = (c0 / nc[0]) % nc[1], cz = c0 / (nc[0] * nc[1]);
+      for (const auto& o : stencil) {
+        const int qx = all1[0] ? o[0] : wrap(cx + o[0], nc[0]);
+        const int qy = all1[1] ? o[1] : wrap(cy + o[1], nc[1]);
+        const int qz = all1[2] ? o[2] : wrap(cz + o[2], nc[2]);
+        const int c1 = g.index(qx, qy, qz);
+        for (std::int32_t a = head_[static_cast<std::size_t>(c0)]; a >= 0;
+             a = next_[static_cast<std::size_t>(a)]) {
+          const auto ua = static_cast<std::uint32_t>(a);
+          if (c1 == c0) {  // within the cell: each pair once
+            for (std::int32_t b = next_[ua]; b >= 0; b = next_[static_cast<std::size_t>(b)])
+              consider(cell, S, ua, static_cast<std::uint32_t>(b), out);
+          } else {
+            for (std::int32_t b = head_[static_cast<std::size_t>(c1)]; b >= 0;
+                 b = next_[static_cast<std::size_t>(b)])
+              if (half || a < b) consider(cell, S, ua, static_cast<std::uint32_t>(b), out);
+          }
+        }
+      }
+    }
+  }
+
+  /// The found lists (each sorted) merged into `pairs`, in key order, with no contact state.
+  void merge_found() {
+    std::size_t total = 0;
+    for (const auto& f : found_) total += f.size();
+    pairs.clear();
+    if (pairs.capacity() < total) pairs.reserve(total);
+    std::vector<std::size_t> at(found_.size(), 0);
+    for (std::size_t n = 0; n < total; ++n) {
+      std::size_t from = found_.size();  // the list whose next key is the least
+      for (std::size_t t = 0; t < found_.size(); ++t)
+        if (at[t] < found_[t].size() &&
+            (from == found_.size() || found_[t][at[t]].key < found_[from][at[from]].key))
+          from = t;
+      const Found& f = found_[from][at[from]++];
+      Contact c;
+      c.a = static_cast<std::uint32_t>(f.key >> 32);
+      c.b = static_cast<std::uint32_t>(f.key & 0xffffffffULL);
+      for (int k = 0; k < 3; ++k) c.shift[k] = f.shift[k];
+      pairs.push_back(c);
+    }
+  }
+
+  static int max_threads() noexcept {
+#ifdef _OPENMP
+    return std::max(1, omp_get_max_threads());
+#else
+    return 1;
+#endif
   }
 
   /// Carries the tangential history over to the new list (both sorted by key); trims the slack
@@ -446,10 +531,13 @@ class NeighborList {
       const std::uint64_t ra = rk[sb[c.a]], rb = rk[sb[c.b]];
       return ra < rb ? (ra << 32) | rb : (rb << 32) | ra;
     };
-    std::sort(pairs.begin(), pairs.end(), [&ranks](const Contact& x, const Contact& y) {
+    auto before = [&ranks](const Contact& x, const Contact& y) {
       const std::uint64_t kx = ranks(x), ky = ranks(y);
       return kx != ky ? kx < ky : x.key() < y.key();
-    });
+    };
+    // bodies numbered along the curve: the list is in key order, which is this order already
+    if (!std::is_sorted(pairs.begin(), pairs.end(), before))
+      std::sort(pairs.begin(), pairs.end(), before);
   }
 
   /// The positions the rebuild criterion compares with; the build's scratch released.
@@ -474,6 +562,8 @@ class NeighborList {
   std::vector<std::int32_t> head_, next_, cidx_;
   std::vector<std::uint32_t> large_;
   std::vector<std::uint64_t> rank_key_;
+  std::vector<std::vector<Found>>
+      found_;                           ///< the search's lists: one per thread, the large spheres'
   std::uint64_t indexed_revision_ = 0;  ///< the revision body_offset / body_entries index
   struct TangentialHistory {
     std::uint64_t key;
