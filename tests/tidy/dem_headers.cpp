@@ -36,6 +36,7 @@
 #include <gapstiff/dem/static_network.hpp>
 #include <gapstiff/dem/static_probe.hpp>
 #include <gapstiff/dem/tensor.hpp>
+#include <gapstiff/dem/threads.hpp>
 #include <string>
 
 int main(int argc, char** argv) try {

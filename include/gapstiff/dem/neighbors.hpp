@@ -6,7 +6,7 @@
 /// after a force update the list is also the contact table a static probe reads. Memory: the
 /// list is rebuilt in place; only the pairs with a tangential history are set aside during a
 /// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list; the search
-/// finds the pairs as keys and image shifts (16 bytes each, kept from build to build: on a
+/// finds the pairs as keys and image shifts (12 bytes each, kept from build to build: on a
 /// virtual machine a page touched for the first time costs more than the search of its pairs).
 ///
 /// Spheres are "small" (radius <= 2 x the median: they fill the cell grid, 27-cell stencil) or
@@ -36,6 +36,7 @@
 #include "gapstiff/dem/body_order.hpp"
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/particles.hpp"
+#include "gapstiff/dem/threads.hpp"
 #include "gapstiff/errors.hpp"
 
 #ifdef _OPENMP
@@ -287,11 +288,11 @@ class NeighborList {
     if (pairs.capacity() < room) pairs.reserve(room);
   }
 
-  /// A pair the search found: its key (a < b) and image shift.
+  /// A pair the search found: its spheres (a < b) and image shift; in the order of Contact::key.
   struct Found {
-    std::uint64_t key;
+    std::uint32_t a, b;
     std::int8_t shift[3];
-    bool operator<(const Found& o) const noexcept { return key < o.key; }
+    bool operator<(const Found& o) const noexcept { return a != o.a ? a < o.a : b < o.b; }
   };
 
   /// Appends the pair (a, b) of spheres of different bodies to `out` when it is within range
@@ -310,7 +311,7 @@ class NeighborList {
     }
     const double rc = S.radius[a] + S.radius[b] + skin;
     if (d2 >= rc * rc) return;
-    Found f{(static_cast<std::uint64_t>(a) << 32) | b, {}};
+    Found f{a, b, {}};
     for (int k = 0; k < 3; ++k) f.shift[k] = static_cast<std::int8_t>(sh[k]);
     out.push_back(f);
   }
@@ -331,7 +332,7 @@ class NeighborList {
   /// sphere's range, large-large by brute force.
   void search_pairs(const PeriodicCell& cell, const Spheres& S, const Grid& g, double r_small) {
     const auto& nc = g.cells;
-    const int threads = S.size() >= 4096 ? max_threads() : 1;
+    const int threads = S.size() >= 4096 ? openmp_threads() : 1;
     found_.resize(static_cast<std::size_t>(threads) + 1);
 #pragma omp parallel num_threads(threads)
     {
@@ -433,23 +434,15 @@ class NeighborList {
       std::size_t from = found_.size();  // the list whose next key is the least
       for (std::size_t t = 0; t < found_.size(); ++t)
         if (at[t] < found_[t].size() &&
-            (from == found_.size() || found_[t][at[t]].key < found_[from][at[from]].key))
+            (from == found_.size() || found_[t][at[t]] < found_[from][at[from]]))
           from = t;
       const Found& f = found_[from][at[from]++];
       Contact c;
-      c.a = static_cast<std::uint32_t>(f.key >> 32);
-      c.b = static_cast<std::uint32_t>(f.key & 0xffffffffULL);
+      c.a = f.a;
+      c.b = f.b;
       for (int k = 0; k < 3; ++k) c.shift[k] = f.shift[k];
       pairs.push_back(c);
     }
-  }
-
-  static int max_threads() noexcept {
-#ifdef _OPENMP
-    return std::max(1, omp_get_max_threads());
-#else
-    return 1;
-#endif
   }
 
   /// Carries the tangential history over to the new list (both sorted by key); trims the slack

@@ -37,6 +37,7 @@
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/dem/simd.hpp"
 #include "gapstiff/dem/tensor.hpp"
+#include "gapstiff/dem/threads.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -63,7 +64,7 @@ class StreamedForces {
 
   /// The threads a step over `pairs` pairs uses: the OpenMP threads, fewer on small lists.
   [[nodiscard]] int threads_for(std::size_t pairs) const noexcept {
-    const auto most = static_cast<std::size_t>(max_threads());
+    const auto most = static_cast<std::size_t>(openmp_threads());
     if (min_pairs_per_thread == 0) return static_cast<int>(most);
     return static_cast<int>(std::clamp<std::size_t>(pairs / min_pairs_per_thread, 1, most));
   }
@@ -156,14 +157,6 @@ class StreamedForces {
     std::array<double, 3> L, ed;
     double h;
   };
-
-  static int max_threads() noexcept {
-#ifdef _OPENMP
-    return std::max(1, omp_get_max_threads());
-#else
-    return 1;
-#endif
-  }
 
   /// The rank-ordered indices, when the list (or the scene) is not the one they were made for.
   void prepare(const Bodies& B, const Spheres& S, const NeighborList& NL) {
