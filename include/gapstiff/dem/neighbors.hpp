@@ -6,8 +6,8 @@
 /// after a force update the list is also the contact table a static probe reads. Memory: the
 /// list is rebuilt in place; only the pairs with a tangential history are set aside during a
 /// rebuild (40 bytes each, about a third of the pairs), not a second copy of the list; the search
-/// finds the pairs as keys and image shifts (12 bytes each, kept from build to build: on a
-/// virtual machine a page touched for the first time costs more than the search of its pairs).
+/// finds the pairs as sphere pairs and image shifts (12 bytes each, kept from build to build, so
+/// that a build writes into memory it has written before).
 ///
 /// Spheres are "small" (radius <= 2 x the median: they fill the cell grid, 27-cell stencil) or
 /// "large" (coarse aggregates: searched with a wider stencil against the small ones, brute force
@@ -87,8 +87,9 @@ class NeighborList {
   std::uint64_t renumberings = 0;  ///< builds that renumbered the bodies
 
   /// Bytes held between builds: the list, the ranks, the positions of the last build, the
-  /// search's lists and the incidence where index_by_body() made it (vector capacities). A build's scratch (the grid,
-  /// the positions it bins, the history it carries over) is released when the build ends.
+  /// search's lists and the incidence where index_by_body() made it (vector capacities). A
+  /// build's other scratch (the grid, the positions it bins, the history it carries over) is
+  /// released when the build ends.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t found = b(found_);
@@ -555,8 +556,8 @@ class NeighborList {
   std::vector<std::int32_t> head_, next_, cidx_;
   std::vector<std::uint32_t> large_;
   std::vector<std::uint64_t> rank_key_;
-  std::vector<std::vector<Found>>
-      found_;                           ///< the search's lists: one per thread, the large spheres'
+  /// The search's lists: one per thread, then the large spheres'.
+  std::vector<std::vector<Found>> found_;
   std::uint64_t indexed_revision_ = 0;  ///< the revision body_offset / body_entries index
   struct TangentialHistory {
     std::uint64_t key;
