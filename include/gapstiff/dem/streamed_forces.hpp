@@ -148,7 +148,10 @@ class StreamedForces {
       ovl = std::max(ovl, o.ovl);
     }
   };
-  static constexpr std::size_t prefetch_distance = 8;  ///< pairs ahead whose records are fetched
+  /// Pairs ahead whose second body's record and force row are fetched: about the time a cache line
+  /// takes from one core to another, as on two threads the first thread's pairs reach records the
+  /// second thread has just packed.
+  static constexpr std::size_t prefetch_distance = 24;
   /// Pairs ahead whose contacts the first pass fetches (to be written): the list is walked in
   /// order, yet without it the first touch of each contact waits on memory.
   static constexpr std::size_t contact_prefetch = 64;
