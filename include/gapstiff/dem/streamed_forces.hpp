@@ -148,9 +148,9 @@ class StreamedForces {
       ovl = std::max(ovl, o.ovl);
     }
   };
-  /// Pairs ahead whose second body's record and force row are fetched: about the time a cache line
-  /// takes from one core to another, as on two threads the first thread's pairs reach records the
-  /// second thread has just packed.
+  /// Pairs ahead whose second body's record and force row are fetched. The pairs take about as
+  /// long as a cache line takes from one core to another: on two threads the first thread's pairs
+  /// reach records the second thread has just packed.
   static constexpr std::size_t prefetch_distance = 24;
   /// Pairs ahead whose contacts the first pass fetches (to be written): the list is walked in
   /// order, yet without it the first touch of each contact waits on memory.
