@@ -14,6 +14,9 @@
 // With --rounds N the whole set runs N times, the codes in turn at each core count (streamed,
 // reference, LAMMPS), so that a ratio compares runs minutes apart at most; every ratio is then
 // given per round and as the median over the rounds (on a shared machine absolute speed drifts).
+// With --back-to-back N each code's speed-up over one core is measured once more in N pairs of
+// runs, one core then n (or n then one, swapped from pair to pair) right after each other: the
+// machine's load moves within seconds, and a round puts the other codes' runs between them.
 // gapstiff renumbers a sphere scene's bodies along the curve of its neighbour list at every build
 // (--keep-numbering: as they are numbered), as LAMMPS sorts its atoms spatially.
 #include <CLI/CLI.hpp>
@@ -219,6 +222,7 @@ int main(int argc, char** argv) {
   bool renumber = true;
   std::vector<int> cores{1, 2};
   int rounds = 1;
+  int back_to_back = 0;
   double M = 10e9, nu = 0.15, mu = 0.30;
   app.add_option("input", input,
                  "packing (LAMMPS data file, plain or gzip, or gapstiff checkpoint)")
@@ -254,6 +258,10 @@ int main(int argc, char** argv) {
                  "run every code at every core count this many times, in turn; the ratios are "
                  "then medians over the rounds")
       ->check(CLI::Range(1, 50));
+  app.add_option("--back-to-back", back_to_back,
+                 "then measure each code's speed-up over one core in this many pairs of runs "
+                 "back to back (the order swapped from pair to pair); their median")
+      ->check(CLI::Range(0, 50));
   app.add_option("--lmp", lmp, "LAMMPS executable");
   app.add_option("--mpirun", mpirun, "MPI launcher for more than one LAMMPS rank");
   app.add_option("--workdir", work, "folder for the LAMMPS files");
@@ -363,9 +371,9 @@ int main(int argc, char** argv) {
         out.push_back(x->rate / y->rate);
     return out;
   };
-  auto report = [rounds](const std::string& what, std::vector<double> v) {
+  auto report = [](const std::string& what, std::vector<double> v, const char* of = "rounds") {
     if (v.empty()) return;
-    if (rounds == 1) {
+    if (v.size() == 1) {
       std::printf("%s %.3f\n", what.c_str(), v[0]);
       return;
     }
@@ -378,7 +386,7 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     const std::size_t m = v.size() / 2;
     const double median = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-    std::printf("%s %.3f: median over %zu rounds (each: %s)\n", what.c_str(), median, v.size(),
+    std::printf("%s %.3f: median over %zu %s (each: %s)\n", what.c_str(), median, v.size(), of,
                 each.c_str());
   };
   for (int n : cores) {
@@ -395,6 +403,27 @@ int main(int argc, char** argv) {
       report("streamed loop: " + std::to_string(n) + " threads / 1 thread",
              ratios("gapstiff", n, "gapstiff", 1));
       report("LAMMPS: " + std::to_string(n) + " ranks / 1 rank", ratios("lammps", n, "lammps", 1));
+    }
+  // pairs of runs at one core and at n back to back: each pair's speed-up, then their median
+  auto speed_up = [&](const std::string& what, int n, auto&& run) {
+    std::vector<double> v;
+    for (int k = 0; k < back_to_back; ++k) {
+      const bool one_first = k % 2 == 0;
+      const std::optional<Row> a = run(one_first ? 1 : n), b = run(one_first ? n : 1);
+      if (!a || !b) return;
+      const Row &one = one_first ? *a : *b, &many = one_first ? *b : *a;
+      v.push_back(many.rate / one.rate);
+    }
+    report(what + ", back to back", v, "pairs");
+  };
+  for (int n : cores)
+    if (n > 1 && back_to_back > 0) {
+      speed_up("streamed loop: " + std::to_string(n) + " threads / 1 thread", n, [&](int c) {
+        return run_gapstiff(base, steps, c, nc0, p_start, ForceLoop::streamed, renumber);
+      });
+      if (lammps)
+        speed_up("LAMMPS: " + std::to_string(n) + " ranks / 1 rank", n,
+                 [&](int c) { return run_lammps(work, lmp, mpirun, steps, c); });
     }
   std::printf("load average at the end: %s\n", load_average().c_str());
   return 0;
