@@ -197,11 +197,14 @@ TEST_CASE("Streamed force loop = reference loop on a sphere packing over 400 she
   set_threads(1);
   SECTION("one thread, the four-pair law") { CHECK(largest_difference_over(s, 400, true) < 1e-12); }
   SECTION("one thread, the scalar law") { CHECK(largest_difference_over(s, 400, false) < 1e-12); }
-  SECTION("two threads") {
-    set_threads(2);
-    const double d = largest_difference_over(s, 60, true);
-    set_threads(1);
-    CHECK(d < 1e-12);
+  SECTION("two and three threads (their shares' ghosts)") {
+    for (int threads : {2, 3}) {
+      set_threads(threads);
+      const double d = largest_difference_over(s, 60, true);
+      set_threads(1);
+      INFO(threads << " threads");
+      CHECK(d < 1e-12);
+    }
   }
 }
 
@@ -210,11 +213,14 @@ TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 25
   const Simulation s = sheared_mixture();
   REQUIRE(s.bodies.clumps);
   SECTION("one thread") { CHECK(largest_difference_over(s, 250, true) < 1e-12); }
-  SECTION("two threads") {
-    set_threads(2);
-    const double d = largest_difference_over(s, 60, true);
-    set_threads(1);
-    CHECK(d < 1e-12);
+  SECTION("two and three threads (their shares' ghosts)") {
+    for (int threads : {2, 3}) {
+      set_threads(threads);
+      const double d = largest_difference_over(s, 60, true);
+      set_threads(1);
+      INFO(threads << " threads");
+      CHECK(d < 1e-12);
+    }
   }
 }
 
@@ -222,7 +228,7 @@ TEST_CASE("A streamed run is bit-reproducible for a thread count") {
   Simulation s = sheared_spheres();
   for (bool renumber : {false, true}) {
     s.neighbors.renumber_bodies = renumber;
-    for (int threads : {1, 2}) {
+    for (int threads : {1, 2, 3}) {
       INFO(threads << " thread(s), bodies renumbered at each build: " << renumber);
       CHECK(same_bits(state_after(s, 60, threads), state_after(s, 60, threads)));
     }

@@ -6,11 +6,17 @@
 /// with their contact state updated in place, and each pair's force and torque are added to its
 /// two bodies at once; the net forces are unpacked to the bodies at the end.
 ///
-/// Threads: each takes a fixed contiguous share of the pairs and adds into its own force array;
-/// the arrays are then summed body by body in thread order. No two threads write the same memory,
-/// and every sum is taken in an order fixed by the pair order and the thread count, so a run is
-/// bit-reproducible for a given build and thread count. On one thread every body's force and torque
-/// is summed in the order of Simulation's reference loop (compute_forces, then gather).
+/// Threads: each takes a fixed contiguous share of the pairs, split where the pairs' lower rank
+/// changes, and with it the bodies of those ranks. A share packs its own bodies' records and those
+/// of its ghosts (the bodies of other shares its pairs reach, about 1,500 of 20,000 in a dense
+/// packing on two threads) from the bodies, so no thread waits for another's records; it adds its
+/// pairs' forces into its own rows, one per own body and one per ghost. After a barrier each share
+/// unpacks its own bodies: its rows, then the other shares' ghost rows of them in share order. While
+/// a thread walks the pairs it reads and writes its share's memory and its pairs' contacts only
+/// (as LAMMPS's ranks hold ghost atoms), and every sum is taken in an order fixed by the pair order
+/// and the thread count, so a run is bit-reproducible for a given build and thread count. On one
+/// thread every body's force and torque is summed in the order of Simulation's reference loop
+/// (compute_forces, then gather).
 ///
 /// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
@@ -69,49 +75,50 @@ class StreamedForces {
     return static_cast<int>(std::clamp<std::size_t>(pairs / min_pairs_per_thread, 1, most));
   }
 
-  /// Bytes held by the packed records, the per-thread force arrays and the pair indices.
+  /// Bytes held by the packed records, the force rows, the pair indices and the shares.
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(state_) + b(offsets_) + b(acc_) + b(pair_rank_) + b(pair_sphere_rank_) +
-           b(sphere_rank_) + b(parts_);
+    return b(state_) + b(offsets_) + b(acc_) + b(pair_row_) + b(pair_sphere_rank_) +
+           b(sphere_rank_) + b(parts_) + b(body_of_rank_) + b(ghost_rank_) + b(shares_);
   }
 
   /// Contact forces and torques of every body (into B.fx ... B.tz) and the contact state of every
   /// pair (into NL.pairs) for the current positions and velocities over a step h.
   ForceSums compute(const PeriodicCell& cell, Bodies& B, const Spheres& S, NeighborList& NL,
                     const Material& m, double h) {
-    prepare(B, S, NL);
     const int threads = threads_for(NL.pairs.size());
-    const std::size_t nb = B.size();
-    acc_.resize(static_cast<std::size_t>(threads) * nb * 6);
+    prepare(B, S, NL, threads);
     parts_.assign(static_cast<std::size_t>(threads), Partial{});
     const Context cx{ContactLaw(m), cell.length, cell.strain_rate, h};
     const bool clumps = B.clumps;
+    const auto shares = static_cast<std::size_t>(threads);
 #pragma omp parallel num_threads(threads)
     {
-      int t = 0, nt = 1;
+      std::size_t t = 0, nt = 1;  // this thread takes the shares t, t + nt, ...
 #ifdef _OPENMP
-      t = omp_get_thread_num();
-      nt = omp_get_num_threads();
+      t = static_cast<std::size_t>(omp_get_thread_num());
+      nt = static_cast<std::size_t>(omp_get_num_threads());
 #endif
-      pack(B, S, NL.body_rank.data());
-      // the implicit barrier of pack's loops: every record is written before the pairs are read
-      const std::size_t np = NL.pairs.size();
-      const std::size_t p0 = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-      const std::size_t p1 = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-      double* acc = acc_.data() + static_cast<std::size_t>(t) * nb * 6;
-      std::fill(acc, acc + nb * 6, 0.0);
-      Partial& part = parts_[static_cast<std::size_t>(t)];
-      if (clumps)
-        pair_range<true>(cx, NL.pairs.data(), p0, p1, acc, part);
-      else
-        pair_range<false>(cx, NL.pairs.data(), p0, p1, acc, part);
+      if (clumps) {
+        pack_offsets(S);
 #pragma omp barrier
-      unpack(B, nt, NL.body_rank.data());
+      }
+      for (std::size_t u = t; u < shares; u += nt) {
+        const Share& sh = shares_[u];
+        pack(B, S, sh);
+        const Rows rows{state_.data() + sh.row, acc_.data() + 6 * sh.row};
+        std::fill(rows.acc, rows.acc + 6 * sh.rows(), 0.0);
+        if (clumps)
+          pair_range<true>(cx, NL.pairs.data(), sh.pair_begin, sh.pair_end, rows, parts_[u]);
+        else
+          pair_range<false>(cx, NL.pairs.data(), sh.pair_begin, sh.pair_end, rows, parts_[u]);
+      }
+#pragma omp barrier
+      for (std::size_t u = t; u < shares; u += nt) unpack(B, u);
     }
     ForceSums out;
     Partial all;
-    for (const Partial& p : parts_) all.add(p);  // in thread order: reproducible
+    for (const Partial& p : parts_) all.add(p);  // in share order: reproducible
     const double iv = 1.0 / cell.volume();
     for (std::size_t k = 0; k < 9; ++k) out.stress[k] = all.s[k] * iv;
     for (std::size_t k = 0; k < 3; ++k) out.axis_stiffness[k] = all.c[k] * iv;
@@ -122,8 +129,8 @@ class StreamedForces {
   }
 
  private:
-  /// One body's record, in rank order: centre, radius (sphere scenes), velocity, spin. The four-pair
-  /// law loads them two doubles at a time (load_lanes).
+  /// One body's record: centre, radius (sphere scenes), velocity, spin. The four-pair law loads
+  /// them two doubles at a time (load_lanes).
   struct Record {
     double x, y, z, r, vx, vy, vz, wx, wy, wz;
   };
@@ -131,11 +138,29 @@ class StreamedForces {
   struct SphereRecord {
     double ox, oy, oz, r;
   };
-  /// The ranks of a pair's two bodies, or of its two spheres.
+  /// A pair's two bodies as rows of its share, or its two spheres' ranks.
   struct PairRank {
     std::uint32_t a, b;
   };
-  /// One thread's sums (stress as in compute_forces: s_ij -= F_i D_j).
+  /// One thread's share of a step: the pairs [pair_begin, pair_end), whose lower-ranked bodies
+  /// are the ranks [rank_begin, rank_end) it packs and unpacks; then its ghosts, the bodies of
+  /// other shares its pairs reach (ghost_rank_[ghost_begin, ghost_end), in rank order). Its
+  /// records and force rows start at `row`: its own bodies' in rank order, then its ghosts'.
+  /// A thread reads and writes only its share's records and rows while it walks the pairs.
+  struct Share {
+    std::size_t pair_begin = 0, pair_end = 0;
+    std::uint32_t rank_begin = 0, rank_end = 0;
+    std::size_t ghost_begin = 0, ghost_end = 0;
+    std::size_t row = 0;
+    [[nodiscard]] std::size_t own() const noexcept { return rank_end - rank_begin; }
+    [[nodiscard]] std::size_t rows() const noexcept { return own() + ghost_end - ghost_begin; }
+  };
+  /// A share's records and force rows (six per body: force, torque).
+  struct Rows {
+    const Record* rec;
+    double* acc;
+  };
+  /// One share's sums (stress as in compute_forces: s_ij -= F_i D_j).
   struct Partial {
     double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     double c[3] = {0, 0, 0};
@@ -148,47 +173,51 @@ class StreamedForces {
       ovl = std::max(ovl, o.ovl);
     }
   };
-  /// Pairs ahead whose second body's record and force row are fetched. The pairs take about as
-  /// long as a cache line takes from one core to another: on two threads the first thread's pairs
-  /// reach records the second thread has just packed.
+  /// Pairs ahead whose second body's record and force row are fetched (24 steps faster than 8).
   static constexpr std::size_t prefetch_distance = 24;
   /// Pairs ahead whose contacts the first pass fetches (to be written): the list is walked in
   /// order, yet without it the first touch of each contact waits on memory.
   static constexpr std::size_t contact_prefetch = 64;
+  /// A share's first row is a multiple of this, with a spare record at least between shares: no
+  /// cache line holds two shares' records or rows.
+  static constexpr std::size_t share_align = 32;
   struct Context {
     ContactLaw law;
     std::array<double, 3> L, ed;
     double h;
   };
 
-  /// The rank-ordered indices, when the list (or the scene) is not the one they were made for.
-  void prepare(const Bodies& B, const Spheres& S, const NeighborList& NL) {
+  /// The shares and the pairs' rows, when the list, the scene or the thread count is not the
+  /// one they were made for.
+  void prepare(const Bodies& B, const Spheres& S, const NeighborList& NL, int threads) {
     if (NL.revision == revision_ && NL.pairs.data() == pairs_at_ &&
-        NL.pairs.size() == pair_rank_.size() && B.size() == state_.size() &&
-        S.size() == sphere_count_ && B.clumps == clumps_)
+        NL.pairs.size() == pair_row_.size() && B.size() == body_of_rank_.size() &&
+        S.size() == sphere_count_ && B.clumps == clumps_ &&
+        shares_.size() == static_cast<std::size_t>(threads))
       return;
-    const std::size_t nb = B.size(), ns = S.size();
+    const std::size_t nb = B.size(), ns = S.size(), np = NL.pairs.size();
     const std::uint32_t* body_rank = NL.body_rank.data();
+    body_of_rank_.resize(nb);
+    for (std::size_t i = 0; i < nb; ++i)
+      body_of_rank_[body_rank[i]] = static_cast<std::uint32_t>(i);
     sphere_rank_.assign(B.clumps ? ns : 0, 0);
     if (B.clumps) {
-      std::vector<std::uint32_t> body_of_rank(nb);
-      for (std::size_t i = 0; i < nb; ++i)
-        body_of_rank[body_rank[i]] = static_cast<std::uint32_t>(i);
       std::uint32_t next = 0;
       for (std::size_t r = 0; r < nb; ++r) {
-        const std::uint32_t i = body_of_rank[r];
+        const std::uint32_t i = body_of_rank_[r];
         for (std::uint32_t s = B.sphere_begin[i]; s < B.sphere_begin[i] + B.sphere_count[i]; ++s)
           sphere_rank_[s] = next++;
       }
     }
-    pair_rank_.resize(NL.pairs.size());
-    pair_sphere_rank_.resize(B.clumps ? NL.pairs.size() : 0);
-    for (std::size_t p = 0; p < NL.pairs.size(); ++p) {
+    pair_row_.resize(np);  // the bodies' ranks first, their rows below
+    pair_sphere_rank_.resize(B.clumps ? np : 0);
+    for (std::size_t p = 0; p < np; ++p) {
       const Contact& c = NL.pairs[p];
-      pair_rank_[p] = {body_rank[S.body[c.a]], body_rank[S.body[c.b]]};
+      pair_row_[p] = {body_rank[S.body[c.a]], body_rank[S.body[c.b]]};
       if (B.clumps) pair_sphere_rank_[p] = {sphere_rank_[c.a], sphere_rank_[c.b]};
     }
-    state_.resize(nb);
+    split(static_cast<std::size_t>(threads), nb);
+    find_ghosts(nb);
     offsets_.resize(B.clumps ? ns : 0);
     revision_ = NL.revision;
     pairs_at_ = NL.pairs.data();
@@ -196,31 +225,89 @@ class StreamedForces {
     clumps_ = B.clumps;
   }
 
-  /// The bodies' (and, with clumps, the spheres') records in rank order (inside a parallel
-  /// region: each thread a share of the bodies).
-  void pack(const Bodies& B, const Spheres& S, const std::uint32_t* rank) {
-    const auto nb = static_cast<std::int64_t>(B.size());
-    Record* st = state_.data();
-    const bool clumps = B.clumps;
-#pragma omp for schedule(static)
-    for (std::int64_t ii = 0; ii < nb; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      Record& q = st[rank[i]];
-      q.x = B.x[i];
-      q.y = B.y[i];
-      q.z = B.z[i];
-      q.vx = B.vx[i];
-      q.vy = B.vy[i];
-      q.vz = B.vz[i];
-      q.wx = B.wx[i];
-      q.wy = B.wy[i];
-      q.wz = B.wz[i];
-      q.r = clumps ? 0.0 : S.radius[i];
+  /// The shares' pairs and bodies: about as many pairs each, split where the pairs' lower rank
+  /// changes (the list is in the order of it), so each body is packed and unpacked by one share.
+  void split(std::size_t threads, std::size_t nb) {
+    const std::size_t np = pair_row_.size();
+    auto lower = [this](std::size_t p) { return std::min(pair_row_[p].a, pair_row_[p].b); };
+    std::vector<std::size_t> at(threads + 1, np);
+    at[0] = 0;
+    for (std::size_t t = 1; t < threads; ++t) {
+      std::size_t p = std::max(at[t - 1], np * t / threads);
+      while (p > 0 && p < np && lower(p) == lower(p - 1)) ++p;
+      at[t] = p;
     }
-    if (!clumps) return;
+    shares_.assign(threads, Share{});
+    for (std::size_t t = 0; t < threads; ++t) {
+      Share& sh = shares_[t];
+      sh.pair_begin = at[t];
+      sh.pair_end = at[t + 1];
+      sh.rank_begin = t == 0 ? 0 : at[t] < np ? lower(at[t]) : static_cast<std::uint32_t>(nb);
+    }
+    for (std::size_t t = 0; t < threads; ++t)
+      shares_[t].rank_end =
+          t + 1 < threads ? shares_[t + 1].rank_begin : static_cast<std::uint32_t>(nb);
+  }
+
+  /// Each share's ghosts (the ranks outside its own its pairs reach), its rows and the rows its
+  /// pairs' bodies have in it.
+  void find_ghosts(std::size_t nb) {
+    constexpr std::uint32_t none = 0xffffffffU;
+    std::vector<std::uint32_t> slot(nb, none);
+    ghost_rank_.clear();
+    std::size_t row = 0;
+    for (Share& sh : shares_) {
+      sh.ghost_begin = ghost_rank_.size();
+      auto outside = [&sh](std::uint32_t r) { return r < sh.rank_begin || r >= sh.rank_end; };
+      for (std::size_t p = sh.pair_begin; p < sh.pair_end; ++p)
+        for (const std::uint32_t r : {pair_row_[p].a, pair_row_[p].b})
+          if (outside(r) && slot[r] == none) {
+            slot[r] = 0;
+            ghost_rank_.push_back(r);
+          }
+      sh.ghost_end = ghost_rank_.size();
+      const auto g0 = static_cast<std::ptrdiff_t>(sh.ghost_begin);
+      std::sort(ghost_rank_.begin() + g0, ghost_rank_.end());
+      for (std::size_t g = sh.ghost_begin; g < sh.ghost_end; ++g)
+        slot[ghost_rank_[g]] = static_cast<std::uint32_t>(sh.own() + g - sh.ghost_begin);
+      auto local = [&](std::uint32_t r) { return outside(r) ? slot[r] : r - sh.rank_begin; };
+      for (std::size_t p = sh.pair_begin; p < sh.pair_end; ++p)
+        pair_row_[p] = {local(pair_row_[p].a), local(pair_row_[p].b)};
+      for (std::size_t g = sh.ghost_begin; g < sh.ghost_end; ++g) slot[ghost_rank_[g]] = none;
+      sh.row = row;
+      row += (sh.rows() + share_align) / share_align * share_align;
+    }
+    state_.resize(row);
+    acc_.resize(6 * row);
+  }
+
+  /// A share's records: its own bodies' in rank order, then its ghosts'.
+  void pack(const Bodies& B, const Spheres& S, const Share& sh) {
+    Record* st = state_.data() + sh.row;
+    for (std::uint32_t r = sh.rank_begin; r < sh.rank_end; ++r)
+      pack_body(B, S, body_of_rank_[r], st[r - sh.rank_begin]);
+    st += sh.own();
+    for (std::size_t g = sh.ghost_begin; g < sh.ghost_end; ++g)
+      pack_body(B, S, body_of_rank_[ghost_rank_[g]], st[g - sh.ghost_begin]);
+  }
+  [[gnu::always_inline]] static void pack_body(const Bodies& B, const Spheres& S, std::size_t i,
+                                               Record& q) noexcept {
+    q.x = B.x[i];
+    q.y = B.y[i];
+    q.z = B.z[i];
+    q.vx = B.vx[i];
+    q.vy = B.vy[i];
+    q.vz = B.vz[i];
+    q.wx = B.wx[i];
+    q.wy = B.wy[i];
+    q.wz = B.wz[i];
+    q.r = B.clumps ? 0.0 : S.radius[i];
+  }
+  /// A clump scene's sphere records (inside a parallel region: each thread a share of them).
+  void pack_offsets(const Spheres& S) {
     const auto ns = static_cast<std::int64_t>(S.size());
     SphereRecord* so = offsets_.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::int64_t ss = 0; ss < ns; ++ss) {
       const auto s = static_cast<std::size_t>(ss);
       SphereRecord& q = so[sphere_rank_[s]];
@@ -230,37 +317,49 @@ class StreamedForces {
       q.r = S.radius[s];
     }
   }
-  /// Sums the threads' force arrays into the bodies (inside a parallel region).
-  void unpack(Bodies& B, int nt, const std::uint32_t* rank) {
-    const auto nb = static_cast<std::int64_t>(B.size());
-    const std::size_t stride = B.size() * 6;
+  /// The net force and torque of share u's own bodies into the bodies: its rows, then the
+  /// other shares' ghost rows of them in share order (every share's pairs walked).
+  void unpack(Bodies& B, std::size_t u) {
+    const Share& sh = shares_[u];
     const double* acc = acc_.data();
-#pragma omp for schedule(static)
-    for (std::int64_t ii = 0; ii < nb; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      const double* a = acc + 6 * static_cast<std::size_t>(rank[i]);
-      double f[6] = {a[0], a[1], a[2], a[3], a[4], a[5]};
-      for (int t = 1; t < nt; ++t) {
-        const double* o = a + static_cast<std::size_t>(t) * stride;
-        for (std::size_t k = 0; k < 6; ++k) f[k] += o[k];
+    auto put = [&B](std::size_t i, const double* a) {
+      B.fx[i] = a[0];
+      B.fy[i] = a[1];
+      B.fz[i] = a[2];
+      B.tx[i] = a[3];
+      B.ty[i] = a[4];
+      B.tz[i] = a[5];
+    };
+    for (std::uint32_t r = sh.rank_begin; r < sh.rank_end; ++r)
+      put(body_of_rank_[r], acc + 6 * (sh.row + r - sh.rank_begin));
+    for (const Share& o : shares_) {
+      if (&o == &sh || o.ghost_begin == o.ghost_end) continue;
+      const std::uint32_t* g0 = ghost_rank_.data() + o.ghost_begin;
+      const std::uint32_t* g1 = ghost_rank_.data() + o.ghost_end;
+      const std::uint32_t* from = std::lower_bound(g0, g1, sh.rank_begin);
+      const std::uint32_t* to = std::lower_bound(from, g1, sh.rank_end);
+      for (const std::uint32_t* g = from; g < to; ++g) {
+        const std::size_t i = body_of_rank_[*g];
+        const double* a = acc + 6 * (o.row + o.own() + static_cast<std::size_t>(g - g0));
+        B.fx[i] += a[0];
+        B.fy[i] += a[1];
+        B.fz[i] += a[2];
+        B.tx[i] += a[3];
+        B.ty[i] += a[4];
+        B.tz[i] += a[5];
       }
-      B.fx[i] = f[0];
-      B.fy[i] = f[1];
-      B.fz[i] = f[2];
-      B.tx[i] = f[3];
-      B.ty[i] = f[4];
-      B.tz[i] = f[5];
     }
   }
 
   /// What the law needs of one pair, read from the records.
   template <bool Clumps>
   [[gnu::always_inline]] PairKinematics kinematics(const Context& cx, const Contact& c,
-                                                   std::size_t p, double (&oa)[3],
+                                                   std::size_t p, const Record* rec,
+                                                   double (&oa)[3],
                                                    double (&ob)[3]) const noexcept {
-    const PairRank& q = pair_rank_[p];
-    const Record& A = state_[q.a];
-    const Record& Bq = state_[q.b];
+    const PairRank& q = pair_row_[p];
+    const Record& A = rec[q.a];
+    const Record& Bq = rec[q.b];
     PairKinematics k;
     k.branch = contact_branch(c, {A.x, A.y, A.z}, {Bq.x, Bq.y, Bq.z}, cx.L);
     if constexpr (Clumps) {
@@ -328,26 +427,26 @@ class StreamedForces {
 
   /// The pairs [p0, p1): the law, the contact state, the sums and the body forces.
   template <bool Clumps>
-  void pair_range(const Context& cx, Contact* P, std::size_t p0, std::size_t p1, double* acc,
+  void pair_range(const Context& cx, Contact* P, std::size_t p0, std::size_t p1, const Rows& rows,
                   Partial& part) const {
     std::size_t p = p0;
 #ifdef GAPSTIFF_DEM_AVX2
-    if (vectorised()) p = four_pair_range<Clumps>(cx, P, p0, p1, acc, part);
+    if (vectorised()) p = four_pair_range<Clumps>(cx, P, p0, p1, rows, part);
 #endif
-    for (; p < p1; ++p) scalar_pair<Clumps>(cx, P, p, acc, part);
+    for (; p < p1; ++p) scalar_pair<Clumps>(cx, P, p, rows, part);
   }
 
   /// Pair p by the scalar law: its state, and its sums and body forces where it touches.
   template <bool Clumps>
-  [[gnu::always_inline]] void scalar_pair(const Context& cx, Contact* P, std::size_t p, double* acc,
-                                          Partial& part) const {
+  [[gnu::always_inline]] void scalar_pair(const Context& cx, Contact* P, std::size_t p,
+                                          const Rows& rows, Partial& part) const {
     Contact& c = P[p];
     double oa[3], ob[3];
-    const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
+    const PairKinematics k = kinematics<Clumps>(cx, c, p, rows.rec, oa, ob);
     const PairForce f = cx.law.update_contact(k, cx.h, c);
     if (f.touching)
       add_pair(c, k.branch, k.radius_a, k.radius_b, k.offset_a, k.offset_b, f.stiffness.kn,
-               f.stiffness.kt, pair_rank_[p], acc, part);
+               f.stiffness.kt, pair_row_[p], rows.acc, part);
   }
 
   /// What the law takes first of a touching pair, found by the first test: |d|, 1 / |d| and
@@ -361,9 +460,9 @@ class StreamedForces {
   /// on the outcome: whether a pair touches follows no pattern the CPU could predict.
   template <bool Clumps>
   [[gnu::always_inline]] bool pair_apart(const Context& cx, Contact& c, std::size_t p,
-                                         Lead& lead) const noexcept {
+                                         const Record* rec, Lead& lead) const noexcept {
     double oa[3], ob[3];
-    const PairKinematics k = kinematics<Clumps>(cx, c, p, oa, ob);
+    const PairKinematics k = kinematics<Clumps>(cx, c, p, rec, oa, ob);
     const ContactLaw::Separation sep = ContactLaw::separation(k);
     const bool away = sep.d2 >= sep.rs * sep.rs;
     lead.dist = std::sqrt(sep.d2);
@@ -434,14 +533,14 @@ class StreamedForces {
     const double* A[4];
     const double* B[4];
   };
-  [[nodiscard, gnu::always_inline]] FourPairs lanes_of(Contact* P,
-                                                       const std::size_t (&pj)[4]) const noexcept {
+  [[nodiscard, gnu::always_inline]] FourPairs lanes_of(Contact* P, const std::size_t (&pj)[4],
+                                                       const Record* rec) const noexcept {
     FourPairs l;
     for (std::size_t j = 0; j < 4; ++j) {
       l.c[j] = P + pj[j];
-      l.q[j] = pair_rank_[pj[j]];
-      l.A[j] = &state_[l.q[j].a].x;
-      l.B[j] = &state_[l.q[j].b].x;
+      l.q[j] = pair_row_[pj[j]];
+      l.A[j] = &rec[l.q[j].a].x;
+      l.B[j] = &rec[l.q[j].b].x;
     }
     return l;
   }
@@ -520,9 +619,10 @@ class StreamedForces {
   /// just broken cleared, and their Lead. Returns the touching ones as bits (pair p + j at bit j).
   template <bool Clumps>
   [[gnu::always_inline]] __attribute__((target("avx2"))) unsigned four_apart(
-      const Context& cx, Contact* P, std::size_t p, LaneLead& lead) const noexcept {
+      const Context& cx, Contact* P, std::size_t p, const Record* rec,
+      LaneLead& lead) const noexcept {
     const std::size_t pj[4] = {p, p + 1, p + 2, p + 3};
-    const FourPairs l = lanes_of(P, pj);
+    const FourPairs l = lanes_of(P, pj, rec);
     const LaneGeometry g = lane_geometry<Clumps>(cx, l, pj);
     const v4 rs = g.ra + g.rb;
     const v4 d2 = g.d[0] * g.d[0] + g.d[1] * g.d[1] + g.d[2] * g.d[2];
@@ -553,7 +653,8 @@ class StreamedForces {
   template <bool Clumps>
   __attribute__((target("avx2"))) std::size_t four_pair_range(const Context& cx, Contact* P,
                                                               std::size_t p0, std::size_t p1,
-                                                              double* acc, Partial& part) const {
+                                                              const Rows& rows,
+                                                              Partial& part) const {
     LaneSums sums{};
     Waiting waiting;
     for (std::size_t b0 = p0; b0 < p1; b0 += block_pairs) {
@@ -562,9 +663,9 @@ class StreamedForces {
       for (; p + 4 <= b1; p += 4) {
         for (std::size_t j = 0; j < 4; ++j)
           if (p + j + prefetch_distance < p1) {
-            const PairRank& ahead = pair_rank_[p + j + prefetch_distance];
-            __builtin_prefetch(&state_[ahead.b]);
-            __builtin_prefetch(acc + 6 * static_cast<std::size_t>(ahead.b));
+            const PairRank& ahead = pair_row_[p + j + prefetch_distance];
+            __builtin_prefetch(rows.rec + ahead.b);
+            __builtin_prefetch(rows.acc + 6 * static_cast<std::size_t>(ahead.b));
           }
         if (p + contact_prefetch + 4 <= p1) {
           const auto* ahead = reinterpret_cast<const char*>(P + p + contact_prefetch);
@@ -572,23 +673,23 @@ class StreamedForces {
             __builtin_prefetch(ahead + k, 1);
         }
         LaneLead lead;
-        const unsigned touch = four_apart<Clumps>(cx, P, p, lead);
+        const unsigned touch = four_apart<Clumps>(cx, P, p, rows.rec, lead);
         for (std::size_t j = 0; j < 4; ++j)
           waiting.offer(p + j, Lead{lead.dist[j], lead.inv[j], lead.Rs[j]},
                         ((touch >> j) & 1u) != 0);
       }
       for (; p < b1; ++p) {
         Lead lead;
-        const bool away = pair_apart<Clumps>(cx, P[p], p, lead);
+        const bool away = pair_apart<Clumps>(cx, P[p], p, rows.rec, lead);
         waiting.offer(p, lead, !away);
       }
       std::size_t k = 0;
       for (; k + 4 <= waiting.count; k += 4)
-        four_pairs<Clumps>(cx, P, waiting.pair + k, waiting.lanes(k), acc, sums);
+        four_pairs<Clumps>(cx, P, waiting.pair + k, waiting.lanes(k), rows, sums);
       waiting.drop(k);
     }
     for (std::size_t k = 0; k < waiting.count; ++k)
-      scalar_pair<Clumps>(cx, P, waiting.pair[k], acc, part);
+      scalar_pair<Clumps>(cx, P, waiting.pair[k], rows, part);
     for (int j = 0; j < 4; ++j) {  // the lanes' sums, in lane order
       for (std::size_t k = 0; k < 9; ++k) part.s[k] += sums.stress[k][j];
       for (std::size_t k = 0; k < 3; ++k) part.c[k] += sums.axis[k][j];
@@ -604,12 +705,12 @@ class StreamedForces {
   /// then each pair's state, sums and body forces in pair order.
   template <bool Clumps>
   [[gnu::always_inline]] __attribute__((target("avx2"))) void four_pairs(
-      const Context& cx, Contact* P, const std::size_t* ix, const LaneLead& lead, double* acc,
+      const Context& cx, Contact* P, const std::size_t* ix, const LaneLead& lead, const Rows& rows,
       LaneSums& sums) const {
     const double knr = cx.law.normal_per_root(), ktr = cx.law.tangential_per_root();
     const double mu = cx.law.friction(), h = cx.h;
     const std::size_t pj[4] = {ix[0], ix[1], ix[2], ix[3]};
-    const FourPairs l = lanes_of(P, pj);
+    const FourPairs l = lanes_of(P, pj, rows.rec);
     const LaneGeometry g = lane_geometry<Clumps>(cx, l, pj);
     const v4(&D)[3] = g.D;
     const v4(&d)[3] = g.d;
@@ -710,8 +811,8 @@ class StreamedForces {
       for (std::size_t k = 0; k < 4; ++k) _mm_storeu_pd(cs[u] + 2 * k, lane(state[k], j));
       l.c[u]->sliding = static_cast<std::uint8_t>((slides >> u) & 1u);
       if (((pushes >> u) & 1u) == 0) continue;
-      double* fa = acc + 6 * static_cast<std::size_t>(l.q[u].a);
-      double* fb = acc + 6 * static_cast<std::size_t>(l.q[u].b);
+      double* fa = rows.acc + 6 * static_cast<std::size_t>(l.q[u].a);
+      double* fb = rows.acc + 6 * static_cast<std::size_t>(l.q[u].b);
       for (std::size_t k = 0; k < 3; ++k)
         _mm_storeu_pd(fa + 2 * k, _mm_add_pd(_mm_loadu_pd(fa + 2 * k), lane(on_a[k], j)));
       for (std::size_t k = 0; k < 3; ++k)
@@ -723,8 +824,9 @@ class StreamedForces {
   std::vector<Record> state_;
   std::vector<SphereRecord> offsets_;
   std::vector<double> acc_;
-  std::vector<PairRank> pair_rank_, pair_sphere_rank_;
-  std::vector<std::uint32_t> sphere_rank_;
+  std::vector<PairRank> pair_row_, pair_sphere_rank_;
+  std::vector<std::uint32_t> sphere_rank_, body_of_rank_, ghost_rank_;
+  std::vector<Share> shares_;
   std::vector<Partial> parts_;
   std::uint64_t revision_ = 0;
   const Contact* pairs_at_ = nullptr;
