@@ -167,6 +167,18 @@ double largest_difference_over(Simulation fast, int steps, bool vector) {
   return worst;
 }
 
+/// largest_difference_over (60 steps, the four-pair law) on two and on three threads, where the
+/// pairs are split into shares with ghosts: below 1e-12 on each.
+void check_on_more_threads(const Simulation& s) {
+  for (int threads : {2, 3}) {
+    set_threads(threads);
+    const double d = largest_difference_over(s, 60, true);
+    set_threads(1);
+    INFO(threads << " threads");
+    CHECK(d < 1e-12);
+  }
+}
+
 /// The whole state after `steps` steps of the streamed loop on `threads` threads.
 std::vector<double> state_after(Simulation s, int steps, int threads) {
   set_threads(threads);
@@ -197,15 +209,7 @@ TEST_CASE("Streamed force loop = reference loop on a sphere packing over 400 she
   set_threads(1);
   SECTION("one thread, the four-pair law") { CHECK(largest_difference_over(s, 400, true) < 1e-12); }
   SECTION("one thread, the scalar law") { CHECK(largest_difference_over(s, 400, false) < 1e-12); }
-  SECTION("two and three threads (their shares' ghosts)") {
-    for (int threads : {2, 3}) {
-      set_threads(threads);
-      const double d = largest_difference_over(s, 60, true);
-      set_threads(1);
-      INFO(threads << " threads");
-      CHECK(d < 1e-12);
-    }
-  }
+  SECTION("two and three threads (their shares' ghosts)") { check_on_more_threads(s); }
 }
 
 TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 250 sheared steps") {
@@ -213,15 +217,7 @@ TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 25
   const Simulation s = sheared_mixture();
   REQUIRE(s.bodies.clumps);
   SECTION("one thread") { CHECK(largest_difference_over(s, 250, true) < 1e-12); }
-  SECTION("two and three threads (their shares' ghosts)") {
-    for (int threads : {2, 3}) {
-      set_threads(threads);
-      const double d = largest_difference_over(s, 60, true);
-      set_threads(1);
-      INFO(threads << " threads");
-      CHECK(d < 1e-12);
-    }
-  }
+  SECTION("two and three threads (their shares' ghosts)") { check_on_more_threads(s); }
 }
 
 TEST_CASE("A streamed run is bit-reproducible for a thread count") {
