@@ -173,7 +173,7 @@ class StreamedForces {
       ovl = std::max(ovl, o.ovl);
     }
   };
-  /// Pairs ahead whose second body's record and force row are fetched (24 steps faster than 8).
+  /// Pairs ahead whose second body's record and force row are fetched (24 measured faster than 8).
   static constexpr std::size_t prefetch_distance = 24;
   /// Pairs ahead whose contacts the first pass fetches (to be written): the list is walked in
   /// order, yet without it the first touch of each contact waits on memory.
@@ -262,7 +262,7 @@ class StreamedForces {
       for (std::size_t p = sh.pair_begin; p < sh.pair_end; ++p)
         for (const std::uint32_t r : {pair_row_[p].a, pair_row_[p].b})
           if (outside(r) && slot[r] == none) {
-            slot[r] = 0;
+            slot[r] = 0;  // seen; its row is set below
             ghost_rank_.push_back(r);
           }
       sh.ghost_end = ghost_rank_.size();
