@@ -322,16 +322,13 @@ class StreamedForces {
   void unpack(Bodies& B, std::size_t u) {
     const Share& sh = shares_[u];
     const double* acc = acc_.data();
-    auto put = [&B](std::size_t i, const double* a) {
-      B.fx[i] = a[0];
-      B.fy[i] = a[1];
-      B.fz[i] = a[2];
-      B.tx[i] = a[3];
-      B.ty[i] = a[4];
-      B.tz[i] = a[5];
-    };
-    for (std::uint32_t r = sh.rank_begin; r < sh.rank_end; ++r)
-      put(body_of_rank_[r], acc + 6 * (sh.row + r - sh.rank_begin));
+    double* const f[6] = {B.fx.data(), B.fy.data(), B.fz.data(),
+                          B.tx.data(), B.ty.data(), B.tz.data()};
+    for (std::uint32_t r = sh.rank_begin; r < sh.rank_end; ++r) {
+      const std::size_t i = body_of_rank_[r];
+      const double* a = acc + 6 * (sh.row + r - sh.rank_begin);
+      for (std::size_t k = 0; k < 6; ++k) f[k][i] = a[k];
+    }
     for (const Share& o : shares_) {
       if (&o == &sh || o.ghost_begin == o.ghost_end) continue;
       const std::uint32_t* g0 = ghost_rank_.data() + o.ghost_begin;
@@ -341,12 +338,7 @@ class StreamedForces {
       for (const std::uint32_t* g = from; g < to; ++g) {
         const std::size_t i = body_of_rank_[*g];
         const double* a = acc + 6 * (o.row + o.own() + static_cast<std::size_t>(g - g0));
-        B.fx[i] += a[0];
-        B.fy[i] += a[1];
-        B.fz[i] += a[2];
-        B.tx[i] += a[3];
-        B.ty[i] += a[4];
-        B.tz[i] += a[5];
+        for (std::size_t k = 0; k < 6; ++k) f[k][i] += a[k];
       }
     }
   }
