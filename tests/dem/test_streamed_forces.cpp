@@ -5,7 +5,8 @@
 // on a LAMMPS-written sphere packing and on the same packing with natural aggregates (clumps);
 // and the same run twice gives the same bits, as do the integration four spheres at a time and
 // one at a time. Renumbering the bodies along the curve moves every body with its contact state,
-// and a step after it gives them the motion they have numbered as built (to round-off).
+// and a step after it gives them the motion they have numbered as built (to round-off), as does
+// splitting the list into the threads' shares with each share's ghosts numbered first.
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
@@ -18,6 +19,7 @@
 #include "gapstiff/dem/aggregates.hpp"
 #include "gapstiff/dem/clump.hpp"
 #include "gapstiff/dem/lammps_io.hpp"
+#include "gapstiff/dem/pair_shares.hpp"
 #include "gapstiff/dem/protocol.hpp"
 #include "gapstiff/dem/scene.hpp"
 #include "gapstiff/dem/simd.hpp"
@@ -210,6 +212,12 @@ TEST_CASE("Streamed force loop = reference loop on a sphere packing over 400 she
   SECTION("one thread, the four-pair law") { CHECK(largest_difference_over(s, 400, true) < 1e-12); }
   SECTION("one thread, the scalar law") { CHECK(largest_difference_over(s, 400, false) < 1e-12); }
   SECTION("two and three threads (their shares' ghosts)") { check_on_more_threads(s); }
+  SECTION(
+      "two and three threads, the bodies renumbered at each build (each share's ghosts first)") {
+    Simulation renumbered = s;
+    renumbered.neighbors.renumber_bodies = true;
+    check_on_more_threads(renumbered);
+  }
 }
 
 TEST_CASE("Streamed force loop = reference loop on a packing with clumps over 250 sheared steps") {
@@ -369,6 +377,38 @@ TEST_CASE("Renumbering the bodies along the curve moves every body with its cont
   CHECK(with_force > 100);
 }
 
+namespace {
+/// A step of `renumbered` against one of `original` (the same scene numbered otherwise): the
+/// largest difference of a body's force, torque and position and of the stress from those of the
+/// body at its place in `original`, over the scale of largest_difference; 1 where a body has none.
+double motion_difference(Simulation renumbered, Simulation original) {
+  const std::vector<long> from = same_place(renumbered, original);
+  if (std::count(from.begin(), from.end(), -1L) != 0) return 1.0;
+  original.step();
+  renumbered.step();
+  const double F = largest_contact_force(original), L = original.cell.length[0];
+  const Bodies &R = renumbered.bodies, &O = original.bodies;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < R.size(); ++k) {
+    const auto i = static_cast<std::size_t>(from[k]);
+    for (auto [x, y, scale] : {std::array{R.fx[k], O.fx[i], F},
+                               {R.fy[k], O.fy[i], F},
+                               {R.fz[k], O.fz[i], F},
+                               {R.tx[k], O.tx[i], F * L},
+                               {R.ty[k], O.ty[i], F * L},
+                               {R.tz[k], O.tz[i], F * L},
+                               {R.x[k], O.x[i], L},
+                               {R.y[k], O.y[i], L},
+                               {R.z[k], O.z[i], L}})
+      worst = std::max(worst, std::abs(x - y) / scale);
+  }
+  const double V = original.cell.volume();
+  for (std::size_t k = 0; k < 9; ++k)
+    worst = std::max(worst, std::abs(renumbered.stress[k] - original.stress[k]) * V / (F * L));
+  return worst;
+}
+}  // namespace
+
 TEST_CASE("After a renumbering a step gives every body the motion it has numbered as built") {
   Simulation original = sheared_spheres();
   double worst = 0.0;
@@ -379,30 +419,67 @@ TEST_CASE("After a renumbering a step gives every body the motion it has numbere
     renumbered.neighbors.renumber_bodies = true;
     renumbered.neighbors.build(renumbered.cell, renumbered.bodies, renumbered.spheres);
     REQUIRE(renumbered.neighbors.renumberings == 1);
-    const std::vector<long> from = same_place(renumbered, original);
-    REQUIRE(std::count(from.begin(), from.end(), -1L) == 0);
-    Simulation once = original;
-    once.step();
-    renumbered.step();
-    const double F = largest_contact_force(once), L = once.cell.length[0];
-    const Bodies &R = renumbered.bodies, &O = once.bodies;
-    for (std::size_t k = 0; k < R.size(); ++k) {
-      const auto i = static_cast<std::size_t>(from[k]);
-      for (auto [x, y, scale] : {std::array{R.fx[k], O.fx[i], F},
-                                 {R.fy[k], O.fy[i], F},
-                                 {R.fz[k], O.fz[i], F},
-                                 {R.tx[k], O.tx[i], F * L},
-                                 {R.ty[k], O.ty[i], F * L},
-                                 {R.tz[k], O.tz[i], F * L},
-                                 {R.x[k], O.x[i], L},
-                                 {R.y[k], O.y[i], L},
-                                 {R.z[k], O.z[i], L}})
-        worst = std::max(worst, std::abs(x - y) / scale);
-    }
-    const double V = once.cell.volume();
-    for (std::size_t k = 0; k < 9; ++k)
-      worst = std::max(worst, std::abs(renumbered.stress[k] - once.stress[k]) * V / (F * L));
+    worst = std::max(worst, motion_difference(renumbered, original));
   }
   INFO("largest difference " << worst << " of the scale");
   CHECK(worst < 1e-12);
+}
+
+TEST_CASE("Splitting the list into shares numbers each share's ghosts first") {
+  Simulation along = sheared_spheres();
+  along.run(100);  // tangential forces and sliding contacts
+  along.neighbors.renumber_bodies = true;
+  along.neighbors.build(along.cell, along.bodies, along.spheres);
+  const std::size_t nb = along.bodies.size(), np = along.neighbors.pairs.size();
+  for (std::size_t threads : {2, 3}) {
+    INFO(threads << " shares");
+    Simulation split = along;
+    split.neighbors.split_into_shares(split.cell, split.bodies, split.spheres, threads);
+    const NeighborList& NL = split.neighbors;
+    const PairShares& sh = NL.shares;
+    REQUIRE(sh.count() == threads);
+    CHECK(NL.shares_revision == NL.revision);
+    CHECK((sh.pair_at.front() == 0 && sh.pair_at.back() == np));
+    CHECK((sh.rank_at.front() == 0 && sh.rank_at.back() == nb));
+    std::size_t in_place = 0;
+    for (std::size_t i = 0; i < nb; ++i) in_place += NL.body_rank[i] == i ? 1 : 0;
+    CHECK(in_place == nb);  // body i has rank i
+    // each share's pairs have their lower body among its ranks; the bodies of later shares they
+    // reach are the first of those shares' ranks
+    std::vector<char> reached(nb, 0);
+    std::size_t outside = 0;
+    for (std::size_t t = 0; t < threads; ++t) {
+      CHECK(sh.pair_at[t + 1] - sh.pair_at[t] > np / threads / 2);
+      for (std::size_t p = sh.pair_at[t]; p < sh.pair_at[t + 1]; ++p) {
+        const Contact& c = NL.pairs[p];
+        const std::uint32_t lo = std::min(c.a, c.b), hi = std::max(c.a, c.b);
+        outside += (lo < sh.rank_at[t] || lo >= sh.rank_at[t + 1]) ? 1 : 0;
+        if (hi >= sh.rank_at[t + 1]) reached[hi] = 1;
+      }
+    }
+    CHECK(outside == 0);
+    for (std::size_t t = 1; t < threads; ++t) {
+      const auto first = reached.begin() + sh.rank_at[t], end = reached.begin() + sh.rank_at[t + 1];
+      const auto ghosts = std::count(first, end, 1);
+      INFO("share " << t << ": " << ghosts << " bodies reached from earlier shares");
+      CHECK(ghosts > 0);
+      CHECK(std::count(first, first + ghosts, 1) == ghosts);
+    }
+    // the renumbering moves every body with its contacts, and the rebuild criterion with them
+    CHECK(motion_difference(split, along) < 1e-12);
+    const std::vector<long> from = same_place(split, along);
+    std::size_t moved = 0;
+    for (std::size_t k = 0; k < nb; ++k) moved += from[k] != static_cast<long>(k) ? 1 : 0;
+    CHECK(moved > 0);
+    const double skin = NL.skin;
+    for (const double push : {0.4 * skin, 0.6 * skin}) {
+      Simulation a = along, b = split;
+      const std::size_t k = sh.rank_at[1];  // the first ghost of share 1, moved
+      a.bodies.x[static_cast<std::size_t>(from[k])] += push;
+      b.bodies.x[k] += push;
+      INFO("a body moved by " << push / skin << " skin");
+      CHECK(a.neighbors.needs_rebuild(a.cell, a.bodies, a.spheres) == push > 0.5 * skin);
+      CHECK(b.neighbors.needs_rebuild(b.cell, b.bodies, b.spheres) == push > 0.5 * skin);
+    }
+  }
 }

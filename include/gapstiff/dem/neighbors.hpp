@@ -21,6 +21,8 @@
 /// would otherwise send every pair to two random places in memory). The bodies themselves keep
 /// their indices, unless renumber_bodies asks to renumber them along the curve (body_order.hpp):
 /// then body i is the i-th along it, and the threads of a step share little memory.
+/// split_into_shares splits the list into the threads' shares (pair_shares.hpp) and, in a
+/// renumbered scene, numbers each share's bodies that earlier shares' pairs reach first.
 #pragma once
 
 #include <algorithm>
@@ -35,6 +37,7 @@
 
 #include "gapstiff/dem/body_order.hpp"
 #include "gapstiff/dem/cell.hpp"
+#include "gapstiff/dem/pair_shares.hpp"
 #include "gapstiff/dem/particles.hpp"
 #include "gapstiff/dem/threads.hpp"
 #include "gapstiff/errors.hpp"
@@ -85,6 +88,10 @@ class NeighborList {
   /// bodies held across a build then name other bodies.
   bool renumber_bodies = false;
   std::uint64_t renumberings = 0;  ///< builds that renumbered the bodies
+  /// The threads' shares of the list split_into_shares made (pair_shares.hpp), for the list of
+  /// revision shares_revision.
+  PairShares shares;
+  std::uint64_t shares_revision = 0;
 
   /// Bytes held between builds: the list, the ranks, the positions of the last build, the
   /// search's lists and the incidence where index_by_body() made it (vector capacities). A
@@ -96,7 +103,7 @@ class NeighborList {
     for (const auto& f : found_) found += b(f);
     return found + b(pairs) + b(body_offset) + b(body_entries) + b(body_rank) + b(rank_key_) +
            b(px_) + b(py_) + b(pz_) + b(rx_) + b(ry_) + b(rz_) + b(tmp_r_) + b(head_) + b(next_) +
-           b(cidx_) + b(large_) + b(history_);
+           b(cidx_) + b(large_) + b(history_) + b(shares.pair_at) + b(shares.rank_at);
   }
 
   /// Makes body_offset / body_entries the incidence of the current pairs (once per build).
@@ -125,6 +132,7 @@ class NeighborList {
   void build(const PeriodicCell& cell, Bodies& B, Spheres& S) {
     wrap_into_cell(cell, B);
     const bool along_curve = renumber_bodies && spheres_are_bodies(B, S);
+    numbered_along_curve_ = along_curve;
     if (along_curve) renumber_along_curve(cell, B, S);
     record_positions(B, S, px_, py_, pz_);
     if (S.size() == 0) {
@@ -143,10 +151,46 @@ class NeighborList {
     finish(cell, B, S);
   }
 
+  /// Splits the list into `threads` shares (split_pairs, into `shares`). Where the last build
+  /// numbered the bodies along the curve, renumbers each share's bodies so that those the pairs
+  /// of earlier shares reach (their ghosts in streamed_forces.hpp) come first, in rank order,
+  /// then the others: the lines of them another thread reads are then few and contiguous. The
+  /// pairs follow, in the order of the new ranks; each share keeps its pairs and its ranks.
+  void split_into_shares(const PeriodicCell& cell, Bodies& B, Spheres& S, std::size_t threads) {
+    const std::size_t nb = B.size(), np = pairs.size();
+    const std::uint32_t* sb = S.body.data();
+    const std::uint32_t* rk = body_rank.data();
+    auto lower = [&](std::size_t p) { return std::min(rk[sb[pairs[p].a]], rk[sb[pairs[p].b]]); };
+    shares = split_pairs(np, nb, threads, lower);
+    shares_revision = revision;
+    if (!numbered_along_curve_ || threads < 2) return;
+    std::vector<char> reached(nb, 0);  // by a pair of an earlier share
+    for (std::size_t t = 0; t + 1 < threads; ++t)
+      for (std::size_t p = shares.pair_at[t]; p < shares.pair_at[t + 1]; ++p)
+        for (const std::uint32_t i : {pairs[p].a, pairs[p].b})
+          if (i >= shares.rank_at[t + 1]) reached[i] = 1;
+    std::vector<std::uint32_t> order;
+    order.reserve(nb);
+    for (std::size_t t = 0; t < threads; ++t)
+      for (const char first : {1, 0})
+        for (std::uint32_t i = shares.rank_at[t]; i < shares.rank_at[t + 1]; ++i)
+          if (reached[i] == first) order.push_back(i);
+    renumber_spheres(B, S, pairs, order);
+    std::vector<double> moved(nb);
+    for (auto* v : {&rx_, &ry_, &rz_}) {
+      for (std::size_t k = 0; k < nb; ++k) moved[k] = (*v)[order[k]];
+      v->swap(moved);
+    }
+    order_along_curve(cell, B, S, true);
+    ++revision;
+    shares_revision = revision;
+  }
+
   /// True when some pair may have come within range since the last build: twice the largest
   /// non-affine sphere displacement plus the affine change of the largest pair range exceeds skin.
-  [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, const Bodies& B,
-                                   const Spheres& S) const {
+  /// The threads take the spheres `split` gives them (thread_range, threads.hpp).
+  [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, const Bodies& B, const Spheres& S,
+                                   const std::vector<std::size_t>& split = {}) const {
     if (builds == 0 || dirty) return true;
     double strain = 0.0;
     std::array<double, 3> f{};
@@ -155,13 +199,16 @@ class NeighborList {
       strain = std::max(strain, std::abs(f[k] - 1.0));
     }
     double m2 = 0.0;
-    const auto ns = static_cast<std::int64_t>(S.size());
-#pragma omp parallel for schedule(static) reduction(max : m2) if (ns >= 4096)
-    for (std::int64_t si = 0; si < ns; ++si) {
-      const auto s = static_cast<std::uint32_t>(si);
-      const auto p = sphere_position(B, S, s);
-      const double dx = p[0] - f[0] * rx_[s], dy = p[1] - f[1] * ry_[s], dz = p[2] - f[2] * rz_[s];
-      m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+    const std::size_t ns = S.size();
+#pragma omp parallel reduction(max : m2) if (ns >= 4096)
+    {
+      const ThreadRange mine = thread_range(split, ns);
+      for (std::size_t s = mine.begin; s < mine.end; ++s) {
+        const auto p = sphere_position(B, S, static_cast<std::uint32_t>(s));
+        const double dx = p[0] - f[0] * rx_[s], dy = p[1] - f[1] * ry_[s],
+                     dz = p[2] - f[2] * rz_[s];
+        m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+      }
     }
     return 2.0 * std::sqrt(m2) + strain * max_range_ > skin;
   }
@@ -551,6 +598,7 @@ class NeighborList {
   }
 
   double max_range_ = 0.0;
+  bool numbered_along_curve_ = false;  ///< the last build numbered the bodies along the curve
   std::array<double, 3> ref_L_{1, 1, 1};
   std::vector<double> px_, py_, pz_, rx_, ry_, rz_, tmp_r_;
   std::vector<std::int32_t> head_, next_, cidx_;

@@ -28,6 +28,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "gapstiff/dem/cell.hpp"
 #include "gapstiff/dem/contact_law.hpp"
@@ -39,6 +40,7 @@
 #include "gapstiff/dem/simd.hpp"
 #include "gapstiff/dem/streamed_forces.hpp"
 #include "gapstiff/dem/tensor.hpp"
+#include "gapstiff/dem/threads.hpp"
 #include "gapstiff/errors.hpp"
 
 namespace gapstiff::dem {
@@ -132,9 +134,7 @@ class Simulation {
   }
 
   void step() {
-    if (neighbors.needs_rebuild(cell, bodies, spheres)) {
-      neighbors.build(cell, bodies, spheres);
-    }
+    if (neighbors.needs_rebuild(cell, bodies, spheres, streamed.body_split())) rebuild_neighbors();
     forces();
     if (fire.on) fire_control();
     const std::array<double, 3> sd{stress[0], stress[4], stress[8]};
@@ -142,6 +142,14 @@ class Simulation {
     integrate();
     ++step_count;
     time += dt;
+  }
+
+  /// Rebuilds the neighbour list and splits it into the streamed loop's shares for the threads it
+  /// will use (NeighborList::split_into_shares: in a renumbered scene each share's ghosts first).
+  void rebuild_neighbors() {
+    neighbors.build(cell, bodies, spheres);
+    const int threads = streamed.threads_for(neighbors.pairs.size());
+    neighbors.split_into_shares(cell, bodies, spheres, static_cast<std::size_t>(threads));
   }
 
   /// Contact forces and torques of every body and the contact state for the current positions, by
@@ -152,7 +160,7 @@ class Simulation {
       gather();
       return;
     }
-    if (neighbors.body_rank.size() != bodies.size()) neighbors.build(cell, bodies, spheres);
+    if (neighbors.body_rank.size() != bodies.size()) rebuild_neighbors();
     const ForceSums f = streamed.compute(cell, bodies, spheres, neighbors, material, dt);
     stress = f.stress;
     axis_stiffness = f.axis_stiffness;
@@ -468,41 +476,47 @@ class Simulation {
     return std::max(std::max(s[0], s[1]), std::max(s[2], s[3]));
   }
 
-  /// The bodies [0, 4 fours) by advance_four_spheres, shared among the threads of the enclosing
-  /// parallel region (no barrier at the end); returns the largest v^2 of this thread's bodies.
+  /// The bodies [begin, begin + 4 fours) by advance_four_spheres; returns their largest v^2.
   template <bool Mixing>
   __attribute__((target("avx2"))) static double advance_in_lanes(const SphereMotion& M,
                                                                  const MotionStep& c,
-                                                                 std::int64_t fours) noexcept {
+                                                                 std::size_t begin,
+                                                                 std::size_t fours) noexcept {
     double vmax2 = 0.0;
-#pragma omp for schedule(static) nowait
-    for (std::int64_t g = 0; g < fours; ++g)
-      vmax2 = std::max(vmax2, advance_four_spheres<Mixing>(M, c, 4 * static_cast<std::size_t>(g)));
+    for (std::size_t g = 0; g < fours; ++g)
+      vmax2 = std::max(vmax2, advance_four_spheres<Mixing>(M, c, begin + 4 * g));
     return vmax2;
   }
 #endif
 
   /// integrate()'s update of sphere scenes without a speed cap, Mixing with FIRE's coefficients;
   /// returns the largest v^2. The same operations per body as advance_bodies; four bodies at a
-  /// time where the CPU has AVX2 (integrate_in_lanes).
+  /// time where the CPU has AVX2 (integrate_in_lanes). Each thread moves the bodies its share of
+  /// the streamed loop packs where that loop splits them by number (StreamedForces::body_split),
+  /// so that a body's lines are written by the one thread that packs them.
   template <bool Mixing>
   double advance_spheres(double h, double al) {
     const SphereMotion M = sphere_motion();
     const MotionStep c{h, al, fire_keep_, fire_mix_, cell.strain_rate};
-    const auto nb = static_cast<std::int64_t>(bodies.size());
-    std::int64_t fours = 0;  // bodies [0, 4 fours) go four at a time
+    const std::size_t nb = bodies.size();
+    bool lanes = false;
 #ifdef GAPSTIFF_DEM_AVX2
-    if (integrate_in_lanes && simd::cpu_has_avx2()) fours = nb / 4;
+    lanes = integrate_in_lanes && simd::cpu_has_avx2();
 #endif
+    const std::vector<std::size_t>& split = streamed.body_split();
     double vmax2 = 0.0;
 #pragma omp parallel reduction(max : vmax2) if (nb >= parallel_min_bodies)
     {
+      const ThreadRange mine = thread_range(split, nb);
+      std::size_t i = mine.begin;
 #ifdef GAPSTIFF_DEM_AVX2
-      vmax2 = std::max(vmax2, advance_in_lanes<Mixing>(M, c, fours));
+      if (lanes) {
+        const std::size_t fours = (mine.end - mine.begin) / 4;
+        vmax2 = std::max(vmax2, advance_in_lanes<Mixing>(M, c, i, fours));
+        i += 4 * fours;
+      }
 #endif
-#pragma omp for schedule(static)
-      for (std::int64_t i = 4 * fours; i < nb; ++i)
-        vmax2 = std::max(vmax2, advance_sphere<Mixing>(M, c, static_cast<std::size_t>(i)));
+      for (; i < mine.end; ++i) vmax2 = std::max(vmax2, advance_sphere<Mixing>(M, c, i));
     }
     return vmax2;
   }

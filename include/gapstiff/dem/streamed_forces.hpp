@@ -16,7 +16,11 @@
 /// (as LAMMPS's ranks hold ghost atoms), and every sum is taken in an order fixed by the pair order
 /// and the thread count, so a run is bit-reproducible for a given build and thread count. On one
 /// thread every body's force and torque is summed in the order of Simulation's reference loop
-/// (compute_forces, then gather).
+/// (compute_forces, then gather). The shares are the list's own where Simulation has split it
+/// (NeighborList::split_into_shares): in a scene renumbered along the curve each share's bodies
+/// that are ghosts of earlier shares are then numbered first, so the lines a thread reads of
+/// another's bodies are few and contiguous, and the integration moves each body on the thread
+/// that packs it (body_split).
 ///
 /// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
@@ -79,8 +83,14 @@ class StreamedForces {
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(state_) + b(offsets_) + b(acc_) + b(pair_row_) + b(pair_sphere_rank_) +
-           b(sphere_rank_) + b(parts_) + b(body_of_rank_) + b(ghost_rank_) + b(shares_);
+           b(sphere_rank_) + b(parts_) + b(body_of_rank_) + b(ghost_rank_) + b(shares_) +
+           b(body_split_);
   }
+
+  /// The bodies each thread of the last compute() packed and unpacked, as thread_range takes them
+  /// (threads.hpp): the first of each share and the body count at the end, where the bodies are
+  /// numbered in rank order (a scene renumbered along the curve); empty otherwise.
+  [[nodiscard]] const std::vector<std::size_t>& body_split() const noexcept { return body_split_; }
 
   /// Contact forces and torques of every body (into B.fx ... B.tz) and the contact state of every
   /// pair (into NL.pairs) for the current positions and velocities over a step h.
@@ -216,8 +226,15 @@ class StreamedForces {
       pair_row_[p] = {body_rank[S.body[c.a]], body_rank[S.body[c.b]]};
       if (B.clumps) pair_sphere_rank_[p] = {sphere_rank_[c.a], sphere_rank_[c.b]};
     }
-    split(static_cast<std::size_t>(threads), nb);
+    split(NL, static_cast<std::size_t>(threads), nb);
     find_ghosts(nb);
+    body_split_.clear();
+    bool numbered = true;
+    for (std::size_t r = 0; r < nb && numbered; ++r) numbered = body_of_rank_[r] == r;
+    if (numbered) {
+      for (const Share& sh : shares_) body_split_.push_back(sh.rank_begin);
+      body_split_.push_back(nb);
+    }
     offsets_.resize(B.clumps ? ns : 0);
     revision_ = NL.revision;
     pairs_at_ = NL.pairs.data();
@@ -225,28 +242,23 @@ class StreamedForces {
     clumps_ = B.clumps;
   }
 
-  /// The shares' pairs and bodies: about as many pairs each, split where the pairs' lower rank
-  /// changes (the list is in the order of it), so each body is packed and unpacked by one share.
-  void split(std::size_t threads, std::size_t nb) {
+  /// The shares' pairs and bodies (split_pairs, pair_shares.hpp): the list's own shares where
+  /// NeighborList::split_into_shares made them for it and this thread count, else split here.
+  void split(const NeighborList& NL, std::size_t threads, std::size_t nb) {
     const std::size_t np = pair_row_.size();
     auto lower = [this](std::size_t p) { return std::min(pair_row_[p].a, pair_row_[p].b); };
-    std::vector<std::size_t> at(threads + 1, np);
-    at[0] = 0;
-    for (std::size_t t = 1; t < threads; ++t) {
-      std::size_t p = std::max(at[t - 1], np * t / threads);
-      while (p > 0 && p < np && lower(p) == lower(p - 1)) ++p;
-      at[t] = p;
-    }
+    const PairShares& made = NL.shares;
+    const bool fits = NL.shares_revision == NL.revision && made.count() == threads &&
+                      made.pair_at.back() == np && made.rank_at.back() == nb;
+    const PairShares at = fits ? made : split_pairs(np, nb, threads, lower);
     shares_.assign(threads, Share{});
     for (std::size_t t = 0; t < threads; ++t) {
       Share& sh = shares_[t];
-      sh.pair_begin = at[t];
-      sh.pair_end = at[t + 1];
-      sh.rank_begin = t == 0 ? 0 : at[t] < np ? lower(at[t]) : static_cast<std::uint32_t>(nb);
+      sh.pair_begin = at.pair_at[t];
+      sh.pair_end = at.pair_at[t + 1];
+      sh.rank_begin = at.rank_at[t];
+      sh.rank_end = at.rank_at[t + 1];
     }
-    for (std::size_t t = 0; t < threads; ++t)
-      shares_[t].rank_end =
-          t + 1 < threads ? shares_[t + 1].rank_begin : static_cast<std::uint32_t>(nb);
   }
 
   /// Each share's ghosts (the ranks outside its own its pairs reach), its rows and the rows its
@@ -819,6 +831,7 @@ class StreamedForces {
   std::vector<PairRank> pair_row_, pair_sphere_rank_;
   std::vector<std::uint32_t> sphere_rank_, body_of_rank_, ghost_rank_;
   std::vector<Share> shares_;
+  std::vector<std::size_t> body_split_;
   std::vector<Partial> parts_;
   std::uint64_t revision_ = 0;
   const Contact* pairs_at_ = nullptr;

@@ -1,8 +1,10 @@
 /// @file
-/// The OpenMP threads a parallel region of the DEM may use.
+/// The OpenMP threads a parallel region of the DEM may use, and the items each of them takes.
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -17,6 +19,26 @@ namespace gapstiff::dem {
 #else
   return 1;
 #endif
+}
+
+/// The items [begin, end) of a loop over n items one thread of a parallel region takes.
+struct ThreadRange {
+  std::size_t begin = 0, end = 0;
+};
+
+/// The calling thread's items of a loop over n items in the enclosing parallel region (the whole
+/// loop outside one): [split[t], split[t + 1]) where `split` holds a bound for each of the
+/// region's threads and n at its end, else the t-th of near-equal runs.
+[[nodiscard]] inline ThreadRange thread_range(const std::vector<std::size_t>& split,
+                                              std::size_t n) noexcept {
+  std::size_t t = 0, nt = 1;
+#ifdef _OPENMP
+  t = static_cast<std::size_t>(omp_get_thread_num());
+  nt = static_cast<std::size_t>(omp_get_num_threads());
+#endif
+  if (split.size() == nt + 1 && split.front() == 0 && split.back() == n)
+    return {split[t], split[t + 1]};
+  return {n * t / nt, n * (t + 1) / nt};
 }
 
 }  // namespace gapstiff::dem
