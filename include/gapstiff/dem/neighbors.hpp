@@ -172,9 +172,9 @@ class NeighborList {
     std::vector<std::uint32_t> order;
     order.reserve(nb);
     for (std::size_t t = 0; t < threads; ++t)
-      for (const char first : {1, 0})
+      for (const bool ghosts : {true, false})
         for (std::uint32_t i = shares.rank_at[t]; i < shares.rank_at[t + 1]; ++i)
-          if (reached[i] == first) order.push_back(i);
+          if ((reached[i] != 0) == ghosts) order.push_back(i);
     renumber_spheres(B, S, pairs, order);
     std::vector<double> moved(nb);
     for (auto* v : {&rx_, &ry_, &rz_}) {
