@@ -21,6 +21,17 @@ inline bool spheres_are_bodies(const Bodies& B, const Spheres& S) noexcept {
   return true;
 }
 
+/// v[k] becomes v[order[k]] for every k, through `scratch` (an array not of order's size, as the
+/// clump arrays of a sphere scene, is left as it is).
+inline void permute(std::vector<double>& v, const std::vector<std::uint32_t>& order,
+                    std::vector<double>& scratch) {
+  const std::size_t n = order.size();
+  if (v.size() != n) return;
+  scratch.resize(n);
+  for (std::size_t k = 0; k < n; ++k) scratch[k] = v[order[k]];
+  v.swap(scratch);
+}
+
 /// Renumbers a scene where spheres_are_bodies holds: body order[k] becomes k, every per-body and
 /// per-sphere array following. `Pair` (Contact) keeps its state with its spheres renamed; where
 /// the renaming swaps them (a < b is kept), its shift, normal and tangential force change sign:
@@ -29,14 +40,9 @@ template <class Pair>
 void renumber_spheres(Bodies& B, Spheres& S, std::vector<Pair>& pairs,
                       const std::vector<std::uint32_t>& order) {
   const std::size_t n = order.size();
-  std::vector<double> moved(n);
-  auto permute = [&](std::vector<double>& v) {
-    if (v.size() != n) return;  // the clump arrays, empty here
-    for (std::size_t k = 0; k < n; ++k) moved[k] = v[order[k]];
-    v.swap(moved);
-  };
-  for (auto* v : Bodies::double_arrays_of(B)) permute(*v);
-  permute(S.radius);
+  std::vector<double> moved;
+  for (auto* v : Bodies::double_arrays_of(B)) permute(*v, order, moved);
+  permute(S.radius, order, moved);
   std::vector<Phase> phase(n);
   for (std::size_t k = 0; k < n; ++k) phase[k] = B.phase[order[k]];
   B.phase.swap(phase);

@@ -176,11 +176,8 @@ class NeighborList {
         for (std::uint32_t i = shares.rank_at[t]; i < shares.rank_at[t + 1]; ++i)
           if ((reached[i] != 0) == ghosts) order.push_back(i);
     renumber_spheres(B, S, pairs, order);
-    std::vector<double> moved(nb);
-    for (auto* v : {&rx_, &ry_, &rz_}) {
-      for (std::size_t k = 0; k < nb; ++k) moved[k] = (*v)[order[k]];
-      v->swap(moved);
-    }
+    std::vector<double> moved;
+    for (auto* v : {&rx_, &ry_, &rz_}) permute(*v, order, moved);
     order_along_curve(cell, B, S, true);
     ++revision;
     shares_revision = revision;
