@@ -138,3 +138,37 @@ TEST_CASE("A checkpointed run resumes exactly where it stopped") {
   CHECK(resumed.cell.length == sim.cell.length);
   CHECK_THROWS(load_checkpoint(path));  // gone: a clear error, not garbage
 }
+
+TEST_CASE("A rebuild writes the list into the memory it holds where the pairs fit") {
+  // fresh memory costs a page fault per page on first touch: a list copied with its scene (whose
+  // memory holds exactly its pairs) and rebuilt at the same positions keeps its storage
+  std::mt19937_64 rng(5);
+  Simulation sim;
+  sim.cell.length = {8e-3, 8e-3, 8e-3};
+  sim.neighbors.skin = 0.2e-3;
+  std::uniform_real_distribution<double> U(0, 1), R(0.4e-3, 0.6e-3);
+  for (int k = 0; k < 600; ++k)
+    add_sphere(sim.bodies, sim.spheres, Phase::fine, U(rng) * 8e-3, U(rng) * 8e-3, U(rng) * 8e-3,
+               R(rng), 2650);
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  const std::size_t np = sim.neighbors.pairs.size();
+  REQUIRE(np > 1000);
+  Simulation copy = sim;
+  REQUIRE(copy.neighbors.pairs.capacity() == np);
+  const Contact* held = copy.neighbors.pairs.data();
+  copy.neighbors.build(copy.cell, copy.bodies, copy.spheres);
+  CHECK(copy.neighbors.pairs.size() == np);
+  CHECK(copy.neighbors.pairs.data() == held);
+  // a list that grows gets room for 1/8 more pairs than it holds: growing a little again keeps it
+  const std::size_t held_before = sim.neighbors.pairs.capacity();
+  for (auto& r : sim.spheres.radius) r *= 1.2;
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  const std::size_t grown = sim.neighbors.pairs.size();
+  REQUIRE(grown > held_before);
+  CHECK(sim.neighbors.pairs.capacity() >= grown + grown / 8);
+  const Contact* room = sim.neighbors.pairs.data();
+  for (std::size_t k = 40; k < 45; ++k) sim.spheres.radius[k] *= 1.15;
+  sim.neighbors.build(sim.cell, sim.bodies, sim.spheres);
+  CHECK(sim.neighbors.pairs.size() > grown);
+  CHECK(sim.neighbors.pairs.data() == room);
+}

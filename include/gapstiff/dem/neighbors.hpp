@@ -156,7 +156,7 @@ class NeighborList {
   /// of earlier shares reach (their ghosts in streamed_forces.hpp) come first, in rank order,
   /// then the others: the lines of them another thread reads are then few and contiguous. The
   /// pairs follow, in the order of the new ranks; each share keeps its pairs and its ranks.
-  void split_into_shares(const PeriodicCell& cell, Bodies& B, Spheres& S, std::size_t threads) {
+  void split_into_shares(Bodies& B, Spheres& S, std::size_t threads) {
     const std::size_t nb = B.size(), np = pairs.size();
     const std::uint32_t* sb = S.body.data();
     const std::uint32_t* rk = body_rank.data();
@@ -178,7 +178,14 @@ class NeighborList {
     renumber_spheres(B, S, pairs, order);
     std::vector<double> moved;
     for (auto* v : {&rx_, &ry_, &rz_}) permute(*v, order, moved);
-    order_along_curve(cell, B, S, true);
+    rank_as_numbered(nb);
+    // a pair's lower body stays among its share's ranks: each share's pairs sorted apart
+    const auto n_shares = static_cast<std::int64_t>(threads);
+#pragma omp parallel for schedule(static, 1) if (np >= 8192)
+    for (std::int64_t t = 0; t < n_shares; ++t) {
+      const auto u = static_cast<std::size_t>(t);
+      sort_by_ranks(S, shares.pair_at[u], shares.pair_at[u + 1]);
+    }
     ++revision;
     shares_revision = revision;
   }
@@ -313,10 +320,8 @@ class NeighborList {
     return g;
   }
 
-  /// Sets the tangential history aside (sorted by key) and empties the
-  /// list for the search, keeping room for 1/8 more pairs than last time: a list that grows a
-  /// little does not double its capacity (reserving on the cleared list reallocates without
-  /// copying).
+  /// Sets the tangential history aside (sorted by key) and empties the list for the search (its
+  /// memory kept for merge_found).
   void set_history_aside() {
     auto has_history = [](const Contact& c) {
       return c.ft[0] != 0.0 || c.ft[1] != 0.0 || c.ft[2] != 0.0 || c.sliding;
@@ -328,9 +333,7 @@ class NeighborList {
       if (has_history(c)) history_.push_back({c.key(), {c.ft[0], c.ft[1], c.ft[2]}, c.sliding});
     std::sort(history_.begin(), history_.end(),
               [](const TangentialHistory& x, const TangentialHistory& y) { return x.key < y.key; });
-    const std::size_t room = pairs.size() + pairs.size() / 8 + 16;
     pairs.clear();
-    if (pairs.capacity() < room) pairs.reserve(room);
   }
 
   /// A pair the search found: its spheres (a < b) and image shift; in the order of Contact::key.
@@ -468,12 +471,15 @@ class NeighborList {
     }
   }
 
-  /// The found lists (each sorted) merged into `pairs`, in key order, with no contact state.
+  /// The found lists (each sorted) merged into `pairs`, in key order, with no contact state. The
+  /// list's memory is reused where it holds them all (a fresh page costs a page fault when first
+  /// written, about 13 us where large_pages.hpp measured it: 22 ms for 88,000 pairs); else it
+  /// grows to 1/8 more than they need, so that a list growing a little does not grow every build.
   void merge_found() {
     std::size_t total = 0;
     for (const auto& f : found_) total += f.size();
     pairs.clear();
-    if (pairs.capacity() < total) pairs.reserve(total);
+    if (pairs.capacity() < total) pairs.reserve(total + total / 8 + 16);
     std::vector<std::size_t> at(found_.size(), 0);
     for (std::size_t n = 0; n < total; ++n) {
       std::size_t from = found_.size();  // the list whose next key is the least
@@ -490,8 +496,8 @@ class NeighborList {
     }
   }
 
-  /// Carries the tangential history over to the new list (both sorted by key); trims the slack
-  /// of a first build (or of one after many pairs left), which grew the list by doubling.
+  /// Carries the tangential history over to the new list (both sorted by key); trims the list's
+  /// memory where it is more than a quarter larger than the pairs (after many pairs left).
   void restore_history() {
     std::size_t o = 0;
     for (auto& c : pairs) {
@@ -555,14 +561,26 @@ class NeighborList {
   void order_along_curve(const PeriodicCell& cell, const Bodies& B, const Spheres& S,
                          bool numbered_along_curve) {
     const std::size_t nb = B.size();
-    body_rank.resize(nb);
     if (numbered_along_curve) {
-      for (std::size_t i = 0; i < nb; ++i) body_rank[i] = static_cast<std::uint32_t>(i);
+      rank_as_numbered(nb);
     } else {
+      body_rank.resize(nb);
       curve_keys(cell, B);
       for (std::size_t r = 0; r < nb; ++r)
         body_rank[rank_key_[r] & 0xffffffffULL] = static_cast<std::uint32_t>(r);
     }
+    sort_by_ranks(S, 0, pairs.size());
+  }
+
+  /// Each body its own rank (bodies numbered along the curve).
+  void rank_as_numbered(std::size_t nb) {
+    body_rank.resize(nb);
+    for (std::size_t i = 0; i < nb; ++i) body_rank[i] = static_cast<std::uint32_t>(i);
+  }
+
+  /// The pairs [p0, p1) in the order of their bodies' ranks (the lower, then the higher; ties by
+  /// key).
+  void sort_by_ranks(const Spheres& S, std::size_t p0, std::size_t p1) {
     const std::uint32_t* sb = S.body.data();
     const std::uint32_t* rk = body_rank.data();
     auto ranks = [sb, rk](const Contact& c) {
@@ -573,9 +591,10 @@ class NeighborList {
       const std::uint64_t kx = ranks(x), ky = ranks(y);
       return kx != ky ? kx < ky : x.key() < y.key();
     };
-    // bodies numbered along the curve: the list is in key order, which is this order already
-    if (!std::is_sorted(pairs.begin(), pairs.end(), before))
-      std::sort(pairs.begin(), pairs.end(), before);
+    // a list in key order over bodies numbered along the curve is in this order already
+    const auto begin = pairs.begin() + static_cast<std::ptrdiff_t>(p0);
+    const auto end = pairs.begin() + static_cast<std::ptrdiff_t>(p1);
+    if (!std::is_sorted(begin, end, before)) std::sort(begin, end, before);
   }
 
   /// The positions the rebuild criterion compares with; the build's scratch released.

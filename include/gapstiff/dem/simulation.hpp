@@ -149,7 +149,7 @@ class Simulation {
   void rebuild_neighbors() {
     neighbors.build(cell, bodies, spheres);
     const int threads = streamed.threads_for(neighbors.pairs.size());
-    neighbors.split_into_shares(cell, bodies, spheres, static_cast<std::size_t>(threads));
+    neighbors.split_into_shares(bodies, spheres, static_cast<std::size_t>(threads));
   }
 
   /// Contact forces and torques of every body and the contact state for the current positions, by
