@@ -192,9 +192,8 @@ class NeighborList {
 
   /// True when some pair may have come within range since the last build: twice the largest
   /// non-affine sphere displacement plus the affine change of the largest pair range exceeds skin.
-  /// The threads take the spheres `split` gives them (thread_range, threads.hpp).
-  [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, const Bodies& B, const Spheres& S,
-                                   const std::vector<std::size_t>& split = {}) const {
+  [[nodiscard]] bool needs_rebuild(const PeriodicCell& cell, const Bodies& B,
+                                   const Spheres& S) const {
     if (builds == 0 || dirty) return true;
     double strain = 0.0;
     std::array<double, 3> f{};
@@ -206,7 +205,7 @@ class NeighborList {
     const std::size_t ns = S.size();
 #pragma omp parallel reduction(max : m2) if (ns >= 4096)
     {
-      const ThreadRange mine = thread_range(split, ns);
+      const ThreadRange mine = thread_range(ns);
       for (std::size_t s = mine.begin; s < mine.end; ++s) {
         const auto p = sphere_position(B, S, static_cast<std::uint32_t>(s));
         const double dx = p[0] - f[0] * rx_[s], dy = p[1] - f[1] * ry_[s],

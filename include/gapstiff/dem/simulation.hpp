@@ -134,7 +134,7 @@ class Simulation {
   }
 
   void step() {
-    if (neighbors.needs_rebuild(cell, bodies, spheres, streamed.body_split())) rebuild_neighbors();
+    if (neighbors.needs_rebuild(cell, bodies, spheres)) rebuild_neighbors();
     forces();
     if (fire.on) fire_control();
     const std::array<double, 3> sd{stress[0], stress[4], stress[8]};
@@ -491,9 +491,9 @@ class Simulation {
 
   /// integrate()'s update of sphere scenes without a speed cap, Mixing with FIRE's coefficients;
   /// returns the largest v^2. The same operations per body as advance_bodies; four bodies at a
-  /// time where the CPU has AVX2 (integrate_in_lanes). Each thread moves the bodies its share of
-  /// the streamed loop packs where that loop splits them by number (StreamedForces::body_split),
-  /// so that a body's lines are written by the one thread that packs them.
+  /// time where the CPU has AVX2 (integrate_in_lanes). Each thread moves a near-equal run of
+  /// the bodies (thread_range): in a scene numbered along the curve, those whose forces it has
+  /// unpacked (StreamedForces).
   template <bool Mixing>
   double advance_spheres(double h, double al) {
     const SphereMotion M = sphere_motion();
@@ -503,11 +503,10 @@ class Simulation {
 #ifdef GAPSTIFF_DEM_AVX2
     lanes = integrate_in_lanes && simd::cpu_has_avx2();
 #endif
-    const std::vector<std::size_t>& split = streamed.body_split();
     double vmax2 = 0.0;
 #pragma omp parallel reduction(max : vmax2) if (nb >= parallel_min_bodies)
     {
-      const ThreadRange mine = thread_range(split, nb);
+      const ThreadRange mine = thread_range(nb);
       std::size_t i = mine.begin;
 #ifdef GAPSTIFF_DEM_AVX2
       if (lanes) {

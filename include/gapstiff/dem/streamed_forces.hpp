@@ -10,8 +10,9 @@
 /// changes, and with it the bodies of those ranks. A share packs its own bodies' records and those
 /// of its ghosts (the bodies of other shares its pairs reach, about 1,500 of 20,000 in a dense
 /// packing on two threads) from the bodies, so no thread waits for another's records; it adds its
-/// pairs' forces into its own rows, one per own body and one per ghost. After a barrier each share
-/// unpacks its own bodies: its rows, then the other shares' ghost rows of them in share order. While
+/// pairs' forces into its own rows, one per own body and one per ghost. After a barrier each thread
+/// unpacks a near-equal run of the ranks (thread_range), each body its owner share's row, then the
+/// other shares' ghost rows of it in share order. While
 /// a thread walks the pairs it reads and writes its share's memory and its pairs' contacts only
 /// (as LAMMPS's ranks hold ghost atoms), and every sum is taken in an order fixed by the pair order
 /// and the thread count, so a run is bit-reproducible for a given build and thread count. On one
@@ -19,8 +20,10 @@
 /// (compute_forces, then gather). The shares are the list's own where Simulation has split it
 /// (NeighborList::split_into_shares): in a scene renumbered along the curve each share's bodies
 /// that are ghosts of earlier shares are then numbered first, so the lines a thread reads of
-/// another's bodies are few and contiguous, and the integration moves each body on the thread
-/// that packs it (body_split).
+/// another's bodies are few and contiguous. There the runs of the unpack are those in which the
+/// integration and the rebuild check take the bodies: a thread moves the bodies whose forces it
+/// has just written, and the loops over the bodies stay balanced although the first share, whose
+/// pairs reach the second's ghosts, has fewer bodies than the second.
 ///
 /// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
@@ -83,14 +86,8 @@ class StreamedForces {
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(state_) + b(offsets_) + b(acc_) + b(pair_row_) + b(pair_sphere_rank_) +
-           b(sphere_rank_) + b(parts_) + b(body_of_rank_) + b(ghost_rank_) + b(shares_) +
-           b(body_split_);
+           b(sphere_rank_) + b(parts_) + b(body_of_rank_) + b(ghost_rank_) + b(shares_);
   }
-
-  /// The bodies each thread of the last compute() packed and unpacked, as thread_range takes them
-  /// (threads.hpp): the first of each share and the body count at the end, where the bodies are
-  /// numbered in rank order (a scene renumbered along the curve); empty otherwise.
-  [[nodiscard]] const std::vector<std::size_t>& body_split() const noexcept { return body_split_; }
 
   /// Contact forces and torques of every body (into B.fx ... B.tz) and the contact state of every
   /// pair (into NL.pairs) for the current positions and velocities over a step h.
@@ -124,7 +121,8 @@ class StreamedForces {
           pair_range<false>(cx, NL.pairs.data(), sh.pair_begin, sh.pair_end, rows, parts_[u]);
       }
 #pragma omp barrier
-      for (std::size_t u = t; u < shares; u += nt) unpack(B, u);
+      const ThreadRange mine = thread_range(B.size());  // by rank
+      for (std::size_t u = 0; u < shares; ++u) unpack(B, u, mine);
     }
     ForceSums out;
     Partial all;
@@ -228,13 +226,6 @@ class StreamedForces {
     }
     split(NL, static_cast<std::size_t>(threads), nb);
     find_ghosts(nb);
-    body_split_.clear();
-    bool numbered = true;
-    for (std::size_t r = 0; r < nb && numbered; ++r) numbered = body_of_rank_[r] == r;
-    if (numbered) {
-      for (const Share& sh : shares_) body_split_.push_back(sh.rank_begin);
-      body_split_.push_back(nb);
-    }
     offsets_.resize(B.clumps ? ns : 0);
     revision_ = NL.revision;
     pairs_at_ = NL.pairs.data();
@@ -329,14 +320,18 @@ class StreamedForces {
       q.r = S.radius[s];
     }
   }
-  /// The net force and torque of share u's own bodies into the bodies: its rows, then the
-  /// other shares' ghost rows of them in share order (every share's pairs walked).
-  void unpack(Bodies& B, std::size_t u) {
+  /// The net force and torque of share u's own bodies of the ranks `ranks` into the bodies: its
+  /// rows, then the other shares' ghost rows of them in share order (every share's pairs walked).
+  /// A body's sum is the same whichever thread takes it.
+  void unpack(Bodies& B, std::size_t u, const ThreadRange& ranks) {
     const Share& sh = shares_[u];
+    const auto r0 = static_cast<std::uint32_t>(std::max<std::size_t>(sh.rank_begin, ranks.begin));
+    const auto r1 = static_cast<std::uint32_t>(std::min<std::size_t>(sh.rank_end, ranks.end));
+    if (r0 >= r1) return;
     const double* acc = acc_.data();
     double* const f[6] = {B.fx.data(), B.fy.data(), B.fz.data(),
                           B.tx.data(), B.ty.data(), B.tz.data()};
-    for (std::uint32_t r = sh.rank_begin; r < sh.rank_end; ++r) {
+    for (std::uint32_t r = r0; r < r1; ++r) {
       const std::size_t i = body_of_rank_[r];
       const double* a = acc + 6 * (sh.row + r - sh.rank_begin);
       for (std::size_t k = 0; k < 6; ++k) f[k][i] = a[k];
@@ -345,8 +340,8 @@ class StreamedForces {
       if (&o == &sh || o.ghost_begin == o.ghost_end) continue;
       const std::uint32_t* g0 = ghost_rank_.data() + o.ghost_begin;
       const std::uint32_t* g1 = ghost_rank_.data() + o.ghost_end;
-      const std::uint32_t* from = std::lower_bound(g0, g1, sh.rank_begin);
-      const std::uint32_t* to = std::lower_bound(from, g1, sh.rank_end);
+      const std::uint32_t* from = std::lower_bound(g0, g1, r0);
+      const std::uint32_t* to = std::lower_bound(from, g1, r1);
       for (const std::uint32_t* g = from; g < to; ++g) {
         const std::size_t i = body_of_rank_[*g];
         const double* a = acc + 6 * (o.row + o.own() + static_cast<std::size_t>(g - g0));
@@ -831,7 +826,6 @@ class StreamedForces {
   std::vector<PairRank> pair_row_, pair_sphere_rank_;
   std::vector<std::uint32_t> sphere_rank_, body_of_rank_, ghost_rank_;
   std::vector<Share> shares_;
-  std::vector<std::size_t> body_split_;
   std::vector<Partial> parts_;
   std::uint64_t revision_ = 0;
   const Contact* pairs_at_ = nullptr;

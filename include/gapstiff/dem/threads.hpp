@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -27,17 +26,14 @@ struct ThreadRange {
 };
 
 /// The calling thread's items of a loop over n items in the enclosing parallel region (the whole
-/// loop outside one): [split[t], split[t + 1]) where `split` holds a bound for each of the
-/// region's threads and n at its end, else the t-th of near-equal runs.
-[[nodiscard]] inline ThreadRange thread_range(const std::vector<std::size_t>& split,
-                                              std::size_t n) noexcept {
+/// loop outside one): the t-th of near-equal runs, as every loop over the bodies of a step takes
+/// them (so that a thread moves the bodies whose forces it has unpacked).
+[[nodiscard]] inline ThreadRange thread_range(std::size_t n) noexcept {
   std::size_t t = 0, nt = 1;
 #ifdef _OPENMP
   t = static_cast<std::size_t>(omp_get_thread_num());
   nt = static_cast<std::size_t>(omp_get_num_threads());
 #endif
-  if (split.size() == nt + 1 && split.front() == 0 && split.back() == n)
-    return {split[t], split[t + 1]};
   return {n * t / nt, n * (t + 1) / nt};
 }
 
