@@ -460,9 +460,8 @@ TEST_CASE("Splitting the list into shares numbers each share's ghosts first") {
     CHECK(outside == 0);
     // the pairs in the order of their bodies' new ranks: the lower, then the higher
     auto ranks = [](const Contact& c) { return std::minmax(c.a, c.b); };
-    CHECK(std::is_sorted(NL.pairs.begin(), NL.pairs.end(), [&](const Contact& x, const Contact& y) {
-      return ranks(x) < ranks(y);
-    }));
+    CHECK(std::is_sorted(NL.pairs.begin(), NL.pairs.end(),
+                         [&](const Contact& x, const Contact& y) { return ranks(x) < ranks(y); }));
     for (std::size_t t = 1; t < threads; ++t) {
       const auto first = reached.begin() + sh.rank_at[t], end = reached.begin() + sh.rank_at[t + 1];
       const auto ghosts = std::count(first, end, 1);
