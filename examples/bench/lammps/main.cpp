@@ -16,7 +16,8 @@
 // given per round and as the median over the rounds (on a shared machine absolute speed drifts).
 // With --back-to-back N each code's speed-up over one core is measured once more in N pairs of
 // runs, one core then n (or n then one, swapped from pair to pair) right after each other: the
-// machine's load moves within seconds, and a round puts the other codes' runs between them.
+// machine's load moves within seconds, and a round puts the other codes' runs between them. The
+// two codes' pairs alternate, so that both meet the same minutes of the machine.
 // gapstiff renumbers a sphere scene's bodies along the curve of its neighbour list at every build
 // (--keep-numbering: as they are numbered), as LAMMPS sorts its atoms spatially.
 #include <CLI/CLI.hpp>
@@ -26,6 +27,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <numeric>
 #include <optional>
@@ -404,27 +406,45 @@ int main(int argc, char** argv) {
              ratios("gapstiff", n, "gapstiff", 1));
       report("LAMMPS: " + std::to_string(n) + " ranks / 1 rank", ratios("lammps", n, "lammps", 1));
     }
-  // pairs of runs at one core and at n back to back: each pair's speed-up, then their median
-  auto speed_up = [&](const std::string& what, int n, auto&& run) {
-    std::vector<double> v;
+  // pairs of runs at one core and at n back to back, gapstiff's and LAMMPS's in turn so that both
+  // codes' k-th pairs fall in the same minute: each pair's speed-up, then their median
+  using Runner = std::function<std::optional<Row>(int)>;
+  struct Code {
+    std::string what;
+    Runner run;
+    std::vector<double> speed_up;
+    bool ok = true;
+  };
+  for (int n : cores) {
+    if (n <= 1 || back_to_back <= 0) continue;
+    std::vector<Code> codes;
+    auto add = [&codes](std::string what, Runner run) {
+      codes.push_back({std::move(what), std::move(run), {}, true});
+    };
+    add("streamed loop: " + std::to_string(n) + " threads / 1 thread", [&](int c) {
+      return run_gapstiff(base, steps, c, nc0, p_start, ForceLoop::streamed, renumber);
+    });
+    if (lammps)
+      add("LAMMPS: " + std::to_string(n) + " ranks / 1 rank",
+          [&](int c) { return run_lammps(work, lmp, mpirun, steps, c); });
     for (int k = 0; k < back_to_back; ++k) {
       const bool one_first = k % 2 == 0;
-      const std::optional<Row> a = run(one_first ? 1 : n), b = run(one_first ? n : 1);
-      if (!a || !b) return;
-      const Row &one = one_first ? *a : *b, &many = one_first ? *b : *a;
-      v.push_back(many.rate / one.rate);
+      for (Code& code : codes) {
+        if (!code.ok) continue;
+        const std::optional<Row> a = code.run(one_first ? 1 : n), b = code.run(one_first ? n : 1);
+        if (!a || !b) {
+          code.ok = false;
+          continue;
+        }
+        const Row &one = one_first ? *a : *b, &many = one_first ? *b : *a;
+        std::printf("back to back, pair %d, %s: %.3f s on 1, %.3f s on %d\n", k + 1,
+                    one.code.c_str(), one.seconds, many.seconds, n);
+        code.speed_up.push_back(many.rate / one.rate);
+      }
     }
-    report(what + ", back to back", v, "pairs");
-  };
-  for (int n : cores)
-    if (n > 1 && back_to_back > 0) {
-      speed_up("streamed loop: " + std::to_string(n) + " threads / 1 thread", n, [&](int c) {
-        return run_gapstiff(base, steps, c, nc0, p_start, ForceLoop::streamed, renumber);
-      });
-      if (lammps)
-        speed_up("LAMMPS: " + std::to_string(n) + " ranks / 1 rank", n,
-                 [&](int c) { return run_lammps(work, lmp, mpirun, steps, c); });
-    }
+    for (const Code& code : codes)
+      if (code.ok) report(code.what + ", back to back", code.speed_up, "pairs");
+  }
   std::printf("load average at the end: %s\n", load_average().c_str());
   return 0;
 }
