@@ -12,18 +12,18 @@
 /// packing on two threads) from the bodies, so no thread waits for another's records; it adds its
 /// pairs' forces into its own rows, one per own body and one per ghost. After a barrier each thread
 /// unpacks a near-equal run of the ranks (thread_range), each body its owner share's row, then the
-/// other shares' ghost rows of it in share order. While
-/// a thread walks the pairs it reads and writes its share's memory and its pairs' contacts only
-/// (as LAMMPS's ranks hold ghost atoms), and every sum is taken in an order fixed by the pair order
-/// and the thread count, so a run is bit-reproducible for a given build and thread count. On one
-/// thread every body's force and torque is summed in the order of Simulation's reference loop
-/// (compute_forces, then gather). The shares are the list's own where Simulation has split it
-/// (NeighborList::split_into_shares): in a scene renumbered along the curve each share's bodies
-/// that are ghosts of earlier shares are then numbered first, so the lines a thread reads of
-/// another's bodies are few and contiguous. There the runs of the unpack are those in which the
-/// integration and the rebuild check take the bodies: a thread moves the bodies whose forces it
-/// has just written, and the loops over the bodies stay balanced although the first share, whose
-/// pairs reach the second's ghosts, has fewer bodies than the second.
+/// other shares' ghost rows of it in share order. While a thread walks the pairs it reads and
+/// writes its share's memory and its pairs' contacts only (as LAMMPS's ranks hold ghost atoms), and
+/// every sum is taken in an order fixed by the pair order and the thread count, so a run is
+/// bit-reproducible for a given build and thread count. On one thread every body's force and torque
+/// is summed in the order of Simulation's reference loop (compute_forces, then gather). The shares
+/// are the list's own where Simulation has split it (NeighborList::split_into_shares): in a scene
+/// renumbered along the curve each share's bodies that are ghosts of earlier shares are then
+/// numbered first, so the lines a thread reads of another's bodies are few and contiguous. There
+/// the runs of the unpack are those in which the integration and the rebuild check take the bodies:
+/// a thread moves the bodies whose forces it has just written, and the loops over the bodies stay
+/// balanced although the first share, whose pairs also reach its ghosts among the second's bodies,
+/// has fewer bodies than the second.
 ///
 /// Where the CPU has AVX2 (asked at run time), the law is evaluated for four pairs at once with
 /// the same operations in the same order as ContactLaw::update_contact (no fused multiply-add), so
