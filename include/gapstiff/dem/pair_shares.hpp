@@ -1,7 +1,8 @@
 /// @file
 /// The threads' shares of a pair list stored in the order of its pairs' lower body ranks
 /// (neighbors.hpp): about as many pairs each, cut where the lower rank changes, so that each
-/// body is packed and its forces unpacked by one share (streamed_forces.hpp).
+/// body has one share that owns it: packs its record and holds its force row, to which the other
+/// shares' ghost rows of it are added (streamed_forces.hpp).
 #pragma once
 
 #include <algorithm>
